@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.22)
+project(ddmesh VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_program(CCACHE ccache)
+if(CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
+endif()
+
+option(DDMESH_TESTS "Build the tests" ON)
+
+find_package(CGAL REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The built-in scenes, compiled in from examples/scenes/*.json.
+file(GLOB DDMESH_SCENE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/scenes/*.json)
+set(DDMESH_SCENES_CPP ${PROJECT_BINARY_DIR}/generated/builtin_scenes.cpp)
+add_custom_command(
+  OUTPUT ${DDMESH_SCENES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DSCENES_DIR=${PROJECT_SOURCE_DIR}/examples/scenes
+          -DOUT=${DDMESH_SCENES_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/builtin_scenes.cmake
+  DEPENDS ${DDMESH_SCENE_FILES} ${PROJECT_SOURCE_DIR}/cmake/builtin_scenes.cmake
+  COMMENT "Embedding the built-in scenes")
+
+add_library(ddmesh_lib
+  src/ddmesh/delaunay.cpp
+  src/ddmesh/geometry.cpp
+  src/ddmesh/io/atomic_file.cpp
+  src/ddmesh/io/json_reader.cpp
+  src/ddmesh/io/ply.cpp
+  src/ddmesh/locate/brute_force.cpp
+  src/ddmesh/locate/compact_grid.cpp
+  src/ddmesh/locate/locator.cpp
+  src/ddmesh/motion/motion.cpp
+  src/ddmesh/motion/rigid.cpp
+  src/ddmesh/relabel.cpp
+  src/ddmesh/scene.cpp
+  src/ddmesh/shapes/sampling.cpp
+  src/ddmesh/shapes/solid.cpp
+  src/ddmesh/simulation.cpp
+  src/ddmesh/surface.cpp
+  ${DDMESH_SCENES_CPP})
+set_target_properties(ddmesh_lib PROPERTIES OUTPUT_NAME ddmesh)
+target_include_directories(ddmesh_lib PUBLIC src)
+target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}")
+target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
+target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+
+add_executable(ddmesh apps/ddmesh.cpp)
+target_link_libraries(ddmesh PRIVATE ddmesh_lib CLI11::CLI11)
+
+if(DDMESH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

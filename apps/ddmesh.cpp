@@ -1,0 +1,69 @@
+// ddmesh command line: run a scene, list the built-in scenes.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "ddmesh/error.hpp"
+#include "ddmesh/locate/locator.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/simulation.hpp"
+
+namespace {
+
+int list_scenes() {
+  for (const auto& [name, text] : ddmesh::builtin_scenes()) {
+    const auto scene = ddmesh::parse_scene(nlohmann::json::parse(text), name);
+    std::printf("%-16s %zu object%s, spacing %g, %d frames\n", name.c_str(), scene.objects.size(),
+                scene.objects.size() == 1 ? "" : "s", scene.spacing, scene.frames);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ddmesh: deformable objects as labeled Delaunay tetrahedral meshes"};
+  app.require_subcommand(1);
+
+  ddmesh::RunOptions run;
+  std::string scene_arg;
+  auto* run_cmd = app.add_subcommand("run", "run a scene's frame loop and write its frames");
+  run_cmd->add_option("SCENE", scene_arg, "scene JSON file or built-in scene name")->required();
+  run_cmd->add_option("--frames", run.frames, "frames after the initial one (default: the scene's)")
+      ->check(CLI::Range(0, 1000000));
+  run_cmd->add_option("--out", run.out_dir, "output folder (default: out/<scene name>)");
+  run_cmd->add_option("--threads", run.threads, "threads for relabeling")
+      ->check(CLI::Range(1, 1024));
+  run_cmd->add_option("--locator", run.locator, "point locator for relabeling")
+      ->check(CLI::IsMember(ddmesh::locator_names()));
+  run_cmd->add_option("--grid-density", run.grid_density, "the compact grid's rho")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
+
+  app.add_subcommand("scenes", "list the built-in scenes");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    if (app.got_subcommand("scenes")) return list_scenes();
+    const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
+    const std::string dir = ddmesh::run_simulation(scene, scene_arg, run);
+    if (!run.quiet)
+      std::printf("wrote %s/frames/, %s/metrics.jsonl, %s/run.json\n", dir.c_str(), dir.c_str(),
+                  dir.c_str());
+    return 0;
+  } catch (const ddmesh::InputError& e) {
+    std::fprintf(stderr, "ddmesh: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ddmesh: internal error: %s\n", e.what());
+    return 1;
+  }
+}

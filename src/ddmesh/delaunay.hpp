@@ -1,0 +1,23 @@
+// ddmesh: Delaunay tetrahedralization of a point set (the only user of CGAL's triangulation).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ddmesh/mesh.hpp"
+
+namespace ddmesh {
+
+struct Tetrahedralization {
+  TetMesh mesh;                // cells index the kept points, in the order of `kept`
+  std::vector<uint32_t> kept;  // indices of the input points that are vertices, increasing;
+                               // a point equal to an earlier one is merged into it and left out
+};
+
+// Delaunay tetrahedralization of the positions (CGAL Delaunay_triangulation_3 over
+// Exact_predicates_inexact_constructions_kernel). Only finite cells are returned, positively
+// oriented, with their face neighbors. Labels are left empty.
+// Throws InputError when the points do not span 3D (fewer than 4 points, or all coplanar).
+Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions);
+
+}  // namespace ddmesh

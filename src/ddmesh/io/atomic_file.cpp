@@ -1,0 +1,48 @@
+#include "ddmesh/io/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace ddmesh {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const char* what) {
+  throw std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, std::string_view content) {
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) fail(path, "cannot create");
+  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const bool flushed = std::fflush(f) == 0;
+  const int saved = errno;
+  if (std::fclose(f) != 0 || !written || !flushed) {
+    errno = saved ? saved : errno;
+    std::remove(tmp.c_str());
+    fail(path, "write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    errno = e;
+    fail(path, "cannot rename into place");
+  }
+}
+
+void append_line(const std::string& path, std::string_view line) {
+  std::FILE* f = std::fopen(path.c_str(), "ab");
+  if (!f) fail(path, "cannot open for appending");
+  const bool ok = std::fwrite(line.data(), 1, line.size(), f) == line.size() &&
+                  std::fputc('\n', f) != EOF && std::fflush(f) == 0;
+  if (std::fclose(f) != 0 || !ok) fail(path, "write failed");
+}
+
+}  // namespace ddmesh

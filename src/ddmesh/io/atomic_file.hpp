@@ -1,0 +1,17 @@
+// ddmesh: files written whole or not at all: a temporary name, then a rename.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace ddmesh {
+
+// Writes `content` to `path` through a temporary file in the same folder, checking every
+// write, then renames it into place. Throws std::runtime_error naming the file on failure,
+// leaving no temporary behind.
+void write_file_atomic(const std::string& path, std::string_view content);
+
+// Appends one line (a '\n' is added) to `path`, checking the write.
+void append_line(const std::string& path, std::string_view line);
+
+}  // namespace ddmesh

@@ -1,0 +1,49 @@
+#include "ddmesh/io/ply.hpp"
+
+#include <bit>
+#include <cstring>
+
+#include "ddmesh/io/atomic_file.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+template <typename T>
+void put(std::string& out, T value) {
+  static_assert(std::endian::native == std::endian::little, "PLY writer assumes little endian");
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+}  // namespace
+
+std::string encode_ply(const ColoredTriangleMesh& mesh, const std::string& comment) {
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment " + comment +
+                    "\nelement vertex " + std::to_string(mesh.vertices.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\n"
+                    "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face " +
+                    std::to_string(mesh.faces.size()) +
+                    "\nproperty list uchar int vertex_indices\nproperty int material\nend_header\n";
+  out.reserve(out.size() + mesh.vertices.size() * 15 + mesh.faces.size() * 17);
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    put(out, float(mesh.vertices[v].x));
+    put(out, float(mesh.vertices[v].y));
+    put(out, float(mesh.vertices[v].z));
+    for (uint8_t c : mesh.colors[v]) put(out, c);
+  }
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    put(out, uint8_t(3));
+    for (uint32_t i : mesh.faces[f]) put(out, int32_t(i));
+    put(out, int32_t(mesh.materials[f]));
+  }
+  return out;
+}
+
+void write_ply(const std::string& path, const ColoredTriangleMesh& mesh,
+               const std::string& comment) {
+  write_file_atomic(path, encode_ply(mesh, comment));
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,32 @@
+// ddmesh: binary PLY triangle meshes with per-vertex colors and a per-face material.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ddmesh/mesh.hpp"
+
+namespace ddmesh {
+
+//   vertices   #V positions
+//   colors     #V RGB colors
+//   faces      #F by 3 vertex indices
+//   materials  #F material label of each face
+struct ColoredTriangleMesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<uint8_t, 3>> colors;
+  std::vector<std::array<uint32_t, 3>> faces;
+  std::vector<Label> materials;
+};
+
+// The mesh as a binary little-endian PLY: vertex x, y, z (float), red, green, blue (uchar);
+// face vertex_indices (uchar count, int indices), material (int).
+std::string encode_ply(const ColoredTriangleMesh& mesh, const std::string& comment);
+
+// Writes encode_ply's bytes atomically.
+void write_ply(const std::string& path, const ColoredTriangleMesh& mesh,
+               const std::string& comment);
+
+}  // namespace ddmesh

@@ -1,0 +1,55 @@
+// ddmesh: the labeled Delaunay tetrahedral mesh of one frame, as flat arrays.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ddmesh/vec3.hpp"
+
+namespace ddmesh {
+
+// Material label of a cell. 0 is air; every other value is an object's material.
+using Label = int32_t;
+constexpr Label kAir = 0;
+
+// Per-vertex flags carried with a point from frame to frame (Lagrangian attributes).
+enum VertexFlag : uint8_t {
+  kLatticePoint = 1,  // a point of the air lattice, not of an object's surface
+};
+
+// The points of a frame. All arrays have #V entries.
+struct PointSet {
+  std::vector<Vec3> positions;  // #V positions
+  std::vector<uint64_t> ids;    // #V stable ids, unique within a frame, kept across frames
+  std::vector<int32_t> object;  // #V index of the scene object that made the point, -1 if none
+  std::vector<uint8_t> flags;   // #V VertexFlag bits
+
+  size_t size() const { return positions.size(); }
+  void push_back(Vec3 p, uint64_t id, int32_t obj, uint8_t fl) {
+    positions.push_back(p);
+    ids.push_back(id);
+    object.push_back(obj);
+    flags.push_back(fl);
+  }
+};
+
+// A tetrahedral mesh over a PointSet's positions.
+//   cells      #C by 4 vertex indices, each positively oriented (orientation(v0,v1,v2,v3) > 0)
+//   neighbors  #C by 4: neighbors[c][i] is the cell across the face opposite vertex i, -1 on the
+//   hull labels     #C material labels (may be empty while the mesh is unlabeled)
+struct TetMesh {
+  std::vector<std::array<uint32_t, 4>> cells;
+  std::vector<std::array<int32_t, 4>> neighbors;
+  std::vector<Label> labels;
+
+  size_t size() const { return cells.size(); }
+};
+
+// One frame: points, their Delaunay mesh, the cell labels.
+struct Frame {
+  PointSet points;
+  TetMesh mesh;
+};
+
+}  // namespace ddmesh

@@ -1,0 +1,185 @@
+#include "ddmesh/scene.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ddmesh/error.hpp"
+#include "ddmesh/io/json_reader.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+// Default colors by material id, for objects without a "color".
+std::array<double, 3> palette(Label material) {
+  static const std::array<double, 3> colors[] = {{0.85, 0.55, 0.30}, {0.30, 0.55, 0.85},
+                                                 {0.45, 0.75, 0.35}, {0.80, 0.35, 0.40},
+                                                 {0.65, 0.50, 0.80}, {0.85, 0.80, 0.35}};
+  return colors[(material - 1) % 6];
+}
+
+Transform parse_transform(const JsonReader& obj) {
+  if (!obj.has("transform")) return {};
+  const JsonReader t = obj.child("transform");
+  t.only_keys({"translate", "rotate_deg", "scale"});
+  return {t.vec3("translate", {}), t.vec3("rotate_deg", {}), t.positive("scale", 1.0)};
+}
+
+SceneObject parse_object(const JsonReader& obj) {
+  SceneObject out;
+  const std::string shape = obj.string("shape", "");
+  const Transform transform = parse_transform(obj);
+  if (shape == "sphere") {
+    obj.only_keys({"shape", "material", "color", "transform", "radius"});
+    out.solid = make_sphere(obj.positive("radius"), transform);
+  } else if (shape == "box") {
+    obj.only_keys({"shape", "material", "color", "transform", "size"});
+    const Vec3 size = obj.vec3("size", {1, 1, 1});
+    if (!(size.x > 0 && size.y > 0 && size.z > 0)) obj.fail("size", "must be positive");
+    out.solid = make_box(size, transform);
+  } else if (shape == "torus") {
+    obj.only_keys({"shape", "material", "color", "transform", "major_radius", "minor_radius"});
+    const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
+    if (!(r < R)) obj.fail("minor_radius", "must be smaller than major_radius");
+    out.solid = make_torus(R, r, transform);
+  } else if (!obj.has("shape")) {
+    obj.fail("shape", "missing (one of: sphere, box, torus)");
+  } else {
+    obj.fail("shape", "unknown shape '" + shape + "' (known: sphere, box, torus)");
+  }
+  out.material = Label(obj.integer("material", 1, 1 << 20));
+  out.color = palette(out.material);
+  if (obj.has("color")) {
+    const Vec3 c = obj.vec3("color", {});
+    for (int i = 0; i < 3; ++i) {
+      if (c[i] < 0 || c[i] > 1) obj.fail("color", "components must be in [0, 1]");
+      out.color[i] = c[i];
+    }
+  }
+  return out;
+}
+
+// Refuses a scene whose first frame would not fit in memory, before anything is allocated.
+void check_size(const Scene& s, const std::string& origin) {
+  double surface = 0;
+  for (const auto& o : s.objects) surface += o.solid->area() / (s.spacing * s.spacing);
+  const auto [lo, hi] = s.domain_box();
+  const double lattice_h = s.lattice_spacing * s.spacing;
+  double lattice = 1;
+  for (int i = 0; i < 3; ++i) lattice *= (hi[i] - lo[i]) / lattice_h + 1;
+  const double points = surface + lattice;
+  // About 6.5 cells a point; two frames of cells, labels, queries and the grid: ~1 KB a point.
+  const double bytes = points * 1024;
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  const double budget = pages > 0 && page > 0 ? 0.8 * double(pages) * double(page) : 1e10;
+  if (points > 2e9 || bytes > budget) {
+    std::ostringstream msg;
+    msg << origin << ": spacing " << s.spacing << " asks for about " << std::llround(points)
+        << " points (" << std::llround(bytes / (1 << 30))
+        << " GiB), more than this machine's memory allows; use a larger spacing";
+    throw InputError(msg.str());
+  }
+}
+
+}  // namespace
+
+std::array<Vec3, 2> Scene::domain_box() const {
+  if (domain) return *domain;
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi = -lo;
+  for (const auto& o : objects) {
+    const auto [a, b] = o.solid->bounding_box();
+    lo = min(lo, a);
+    hi = max(hi, b);
+  }
+  const Vec3 margin{domain_margin, domain_margin, domain_margin};
+  return {lo - margin, hi + margin};
+}
+
+std::array<double, 3> Scene::material_color(Label material) const {
+  for (const auto& o : objects)
+    if (o.material == material) return o.color;
+  return palette(material);
+}
+
+Scene parse_scene(const nlohmann::json& json, const std::string& origin) {
+  const JsonReader r(json, origin);
+  r.only_keys({"name", "spacing", "domain_margin", "domain", "lattice_spacing", "frames", "seed",
+               "objects", "motion"});
+  Scene s;
+  s.source = json;
+  s.name = r.string("name", s.name);
+  if (s.name.empty() || s.name.find('/') != std::string::npos || s.name == "." || s.name == "..")
+    r.fail("name", "must be a non-empty file name without '/'");
+  s.spacing = r.positive("spacing");
+  s.domain_margin = r.number("domain_margin", s.domain_margin);
+  if (s.domain_margin < 0) r.fail("domain_margin", "must not be negative");
+  s.lattice_spacing = r.positive("lattice_spacing", s.lattice_spacing);
+  if (s.lattice_spacing < 1) r.fail("lattice_spacing", "must be at least 1 (in units of spacing)");
+  s.frames = int(r.integer("frames", s.frames, 1, 1000000));
+  s.seed = uint64_t(r.integer("seed", int64_t(s.seed), 0, INT64_MAX));
+  const auto& objects = r.at("objects");
+  if (!objects.is_array() || objects.empty())
+    r.fail("objects", "must be a non-empty array of objects");
+  for (size_t i = 0; i < objects.size(); ++i)
+    s.objects.push_back(
+        parse_object(JsonReader(objects[i], origin + ": objects[" + std::to_string(i) + "]")));
+  if (r.has("domain")) {
+    const JsonReader d = r.child("domain");
+    d.only_keys({"min", "max"});
+    const Vec3 lo = d.vec3("min", {}), hi = d.vec3("max", {});
+    if (!d.has("min") || !d.has("max")) d.fail(d.has("min") ? "max" : "min", "missing");
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+      d.fail("max", "must be greater than min on every axis");
+    s.domain = std::array<Vec3, 2>{lo, hi};
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+      const auto [a, b] = s.objects[i].solid->bounding_box();
+      if (a.x > hi.x || a.y > hi.y || a.z > hi.z || b.x < lo.x || b.y < lo.y || b.z < lo.z)
+        throw InputError(origin + ": objects[" + std::to_string(i) +
+                         "]: lies entirely outside the domain");
+    }
+  }
+  s.motion = json.contains("motion") ? json.at("motion") : nlohmann::json{{"type", "rigid"}};
+  check_size(s, origin);
+  return s;
+}
+
+Scene load_scene(const std::string& file_or_name) {
+  namespace fs = std::filesystem;
+  std::string text, origin = file_or_name;
+  std::error_code ec;
+  if (fs::exists(file_or_name, ec)) {
+    if (fs::is_directory(file_or_name, ec))
+      throw InputError(file_or_name + ": is a directory, not a scene file");
+    std::ifstream in(file_or_name, std::ios::binary);
+    if (!in) throw InputError(file_or_name + ": cannot be read");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  } else {
+    bool found = false;
+    for (const auto& [name, json] : builtin_scenes())
+      if (name == file_or_name) {
+        text = json;
+        origin = "built-in scene " + name;
+        found = true;
+      }
+    if (!found)
+      throw InputError(file_or_name +
+                       ": no such scene file or built-in scene (`ddmesh scenes` lists them)");
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(origin + ": the scene file is empty");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(origin + ": not valid JSON: " + e.what());
+  }
+  return parse_scene(json, origin);
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,50 @@
+// ddmesh: a scene: the objects, the sampling settings and the motion, read from JSON.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ddmesh/mesh.hpp"
+#include "ddmesh/shapes/solid.hpp"
+
+namespace ddmesh {
+
+struct SceneObject {
+  std::unique_ptr<Solid> solid;
+  Label material = 1;
+  std::array<double, 3> color{0.8, 0.8, 0.8};  // RGB in [0, 1]
+};
+
+struct Scene {
+  std::string name = "scene";
+  double spacing = 0.05;                      // surface sampling distance h (scene units)
+  double domain_margin = 0.5;                 // air around the objects' bounding box (scene units)
+  std::optional<std::array<Vec3, 2>> domain;  // explicit domain box, instead of the margin
+  double lattice_spacing = 3;                 // air lattice spacing, in units of h
+  int frames = 30;                            // frames after the initial one
+  uint64_t seed = 1;
+  std::vector<SceneObject> objects;
+  nlohmann::json motion;  // validated by make_motion (motion/motion.hpp)
+  nlohmann::json source;  // the scene as read
+
+  // The box the air lattice fills: `domain`, or the objects' bounding box grown by the margin.
+  std::array<Vec3, 2> domain_box() const;
+  // Color of a material: that of its first object.
+  std::array<double, 3> material_color(Label material) const;
+};
+
+// Parses a scene. `origin` names the file in error messages. Unknown keys, wrong types and
+// out-of-range values are InputErrors that name the key (and the object index).
+Scene parse_scene(const nlohmann::json& json, const std::string& origin);
+
+// Reads a scene from a JSON file, or from a built-in scene of that name.
+Scene load_scene(const std::string& file_or_name);
+
+// The built-in scenes (examples/scenes/*.json compiled into the library): name, JSON text.
+const std::vector<std::pair<std::string, std::string>>& builtin_scenes();
+
+}  // namespace ddmesh

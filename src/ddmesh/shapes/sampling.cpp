@@ -1,0 +1,117 @@
+#include "ddmesh/shapes/sampling.hpp"
+
+#include <cmath>
+#include <unordered_map>
+
+#include "ddmesh/geometry.hpp"
+#include "ddmesh/random.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+// A hash grid of cell size r answering "is any accepted point closer than r to p?".
+class DiskGrid {
+ public:
+  explicit DiskGrid(double r) : r_(r) {}
+
+  bool free(Vec3 p) const {
+    const auto [i, j, k] = cell(p);
+    for (int64_t a = i - 1; a <= i + 1; ++a)
+      for (int64_t b = j - 1; b <= j + 1; ++b)
+        for (int64_t c = k - 1; c <= k + 1; ++c) {
+          const auto it = cells_.find(key(a, b, c));
+          if (it == cells_.end()) continue;
+          for (const Vec3& q : it->second)
+            if (dot(p - q, p - q) < r_ * r_) return false;
+        }
+    return true;
+  }
+  void insert(Vec3 p) {
+    const auto [i, j, k] = cell(p);
+    cells_[key(i, j, k)].push_back(p);
+  }
+
+ private:
+  std::array<int64_t, 3> cell(Vec3 p) const {
+    return {int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)),
+            int64_t(std::floor(p.z / r_))};
+  }
+  static uint64_t key(int64_t i, int64_t j, int64_t k) {
+    return mix64(uint64_t(i) * 73856093u ^ uint64_t(j) * 19349663u ^ uint64_t(k) * 83492791u);
+  }
+
+  double r_;
+  std::unordered_map<uint64_t, std::vector<Vec3>> cells_;
+};
+
+// Dart throwing stops after this many tries per expected sample (area / h^2).
+constexpr double kTriesPerSample = 40;
+
+}  // namespace
+
+PointSet sample_scene(const Scene& scene) {
+  const double h = scene.spacing;
+  PointSet points;
+  Rng rng(mix64(scene.seed));
+  DiskGrid disks(h);
+  auto accept = [&](Vec3 p, int32_t object) {
+    points.push_back(p, points.size(), object, 0);
+    disks.insert(p);
+  };
+
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Solid& solid = *scene.objects[o].solid;
+    for (const Vec3& p : solid.feature_points(h))
+      if (disks.free(p)) accept(p, int32_t(o));
+    const double offset = solid.smooth() ? 1e-3 * h : 0.0;
+    const auto tries = uint64_t(std::ceil(kTriesPerSample * solid.area() / (h * h)));
+    for (uint64_t t = 0; t < tries; ++t) {
+      const SurfacePoint s = solid.sample_surface(rng);
+      if (!disks.free(s.position)) continue;
+      accept(s.position + rng.uniform(-offset, offset) * s.normal, int32_t(o));
+    }
+  }
+
+  // The air lattice over the domain, regular but for a seeded 1e-3 jitter (cospherical
+  // lattice points are a degenerate input for Delaunay).
+  const auto [lo, hi] = scene.domain_box();
+  const double s = scene.lattice_spacing * h;
+  std::array<int64_t, 3> n;
+  for (int i = 0; i < 3; ++i) n[i] = std::max<int64_t>(1, int64_t(std::ceil((hi[i] - lo[i]) / s)));
+  for (int64_t k = 0; k <= n[2]; ++k)
+    for (int64_t j = 0; j <= n[1]; ++j)
+      for (int64_t i = 0; i <= n[0]; ++i) {
+        Vec3 p{lo.x + (hi.x - lo.x) * i / n[0], lo.y + (hi.y - lo.y) * j / n[1],
+               lo.z + (hi.z - lo.z) * k / n[2]};
+        bool keep = true;
+        for (const auto& obj : scene.objects)
+          keep = keep && obj.solid->signed_distance(p) > lattice_clearance(scene);
+        if (!keep) continue;
+        const bool boundary = i == 0 || j == 0 || k == 0 || i == n[0] || j == n[1] || k == n[2];
+        if (!boundary)  // keep the domain's faces flat so that its hull stays a box
+          p += 1e-3 * s * Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+        points.push_back(p, points.size(), -1, kLatticePoint);
+      }
+  return points;
+}
+
+std::vector<Label> label_from_solids(const std::vector<Vec3>& positions, const TetMesh& mesh,
+                                     const std::vector<SceneObject>& objects, int threads) {
+  const int64_t n = int64_t(mesh.size());
+  std::vector<Label> labels(n, kAir);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int64_t c = 0; c < n; ++c) {
+    const auto& v = mesh.cells[c];
+    const Vec3 cc =
+        circumcenter({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]});
+    for (const auto& obj : objects)
+      if (obj.solid->contains(cc)) {
+        labels[c] = obj.material;
+        break;
+      }
+  }
+  return labels;
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,69 @@
+// ddmesh: implicit solids (sphere, box, torus) placed in the scene by a similarity transform.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ddmesh/random.hpp"
+#include "ddmesh/vec3.hpp"
+
+namespace ddmesh {
+
+// world = translate + scale * R * local, R = Rz * Ry * Rx (rotate about x first), degrees.
+struct Transform {
+  Vec3 translate;
+  Vec3 rotate_deg;
+  double scale = 1.0;
+
+  Vec3 apply(Vec3 local) const;
+  Vec3 apply_inverse(Vec3 world) const;
+  Vec3 rotate(Vec3 v) const;  // R v, for directions
+};
+
+// A point of a solid's surface with its outward unit normal.
+struct SurfacePoint {
+  Vec3 position, normal;
+};
+
+// A solid given by a signed distance in its own frame (negative inside).
+class Solid {
+ public:
+  explicit Solid(Transform transform) : transform_(transform) {}
+  virtual ~Solid() = default;
+
+  virtual std::string shape() const = 0;
+  double signed_distance(Vec3 world) const {
+    return transform_.scale * local_signed_distance(transform_.apply_inverse(world));
+  }
+  bool contains(Vec3 world) const { return signed_distance(world) < 0; }
+  double area() const { return transform_.scale * transform_.scale * local_area(); }
+  double volume() const { return std::pow(transform_.scale, 3) * local_volume(); }
+  std::array<Vec3, 2> bounding_box() const;  // world axis-aligned bounds
+  // A point drawn uniformly by area on the surface.
+  SurfacePoint sample_surface(Rng& rng) const;
+  // Points on sharp edges and corners, at most `spacing` apart along each edge (world).
+  virtual std::vector<Vec3> feature_points(double /*spacing*/) const { return {}; }
+  // Whether the surface is smooth (curved); smooth surfaces get perturbed samples.
+  virtual bool smooth() const { return true; }
+  const Transform& transform() const { return transform_; }
+
+ protected:
+  virtual double local_signed_distance(Vec3 p) const = 0;
+  virtual double local_area() const = 0;
+  virtual double local_volume() const = 0;
+  virtual Vec3 local_half_extent() const = 0;  // local bounds are [-e, e]
+  virtual SurfacePoint local_sample(Rng& rng) const = 0;
+
+  Transform transform_;
+};
+
+// Sphere of a radius, centered at the local origin.
+std::unique_ptr<Solid> make_sphere(double radius, Transform t);
+// Axis-aligned box of a size (full edge lengths), centered at the local origin.
+std::unique_ptr<Solid> make_box(Vec3 size, Transform t);
+// Torus around the local z axis: ring of major_radius in the xy plane, tube of minor_radius.
+std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Transform t);
+
+}  // namespace ddmesh

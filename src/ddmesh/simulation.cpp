@@ -1,0 +1,333 @@
+#include "ddmesh/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "ddmesh/delaunay.hpp"
+#include "ddmesh/error.hpp"
+#include "ddmesh/io/atomic_file.hpp"
+#include "ddmesh/io/ply.hpp"
+#include "ddmesh/relabel.hpp"
+#include "ddmesh/shapes/sampling.hpp"
+
+#ifndef DDMESH_VERSION
+#define DDMESH_VERSION "unknown"
+#endif
+
+namespace ddmesh {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// Keeps only the points at `kept` (increasing indices) in every per-point array.
+template <typename T>
+void keep_only(std::vector<T>& values, const std::vector<uint32_t>& kept) {
+  for (size_t i = 0; i < kept.size(); ++i) values[i] = values[kept[i]];
+  values.resize(kept.size());
+}
+
+void keep_only(PointSet& p, const std::vector<uint32_t>& kept) {
+  keep_only(p.positions, kept);
+  keep_only(p.ids, kept);
+  keep_only(p.object, kept);
+  keep_only(p.flags, kept);
+}
+
+void check_moved(const MovedPoints& m, size_t& fresh) {
+  const size_t n = m.points.positions.size();
+  if (m.points.ids.size() != n || m.points.object.size() != n || m.points.flags.size() != n ||
+      m.previous.size() != n)
+    throw std::logic_error("motion returned arrays of different lengths");
+  std::vector<uint64_t> ids;
+  ids.reserve(n);
+  fresh = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!is_finite(m.points.positions[i]) || !is_finite(m.previous[i]))
+      throw std::runtime_error("motion moved point " + std::to_string(i) +
+                               " to a non-finite position");
+    if (m.points.ids[i] == kNewId)
+      ++fresh;
+    else
+      ids.push_back(m.points.ids[i]);
+  }
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+    throw std::logic_error("motion returned the same point id twice");
+}
+
+}  // namespace
+
+nlohmann::json FrameMetrics::to_json() const {
+  nlohmann::json mats = nlohmann::json::object();
+  for (const auto& [m, s] : materials)
+    mats[std::to_string(m)] = {
+        {"volume", s.volume},         {"area", s.area},
+        {"components", s.components}, {"euler_characteristic", s.euler_characteristic},
+        {"closed", s.closed},         {"faces", s.faces},
+        {"vertices", s.vertices}};
+  nlohmann::json j = {
+      {"frame", frame},
+      {"vertices", vertices},
+      {"cells", cells},
+      {"timings_s",
+       {{"motion", timings.motion},
+        {"remesh", timings.remesh},
+        {"locator_build", timings.locator_build},
+        {"relabel", timings.relabel},
+        {"surface", timings.surface},
+        {"output", timings.output},
+        {"total", timings.total()}}},
+      {"queries", queries},
+      {"inside_tests", inside_tests},
+      {"inside_tests_per_query", queries ? double(inside_tests) / double(queries) : 0.0},
+      {"outside_queries", outside_queries},
+      {"merged_points", merged_points},
+      {"border_vertices", border_vertices},
+      {"floaters", floaters},
+      {"materials", mats}};
+  if (identity_drift >= 0) j["identity_drift"] = identity_drift;
+  return j;
+}
+
+Frame initial_frame(const Scene& scene, int threads) {
+  Frame f;
+  f.points = sample_scene(scene);
+  Tetrahedralization t = delaunay_tetrahedralize(f.points.positions);
+  if (t.kept.size() < f.points.size()) keep_only(f.points, t.kept);
+  f.mesh = std::move(t.mesh);
+  f.mesh.labels = label_from_solids(f.points.positions, f.mesh, scene.objects, threads);
+  return f;
+}
+
+Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
+                       std::unique_ptr<PointLocator> locator, int threads)
+    : frame_(std::move(initial)),
+      motion_(std::move(motion)),
+      locator_(std::move(locator)),
+      threads_(threads) {
+  for (uint64_t id : frame_.points.ids) next_id_ = std::max(next_id_, id + 1);
+}
+
+FrameMetrics Simulation::measure() {
+  Stopwatch clock;
+  FrameMetrics m;
+  m.frame = index_;
+  m.vertices = frame_.points.size();
+  m.cells = frame_.mesh.size();
+  surfaces_ = material_surfaces(frame_.mesh);
+  m.materials = material_stats(frame_.points.positions, frame_.mesh, surfaces_);
+  for (VertexClass c : classify_vertices(frame_.mesh, frame_.points.size())) {
+    m.border_vertices += c == VertexClass::kBorder;
+    m.floaters += c == VertexClass::kFloater;
+  }
+  m.timings.surface = clock.lap();
+  return m;
+}
+
+double Simulation::identity_drift() {
+  const auto& P = frame_.points.positions;
+  locator_->build(P, frame_.mesh);
+  const auto queries = reverse_advected_circumcenters(P, P, frame_.mesh, threads_);
+  const auto labels = relabel(*locator_, frame_.mesh.labels, queries, threads_, nullptr);
+  size_t differ = 0;
+  for (size_t c = 0; c < labels.size(); ++c) differ += labels[c] != frame_.mesh.labels[c];
+  return labels.empty() ? 0.0 : double(differ) / double(labels.size());
+}
+
+FrameMetrics Simulation::step() {
+  Stopwatch clock;
+  StepTimings t;
+  MovedPoints moved = motion_->advance(frame_, index_ + 1);
+  size_t fresh = 0;
+  check_moved(moved, fresh);
+  for (uint64_t& id : moved.points.ids)
+    if (id == kNewId) id = next_id_++;
+  t.motion = clock.lap();
+
+  Tetrahedralization tet = delaunay_tetrahedralize(moved.points.positions);
+  const size_t merged = moved.points.size() - tet.kept.size();
+  if (merged) {
+    keep_only(moved.points, tet.kept);
+    keep_only(moved.previous, tet.kept);
+  }
+  t.remesh = clock.lap();
+
+  locator_->build(frame_.points.positions, frame_.mesh);
+  t.locator_build = clock.lap();
+
+  RelabelStats stats;
+  const auto queries =
+      reverse_advected_circumcenters(moved.points.positions, moved.previous, tet.mesh, threads_);
+  tet.mesh.labels = relabel(*locator_, frame_.mesh.labels, queries, threads_, &stats);
+  t.relabel = clock.lap();
+
+  frame_.points = std::move(moved.points);
+  frame_.mesh = std::move(tet.mesh);
+  ++index_;
+  FrameMetrics m = measure();
+  m.timings.motion = t.motion;
+  m.timings.remesh = t.remesh;
+  m.timings.locator_build = t.locator_build;
+  m.timings.relabel = t.relabel;
+  m.queries = stats.queries;
+  m.inside_tests = stats.inside_tests;
+  m.outside_queries = stats.outside;
+  m.merged_points = merged;
+  return m;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::array<uint8_t, 3> to_rgb8(const std::array<double, 3>& c) {
+  std::array<uint8_t, 3> out;
+  for (int i = 0; i < 3; ++i) out[i] = uint8_t(std::clamp(c[i], 0.0, 1.0) * 255.0 + 0.5);
+  return out;
+}
+
+// All materials' surfaces in one mesh; a vertex on several surfaces is repeated, colored
+// by the object that made it when that object is of the surface's material.
+ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
+                                 const std::vector<MaterialSurface>& surfaces) {
+  ColoredTriangleMesh out;
+  for (const MaterialSurface& s : surfaces) {
+    const uint32_t base = uint32_t(out.vertices.size());
+    const auto material_rgb = to_rgb8(scene.material_color(s.material));
+    for (uint32_t v : s.vertices) {
+      out.vertices.push_back(frame.points.positions[v]);
+      const int32_t o = frame.points.object[v];
+      const bool own = o >= 0 && scene.objects[o].material == s.material;
+      out.colors.push_back(own ? to_rgb8(scene.objects[o].color) : material_rgb);
+    }
+    for (const auto& f : s.faces) {
+      out.faces.push_back({base + f[0], base + f[1], base + f[2]});
+      out.materials.push_back(s.material);
+    }
+  }
+  return out;
+}
+
+// Makes `dir` ready for a run: created, or emptied of a previous ddmesh run's files.
+// Refuses a folder that holds anything else.
+void prepare_output_folder(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError(dir.string() + ": exists and is not a folder");
+    const bool empty = fs::is_empty(dir, ec);
+    if (!empty && !fs::exists(dir / "run.json", ec))
+      throw InputError(dir.string() +
+                       ": folder is not empty and holds no ddmesh run; choose another --out");
+    fs::remove(dir / "metrics.jsonl", ec);
+    fs::remove(dir / "run.json", ec);
+    fs::remove_all(dir / "frames", ec);
+  }
+  fs::create_directories(dir / "frames", ec);
+  if (ec) throw InputError(dir.string() + ": cannot create output folder: " + ec.message());
+  // Probe that the folder is writable before the first frame is computed.
+  const fs::path probe = dir / ".ddmesh_write_test";
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) throw InputError(dir.string() + ": output folder is not writable");
+  std::fclose(f);
+  fs::remove(probe, ec);
+}
+
+std::string frame_file(int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.ply", frame);
+  return name;
+}
+
+}  // namespace
+
+std::string run_simulation(const Scene& scene, const std::string& origin, RunOptions options) {
+  if (options.threads < 1) throw InputError("--threads must be at least 1");
+  omp_set_num_threads(options.threads);
+  const int frames = options.frames >= 0 ? options.frames : scene.frames;
+  const fs::path dir =
+      options.out_dir.empty() ? fs::path("out") / scene.name : fs::path(options.out_dir);
+  auto motion = make_motion(scene, origin);
+  auto locator = make_locator(options.locator, options.grid_density);
+
+  Stopwatch total_clock;
+  Frame first;
+  try {
+    first = initial_frame(scene, options.threads);
+  } catch (const InputError& e) {
+    throw InputError(origin + ": the initial mesh: " + e.what());
+  }
+  Simulation sim(std::move(first), std::move(motion), std::move(locator), options.threads);
+  prepare_output_folder(dir);
+
+  nlohmann::json run = {{"ddmesh_version", DDMESH_VERSION},
+                        {"scene", scene.source},
+                        {"scene_origin", origin},
+                        {"settings",
+                         {{"frames", frames},
+                          {"threads", options.threads},
+                          {"locator", options.locator},
+                          {"grid_density", options.grid_density},
+                          {"out", dir.string()}}},
+                        {"status", "running"}};
+  write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
+
+  StepTimings sum;
+  auto finish_frame = [&](FrameMetrics m) {
+    Stopwatch clock;
+    write_ply((dir / "frames" / frame_file(m.frame)).string(),
+              surface_mesh(scene, sim.frame(), sim.surfaces()),
+              "ddmesh " + scene.name + " frame " + std::to_string(m.frame));
+    m.timings.output = clock.lap();
+    append_line((dir / "metrics.jsonl").string(), m.to_json().dump());
+    sum.motion += m.timings.motion;
+    sum.remesh += m.timings.remesh;
+    sum.locator_build += m.timings.locator_build;
+    sum.relabel += m.timings.relabel;
+    sum.surface += m.timings.surface;
+    sum.output += m.timings.output;
+    if (!options.quiet)
+      std::printf("frame %d/%d  vertices %zu  cells %zu  %.3f s\n", m.frame, frames, m.vertices,
+                  m.cells, m.timings.total());
+    std::fflush(stdout);
+  };
+
+  FrameMetrics m0 = sim.measure();
+  m0.identity_drift = sim.identity_drift();
+  finish_frame(m0);
+  for (int k = 0; k < frames; ++k) finish_frame(sim.step());
+
+  const double steps = sum.motion + sum.remesh + sum.locator_build + sum.relabel;
+  run["status"] = "complete";
+  run["totals"] = {{"frames_written", frames + 1},
+                   {"seconds", total_clock.lap()},
+                   {"timings_s",
+                    {{"motion", sum.motion},
+                     {"remesh", sum.remesh},
+                     {"locator_build", sum.locator_build},
+                     {"relabel", sum.relabel},
+                     {"surface", sum.surface},
+                     {"output", sum.output}}},
+                   {"relabel_share_of_frame", sum.total() > 0 ? sum.relabel / sum.total() : 0.0},
+                   {"relabel_share_of_steps", steps > 0 ? sum.relabel / steps : 0.0}};
+  write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
+  return dir.string();
+}
+
+}  // namespace ddmesh

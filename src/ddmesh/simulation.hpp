@@ -1,0 +1,81 @@
+// ddmesh: the frame loop of the thesis (chapter 3): motion, remesh, relabel, surface.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "ddmesh/locate/locator.hpp"
+#include "ddmesh/mesh.hpp"
+#include "ddmesh/motion/motion.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/surface.hpp"
+
+namespace ddmesh {
+
+struct StepTimings {
+  double motion = 0, remesh = 0, locator_build = 0, relabel = 0, surface = 0, output = 0;
+  double total() const { return motion + remesh + locator_build + relabel + surface + output; }
+};
+
+// What one frame measured; one line of metrics.jsonl.
+struct FrameMetrics {
+  int frame = 0;
+  size_t vertices = 0, cells = 0;
+  StepTimings timings;
+  uint64_t queries = 0, inside_tests = 0, outside_queries = 0;
+  size_t merged_points = 0;  // points the motion put onto another point, dropped
+  size_t border_vertices = 0, floaters = 0;
+  std::map<Label, MaterialStats> materials;
+  double identity_drift = -1;  // frame 0: share of cells relabeled differently by the
+                               // identity motion; -1 elsewhere (not measured)
+  nlohmann::json to_json() const;
+};
+
+// Frame 0: sample the scene, tetrahedralize, label from the solids.
+// Throws InputError when the samples do not make a 3D mesh.
+Frame initial_frame(const Scene& scene, int threads);
+
+// Runs the frame loop over a frame, one step at a time.
+class Simulation {
+ public:
+  Simulation(Frame initial, std::unique_ptr<Motion> motion, std::unique_ptr<PointLocator> locator,
+             int threads);
+
+  const Frame& frame() const { return frame_; }
+  int index() const { return index_; }
+  const std::vector<MaterialSurface>& surfaces() const { return surfaces_; }
+
+  // Metrics of the current frame (surface and stats), timing the surface step.
+  FrameMetrics measure();
+  // The identity drift of the current frame: relabel it against itself, no displacement.
+  double identity_drift();
+  // Moves to the next frame: motion, remesh, relabel, then measure().
+  FrameMetrics step();
+
+ private:
+  Frame frame_;
+  std::unique_ptr<Motion> motion_;
+  std::unique_ptr<PointLocator> locator_;
+  int threads_;
+  int index_ = 0;
+  uint64_t next_id_ = 0;
+  std::vector<MaterialSurface> surfaces_;
+};
+
+struct RunOptions {
+  int frames = -1;      // -1: the scene's
+  std::string out_dir;  // empty: out/<scene name>
+  int threads = 1;
+  std::string locator = "grid";
+  double grid_density = 1.0;
+  bool quiet = false;
+};
+
+// The whole run: frame 0 and `frames` steps, writing DIR/frames/frame_NNNNN.ply,
+// DIR/metrics.jsonl and DIR/run.json. Everything that can be checked is checked before the
+// output folder is touched. Returns the output folder.
+std::string run_simulation(const Scene& scene, const std::string& origin, RunOptions options);
+
+}  // namespace ddmesh

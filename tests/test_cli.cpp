@@ -1,0 +1,190 @@
+// The command line end to end: a short run's files, and bad input refused cleanly.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(DDMESH_EXE) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ddmesh_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+const char* kGoodScene = R"({
+  "name": "small", "spacing": 0.12, "domain_margin": 0.3, "frames": 2, "seed": 3,
+  "objects": [{"shape": "sphere", "radius": 0.5, "material": 1},
+              {"shape": "box", "size": [0.6, 0.6, 0.6], "material": 2,
+               "transform": {"translate": [1.3, 0, 0]}}],
+  "motion": {"type": "rigid", "rotate_deg_per_frame": [0, 0, 5], "jitter": 0.1}
+})";
+
+// Reads a PLY header: element counts and whether the format is binary.
+std::map<std::string, long> ply_header(const fs::path& p, std::string* format) {
+  std::ifstream in(p, std::ios::binary);
+  std::string line;
+  std::map<std::string, long> counts;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream ss(line);
+    std::string word, name;
+    ss >> word;
+    if (word == "format") ss >> *format;
+    if (word == "element") {
+      long n;
+      ss >> name >> n;
+      counts[name] = n;
+    }
+  }
+  return counts;
+}
+
+}  // namespace
+
+TEST(Cli, RunWritesFramesMetricsAndRunJson) {
+  const fs::path d = temp_dir("good");
+  write(d / "scene.json", kGoodScene);
+  const Result r =
+      run("run " + (d / "scene.json").string() + " --out " + (d / "out").string() + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (int f = 0; f <= 2; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.ply", f);
+    const fs::path ply = d / "out" / "frames" / name;
+    ASSERT_TRUE(fs::exists(ply)) << ply;
+    std::string format;
+    const auto counts = ply_header(ply, &format);
+    EXPECT_EQ(format, "binary_little_endian");
+    EXPECT_GT(counts.at("vertex"), 100);
+    EXPECT_GT(counts.at("face"), 100);
+    // 15 bytes a vertex, 17 a face after the header.
+    const auto size = fs::file_size(ply);
+    EXPECT_GT(size, size_t(counts.at("vertex") * 15 + counts.at("face") * 17));
+  }
+  std::ifstream metrics(d / "out" / "metrics.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(metrics, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j.at("frame").get<int>(), lines);
+    for (const char* k : {"motion", "remesh", "locator_build", "relabel", "surface", "output"})
+      EXPECT_TRUE(j.at("timings_s").contains(k)) << k;
+    EXPECT_TRUE(j.contains("inside_tests"));
+    for (const char* m : {"1", "2"}) {
+      const auto& mat = j.at("materials").at(m);
+      EXPECT_TRUE(mat.at("closed").get<bool>()) << "material " << m << " frame " << lines;
+      EXPECT_EQ(mat.at("components").get<int>(), 1);
+      EXPECT_EQ(mat.at("euler_characteristic").get<int>(), 2);
+      EXPECT_GT(mat.at("volume").get<double>(), 0);
+      EXPECT_GT(mat.at("area").get<double>(), 0);
+    }
+    ++lines;
+  }
+  EXPECT_EQ(lines, 3);
+  const auto run_json = nlohmann::json::parse(std::ifstream(d / "out" / "run.json"));
+  EXPECT_EQ(run_json.at("status"), "complete");
+  EXPECT_EQ(run_json.at("scene").at("name"), "small");
+}
+
+TEST(Cli, ScenesListsTheBuiltInScenes) {
+  const Result r = run("scenes");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("demo"), std::string::npos) << r.output;
+}
+
+namespace {
+
+// A bad scene: exit code 2, a message holding `fragment`, and no output folder.
+void expect_refused(const std::string& name, const std::string& scene,
+                    const std::string& fragment) {
+  const fs::path d = temp_dir("bad_" + name);
+  write(d / "scene.json", scene);
+  const Result r = run("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << name << ": " << r.output;
+  EXPECT_NE(r.output.find(fragment), std::string::npos) << name << ": " << r.output;
+  EXPECT_NE(r.output.find("scene.json"), std::string::npos) << name << ": names the file";
+  EXPECT_FALSE(fs::exists(d / "out")) << name << ": left an output folder";
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << name << ": one line";
+}
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kGoodScene;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST(Cli, BadScenesAreRefusedWithExitCodeTwo) {
+  expect_refused("empty", "", "empty");
+  expect_refused("not_json", "{\"spacing\": 0.1,", "not valid JSON");
+  expect_refused("missing_spacing", with("\"spacing\": 0.12,", ""), "spacing: missing");
+  expect_refused("negative_spacing", with("\"spacing\": 0.12", "\"spacing\": -0.1"),
+                 "spacing: must be positive");
+  expect_refused("nan_transform", with("[1.3, 0, 0]", "[NaN, 0, 0]"), "not valid JSON");
+  expect_refused("huge_transform", with("[1.3, 0, 0]", "[1e999, 0, 0]"), "");
+  expect_refused("unknown_key", with("\"radius\": 0.5", "\"radius\": 0.5, \"radios\": 1"),
+                 "objects[0]: unknown key 'radios'");
+  expect_refused("wrong_type", with("\"radius\": 0.5", "\"radius\": \"big\""),
+                 "objects[0].radius: must be a number");
+  expect_refused("unknown_shape", with("\"shape\": \"box\"", "\"shape\": \"cone\""),
+                 "objects[1].shape: unknown shape 'cone'");
+  expect_refused("bad_motion", with("\"type\": \"rigid\"", "\"type\": \"wobble\""),
+                 "motion.type: unknown motion 'wobble'");
+  expect_refused("no_objects", R"({"spacing": 0.1, "objects": []})", "objects: must be");
+  expect_refused("absurd_spacing", with("\"spacing\": 0.12", "\"spacing\": 1e-5"),
+                 "more than this machine's memory");
+  expect_refused("zero_frames", with("\"frames\": 2", "\"frames\": 0"), "frames: must be in");
+}
+
+TEST(Cli, UnreadableSceneAndBadOptions) {
+  Result r = run("run /nonexistent/scene.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/scene.json"), std::string::npos) << r.output;
+  r = run("run demo --locator nowhere");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = run("run demo --threads 0");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = run("");
+  EXPECT_EQ(r.code, 2) << r.output;
+  const fs::path d = temp_dir("dir_scene");
+  r = run("run " + d.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RefusesAnOutputFolderHoldingSomethingElse) {
+  const fs::path d = temp_dir("occupied");
+  write(d / "scene.json", kGoodScene);
+  fs::create_directories(d / "out");
+  write(d / "out" / "thesis.tex", "precious");
+  const Result r = run("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(fs::exists(d / "out" / "thesis.tex"));
+  EXPECT_FALSE(fs::exists(d / "out" / "frames"));
+}

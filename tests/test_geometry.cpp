@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+
+#include "ddmesh/geometry.hpp"
+
+using namespace ddmesh;
+
+TEST(Geometry, OutwardFacesLeaveTheOppositeVertexBehind) {
+  const std::array<Vec3, 4> t = {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+  ASSERT_GT(orientation(t[0], t[1], t[2], t[3]), 0);
+  for (int i = 0; i < 4; ++i) {
+    const auto& f = kOutwardFace[i];
+    EXPECT_LT(orientation(t[f[0]], t[f[1]], t[f[2]], t[i]), 0) << "face " << i;
+  }
+}
+
+TEST(Geometry, OrientationIsExactNearDegeneracy) {
+  // Points on the line y = x at coordinates where double arithmetic of det loses the sign.
+  const Vec3 a{0.5, 0.5, 0}, b{12, 12, 0}, c{24, 24, 1};
+  const Vec3 q{0.5 + 0x1p-52, 0.5, 0};  // a hair off the plane through a, b, c
+  const int o = orientation(a, b, c, q);
+  EXPECT_NE(o, 0);
+  EXPECT_EQ(orientation(a, b, c, Vec3{0.5, 0.5, 0}), 0);
+  EXPECT_EQ(orientation(a, b, c, q), -orientation(b, a, c, q));
+}
+
+TEST(Geometry, PointOnSharedFaceBelongsToExactlyOneCell) {
+  // Two tetrahedra sharing the face (0,0,0), (3,0,0), (0,3,0); query on that face.
+  const Vec3 a{0, 0, 0}, b{3, 0, 0}, c{0, 3, 0}, up{0, 0, 3}, down{0, 0, -3};
+  const std::array<Vec3, 4> t1 = {a, b, c, up};
+  const std::array<Vec3, 4> t2 = {a, c, b, down};
+  ASSERT_GT(signed_volume(t1), 0);
+  ASSERT_GT(signed_volume(t2), 0);
+  for (const Vec3 q : {Vec3{1, 1, 0}, a, b, Vec3{1.5, 0, 0}}) {
+    EXPECT_NE(tetrahedron_contains(t1, q), tetrahedron_contains(t2, q))
+        << q.x << " " << q.y << " " << q.z;
+  }
+  EXPECT_FALSE(tetrahedron_contains(t1, Vec3{1, 1, 5}));
+  EXPECT_TRUE(tetrahedron_contains(t1, Vec3{0.5, 0.5, 0.5}));
+}
+
+TEST(Geometry, CircumcenterIsEquidistant) {
+  const std::array<Vec3, 4> t = {Vec3{0.1, 0.2, 0.3}, Vec3{1.4, 0.1, -0.2}, Vec3{0.3, 1.2, 0.5},
+                                 Vec3{-0.2, 0.4, 1.1}};
+  const Vec3 c = circumcenter(t);
+  const double r = norm(t[0] - c);
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(norm(t[i] - c), r, 1e-12);
+}

@@ -1,0 +1,174 @@
+// The compact grid against the brute-force oracle, on random Delaunay meshes.
+#include <gtest/gtest.h>
+
+#include "ddmesh/delaunay.hpp"
+#include "ddmesh/error.hpp"
+#include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/brute_force.hpp"
+#include "ddmesh/locate/compact_grid.hpp"
+#include "ddmesh/random.hpp"
+#include "ddmesh/relabel.hpp"
+
+using namespace ddmesh;
+
+namespace {
+
+struct TestMesh {
+  std::vector<Vec3> points;
+  TetMesh mesh;
+};
+
+// Random points in [0, s]^3 plus the cube's corners, so that the hull is the cube.
+// With `integer`, coordinates are multiples of 6, so that face centroids and edge midpoints
+// of the mesh are exact doubles lying exactly on faces and edges.
+TestMesh random_mesh(size_t n, uint64_t seed, bool integer) {
+  Rng rng(seed);
+  const double s = integer ? 600 : 1;
+  TestMesh t;
+  for (int k = 0; k < 8; ++k) t.points.push_back({k & 1 ? s : 0, k & 2 ? s : 0, k & 4 ? s : 0});
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 p{rng.uniform(0, s), rng.uniform(0, s), rng.uniform(0, s)};
+    if (integer) p = {6 * std::floor(p.x / 6), 6 * std::floor(p.y / 6), 6 * std::floor(p.z / 6)};
+    t.points.push_back(p);
+  }
+  auto tet = delaunay_tetrahedralize(t.points);
+  std::vector<Vec3> kept;
+  for (uint32_t i : tet.kept) kept.push_back(t.points[i]);
+  t.points = kept;
+  t.mesh = std::move(tet.mesh);
+  return t;
+}
+
+std::array<Vec3, 4> corners(const TestMesh& t, int32_t c) {
+  const auto& v = t.mesh.cells[c];
+  return {t.points[v[0]], t.points[v[1]], t.points[v[2]], t.points[v[3]]};
+}
+
+// Queries inside, outside, at vertices, at face centroids and edge midpoints.
+std::vector<Vec3> queries_for(const TestMesh& t, uint64_t seed, double s) {
+  Rng rng(seed);
+  std::vector<Vec3> q;
+  for (int i = 0; i < 3000; ++i)
+    q.push_back({rng.uniform(0, s), rng.uniform(0, s), rng.uniform(0, s)});
+  for (int i = 0; i < 500; ++i)
+    q.push_back({rng.uniform(-s, 2 * s), rng.uniform(-s, 2 * s), rng.uniform(-s, 2 * s)});
+  for (size_t i = 0; i < t.points.size(); i += 3) q.push_back(t.points[i]);
+  for (size_t c = 0; c < t.mesh.size(); c += 7) {
+    const auto p = corners(t, int32_t(c));
+    q.push_back((p[0] + p[1] + p[2]) / 3.0);
+    q.push_back((p[1] + p[3]) / 2.0);
+  }
+  return q;
+}
+
+void expect_grid_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s,
+                                double rho) {
+  BruteForceLocator brute;
+  CompactGrid grid(rho);
+  brute.build(t.points, t.mesh);
+  grid.build(t.points, t.mesh);
+  size_t found = 0;
+  for (const Vec3& q : queries) {
+    uint64_t tests = 0;
+    const int32_t b = brute.locate(q, tests);
+    const int32_t g = grid.locate(q, tests);
+    ASSERT_EQ(g, b) << "query " << q.x << " " << q.y << " " << q.z;
+    const bool in_closed_cube =
+        q.x >= 0 && q.y >= 0 && q.z >= 0 && q.x <= s && q.y <= s && q.z <= s;
+    const bool in_open_cube = q.x > 0 && q.y > 0 && q.z > 0 && q.x < s && q.y < s && q.z < s;
+    if (in_open_cube) EXPECT_GE(g, 0) << "a point inside the hull was not found";
+    if (!in_closed_cube) EXPECT_EQ(g, -1) << "a point outside the hull was found";
+    if (g >= 0) {
+      EXPECT_TRUE(tetrahedron_contains(corners(t, g), q));
+      ++found;
+    }
+  }
+  EXPECT_GT(found, queries.size() / 2);
+}
+
+}  // namespace
+
+TEST(CompactGrid, MatchesBruteForceOnRandomMesh) {
+  const TestMesh t = random_mesh(3000, 7, false);
+  expect_grid_matches_oracle(t, queries_for(t, 11, 1.0), 1.0, 1.0);
+}
+
+TEST(CompactGrid, MatchesBruteForceOnFacesEdgesAndVertices) {
+  const TestMesh t = random_mesh(2000, 8, true);
+  expect_grid_matches_oracle(t, queries_for(t, 12, 600.0), 600.0, 1.0);
+}
+
+TEST(CompactGrid, MatchesBruteForceAtOtherDensities) {
+  const TestMesh t = random_mesh(1500, 9, false);
+  for (double rho : {0.05, 0.5, 4.0})
+    expect_grid_matches_oracle(t, queries_for(t, 13, 1.0), 1.0, rho);
+}
+
+TEST(CompactGrid, ThesisLayoutOfArrays) {
+  // C has M + 1 offsets, M = rho N within rounding, and every list is sorted (Figure 14).
+  const TestMesh t = random_mesh(2000, 10, false);
+  CompactGrid grid(1.0);
+  grid.build(t.points, t.mesh);
+  const auto r = grid.resolution();
+  const double M = double(r[0] * r[1] * r[2]);
+  EXPECT_GT(M, 0.6 * double(t.mesh.size()));
+  EXPECT_LT(M, 1.6 * double(t.mesh.size()));
+  EXPECT_GE(grid.list_entries(), t.mesh.size());  // every tetrahedron is in one list at least
+}
+
+TEST(CompactGrid, RefusesAGridThatWouldNotFitInMemory) {
+  const TestMesh t = random_mesh(200, 11, false);
+  CompactGrid grid(1e12);
+  try {
+    grid.build(t.points, t.mesh);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("compact grid"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Relabel, GridAndBruteForceGiveTheSameLabels) {
+  const TestMesh t = random_mesh(2500, 12, false);
+  std::vector<Label> labels(t.mesh.size());
+  for (size_t c = 0; c < labels.size(); ++c) labels[c] = Label(mix64(c) % 3);
+  Rng rng(3);
+  std::vector<Vec3> q;
+  for (int i = 0; i < 5000; ++i)
+    q.push_back({rng.uniform(-0.1, 1.1), rng.uniform(-0.1, 1.1), rng.uniform(-0.1, 1.1)});
+  BruteForceLocator brute;
+  CompactGrid grid;
+  brute.build(t.points, t.mesh);
+  grid.build(t.points, t.mesh);
+  RelabelStats sb, sg1, sg2;
+  const auto lb = relabel(brute, labels, q, 1, &sb);
+  const auto lg1 = relabel(grid, labels, q, 1, &sg1);
+  const auto lg2 = relabel(grid, labels, q, 2, &sg2);
+  EXPECT_EQ(lg1, lb);
+  EXPECT_EQ(lg2, lb);
+  EXPECT_EQ(sg1.inside_tests, sg2.inside_tests);
+  EXPECT_EQ(sg1.outside, sb.outside);
+  EXPECT_GT(sg1.outside, 0u);
+}
+
+TEST(Delaunay, RefusesFewerThanFourPointsAndCoplanarPoints) {
+  EXPECT_THROW(delaunay_tetrahedralize({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), InputError);
+  std::vector<Vec3> flat;
+  for (int i = 0; i < 50; ++i) flat.push_back({double(i % 7), double(i / 7), 0});
+  try {
+    delaunay_tetrahedralize(flat);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("plane"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Delaunay, MergesDuplicatePointsAndOrientsCellsPositively) {
+  std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 0}, {1, 1, 1}};
+  const auto t = delaunay_tetrahedralize(p);
+  EXPECT_EQ(t.kept.size(), 5u);
+  for (const auto& c : t.mesh.cells) {
+    std::array<Vec3, 4> q;
+    for (int i = 0; i < 4; ++i) q[i] = p[t.kept[c[i]]];
+    EXPECT_GT(signed_volume(q), 0);
+  }
+}

@@ -1,0 +1,233 @@
+// The frame loop on implicit solids: initial surfaces, rigid relabeling, ids, drift.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <unordered_map>
+
+#include "ddmesh/motion/rigid.hpp"
+#include "ddmesh/relabel.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/shapes/sampling.hpp"
+#include "ddmesh/simulation.hpp"
+
+using namespace ddmesh;
+using nlohmann::json;
+
+namespace {
+
+Scene scene_of(json objects, double spacing = 0.06, json motion = {{"type", "rigid"}}) {
+  return parse_scene({{"name", "test"},
+                      {"spacing", spacing},
+                      {"domain_margin", 0.3},
+                      {"objects", objects},
+                      {"motion", motion}},
+                     "test scene");
+}
+
+Simulation simulation_of(const Scene& s, const std::string& locator = "grid") {
+  return Simulation(initial_frame(s, 2), make_motion(s, "test scene"), make_locator(locator), 2);
+}
+
+void expect_closed_surface(const Scene& s, int euler, double analytic_volume) {
+  Simulation sim = simulation_of(s);
+  const FrameMetrics m = sim.measure();
+  ASSERT_EQ(m.materials.count(1), 1u);
+  const MaterialStats& st = m.materials.at(1);
+  EXPECT_TRUE(st.closed);
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.euler_characteristic, euler);
+  EXPECT_NEAR(st.volume, analytic_volume, 0.05 * analytic_volume);
+  EXPECT_GT(m.border_vertices, 0u);
+}
+
+// Cells whose label differs from labeling the frame directly against the solids.
+double mislabeled_share(const Frame& f, const std::vector<SceneObject>& moved_objects) {
+  const auto truth = label_from_solids(f.points.positions, f.mesh, moved_objects, 2);
+  size_t differ = 0;
+  for (size_t c = 0; c < truth.size(); ++c) differ += truth[c] != f.mesh.labels[c];
+  return double(differ) / double(truth.size());
+}
+
+}  // namespace
+
+TEST(InitialMesh, SphereIsClosedWithEulerCharacteristicTwo) {
+  const double r = 0.6;
+  expect_closed_surface(
+      scene_of(json::array({{{"shape", "sphere"}, {"radius", r}, {"material", 1}}})), 2,
+      4.0 / 3.0 * std::numbers::pi * r * r * r);
+}
+
+TEST(InitialMesh, CubeIsClosedWithEulerCharacteristicTwo) {
+  expect_closed_surface(scene_of(json::array({{{"shape", "box"},
+                                               {"size", {1, 1, 1}},
+                                               {"material", 1},
+                                               {"transform", {{"rotate_deg", {10, 20, 30}}}}}})),
+                        2, 1.0);
+}
+
+TEST(InitialMesh, TorusIsClosedWithEulerCharacteristicZero) {
+  const double R = 1.0, r = 0.35;
+  expect_closed_surface(scene_of(json::array({{{"shape", "torus"},
+                                               {"major_radius", R},
+                                               {"minor_radius", r},
+                                               {"material", 1},
+                                               {"transform", {{"rotate_deg", {90, 0, 0}}}}}})),
+                        0, 2 * std::numbers::pi * std::numbers::pi * R * r * r);
+}
+
+TEST(InitialMesh, SeveralMaterialsEachGetTheirSurface) {
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.4}, {"material", 1}},
+                                        {{"shape", "box"},
+                                         {"size", {0.6, 0.6, 0.6}},
+                                         {"material", 2},
+                                         {"transform", {{"translate", {1.2, 0, 0}}}}}}));
+  Simulation sim = simulation_of(s);
+  const FrameMetrics m = sim.measure();
+  ASSERT_EQ(m.materials.size(), 2u);
+  for (const auto& [mat, st] : m.materials) {
+    EXPECT_TRUE(st.closed) << "material " << mat;
+    EXPECT_EQ(st.euler_characteristic, 2) << "material " << mat;
+  }
+}
+
+TEST(Relabel, RigidMotionKeepsLabelsAndVolumes) {
+  // A torus rotating 4 degrees a frame about z around a moving center, and translating.
+  const Vec3 t{0.02, 0.01, 0};
+  const Vec3 center{0.1, 0, 0};
+  const double step_deg = 4;
+  const Scene s = scene_of(json::array({{{"shape", "torus"},
+                                         {"major_radius", 0.8},
+                                         {"minor_radius", 0.3},
+                                         {"material", 1},
+                                         {"transform", {{"rotate_deg", {60, 0, 0}}}}}}),
+                           0.06,
+                           {{"type", "rigid"},
+                            {"rotate_deg_per_frame", {0, 0, step_deg}},
+                            {"translate_per_frame", {t.x, t.y, t.z}},
+                            {"center", {center.x, center.y, center.z}}});
+  Simulation sim = simulation_of(s);
+  double volume = sim.measure().materials.at(1).volume;
+  for (int k = 1; k <= 4; ++k) {
+    const FrameMetrics m = sim.step();
+    // After k frames p = R^k (p0 - center) + center + k t, R^k about z: the torus with
+    // rotation Rz(k step) Rx(60) (Transform's order) and translation center + k t - R^k center.
+    const Transform rk{{}, {0, 0, k * step_deg}, 1.0};
+    const Vec3 shift = center + double(k) * t - rk.rotate(center);
+    std::vector<SceneObject> moved;
+    moved.push_back({make_torus(0.8, 0.3, Transform{shift, {60, 0, k * step_deg}, 1.0}), 1});
+    EXPECT_LE(mislabeled_share(sim.frame(), moved), 0.005) << "frame " << k;
+    const double v = m.materials.at(1).volume;
+    EXPECT_LT(std::fabs(v - volume) / volume, 0.005) << "frame " << k;
+    EXPECT_TRUE(m.materials.at(1).closed);
+    volume = v;
+  }
+}
+
+TEST(Relabel, IdentityDriftIsSmallAndReported) {
+  const Scene s = scene_of(json::array(
+      {{{"shape", "torus"}, {"major_radius", 0.8}, {"minor_radius", 0.3}, {"material", 1}}}));
+  Simulation sim = simulation_of(s);
+  const double drift = sim.identity_drift();
+  EXPECT_GE(drift, 0.0);
+  EXPECT_LT(drift, 0.01);
+  FrameMetrics m = sim.measure();
+  m.identity_drift = drift;
+  EXPECT_TRUE(m.to_json().contains("identity_drift"));
+}
+
+TEST(Relabel, GridAndBruteForceRunsAreIdentical) {
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
+                           0.1, {{"type", "jitter"}, {"jitter", 0.2}});
+  Simulation grid = simulation_of(s, "grid"), brute = simulation_of(s, "brute");
+  for (int k = 0; k < 3; ++k) {
+    grid.step();
+    brute.step();
+    ASSERT_EQ(grid.frame().mesh.labels, brute.frame().mesh.labels) << "frame " << k + 1;
+  }
+}
+
+namespace {
+
+// Translates every object point by `shift`, drops every fifth of them and adds a new point
+// between each remaining pair of consecutive object points, born at their previous midpoint.
+class ChurnMotion final : public Motion {
+ public:
+  explicit ChurnMotion(Vec3 shift) : shift_(shift) {}
+  MovedPoints advance(const Frame& frame, int) override {
+    MovedPoints out;
+    const PointSet& in = frame.points;
+    int64_t last = -1;
+    for (size_t v = 0; v < in.size(); ++v) {
+      const bool lattice = in.flags[v] & kLatticePoint;
+      if (!lattice && in.ids[v] % 5 == 0) continue;
+      const Vec3 d = lattice ? Vec3{} : shift_;
+      out.points.push_back(in.positions[v] + d, in.ids[v], in.object[v], in.flags[v]);
+      out.previous.push_back(in.positions[v]);
+      if (lattice) continue;
+      if (last >= 0) {
+        const Vec3 born = 0.5 * (in.positions[last] + in.positions[v]);
+        out.points.push_back(born + shift_, kNewId, in.object[v], 0);
+        out.previous.push_back(born);
+      }
+      last = int64_t(v);
+    }
+    return out;
+  }
+
+ private:
+  Vec3 shift_;
+};
+
+}  // namespace
+
+TEST(Motion, AddingAndRemovingPointsKeepsIdsUniqueAndPreviousPositionsRight) {
+  const Scene s =
+      scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}), 0.08);
+  const Vec3 shift{0.05, 0.0, 0.0};
+  Simulation sim(initial_frame(s, 2), std::make_unique<ChurnMotion>(shift), make_locator("grid"),
+                 2);
+  std::set<uint64_t> ever;
+  for (uint64_t id : sim.frame().points.ids) ever.insert(id);
+  for (int k = 1; k <= 3; ++k) {
+    std::unordered_map<uint64_t, Vec3> before;
+    const Frame& f0 = sim.frame();
+    for (size_t v = 0; v < f0.points.size(); ++v) before[f0.points.ids[v]] = f0.points.positions[v];
+    sim.step();
+    const Frame& f = sim.frame();
+    std::set<uint64_t> now(f.points.ids.begin(), f.points.ids.end());
+    EXPECT_EQ(now.size(), f.points.size()) << "ids are not unique";
+    size_t fresh = 0;
+    for (size_t v = 0; v < f.points.size(); ++v) {
+      const uint64_t id = f.points.ids[v];
+      const auto it = before.find(id);
+      if (it == before.end()) {
+        EXPECT_EQ(ever.count(id), 0u) << "an id came back";
+        ++fresh;
+      } else if (!(f.points.flags[v] & kLatticePoint)) {
+        EXPECT_EQ(f.points.positions[v], it->second + shift);
+      }
+      ever.insert(id);
+    }
+    EXPECT_GT(fresh, 0u);
+    // Relabeling followed the translation: the labels match the moved sphere.
+    std::vector<SceneObject> moved;
+    moved.push_back({make_sphere(0.5, Transform{double(k) * shift, {}, 1.0}), 1});
+    EXPECT_LE(mislabeled_share(f, moved), 0.01) << "frame " << k;
+  }
+}
+
+TEST(Motion, JitterKeepsEveryIdAndIsSeeded) {
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
+                           0.1, {{"type", "jitter"}, {"jitter", 0.3}});
+  Simulation a = simulation_of(s), b = simulation_of(s);
+  const auto ids0 = a.frame().points.ids;
+  const auto p0 = a.frame().points.positions;
+  a.step();
+  b.step();
+  EXPECT_EQ(a.frame().points.ids, ids0);
+  EXPECT_EQ(a.frame().mesh.labels, b.frame().mesh.labels);
+  EXPECT_TRUE(a.frame().points.positions == b.frame().points.positions);
+  EXPECT_FALSE(a.frame().points.positions == p0);
+}
