@@ -30,10 +30,13 @@ TEST(Geometry, PointOnSharedFaceBelongsToExactlyOneCell) {
   const std::array<Vec3, 4> t2 = {a, c, b, down};
   ASSERT_GT(signed_volume(t1), 0);
   ASSERT_GT(signed_volume(t2), 0);
-  for (const Vec3 q : {Vec3{1, 1, 0}, a, b, Vec3{1.5, 0, 0}}) {
+  // On the face, on one of its edges, at a vertex: each perturbed into one side. (At b the
+  // perturbation (+x first) leaves both cells: their union does not surround b.)
+  for (const Vec3 q : {Vec3{1, 1, 0}, a, Vec3{1.5, 0, 0}}) {
     EXPECT_NE(tetrahedron_contains(t1, q), tetrahedron_contains(t2, q))
         << q.x << " " << q.y << " " << q.z;
   }
+  EXPECT_FALSE(tetrahedron_contains(t1, b) || tetrahedron_contains(t2, b));
   EXPECT_FALSE(tetrahedron_contains(t1, Vec3{1, 1, 5}));
   EXPECT_TRUE(tetrahedron_contains(t1, Vec3{0.5, 0.5, 0.5}));
 }

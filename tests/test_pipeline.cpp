@@ -150,34 +150,34 @@ TEST(Relabel, GridAndBruteForceRunsAreIdentical) {
 
 namespace {
 
-// Translates every object point by `shift`, drops every fifth of them and adds a new point
-// between each remaining pair of consecutive object points, born at their previous midpoint.
+// Translates every point, lattice included, by `shift` and churns ids: a point whose id is a
+// multiple of 5 is removed and replaced by a new point where it was (born at its old position), and
+// for each point whose id is a multiple of 11 a new point is born deep inside the sphere.
 class ChurnMotion final : public Motion {
  public:
   explicit ChurnMotion(Vec3 shift) : shift_(shift) {}
   MovedPoints advance(const Frame& frame, int) override {
     MovedPoints out;
     const PointSet& in = frame.points;
-    int64_t last = -1;
+    auto add = [&](Vec3 previous, Vec3 d, uint64_t id, size_t v) {
+      out.points.push_back(previous + d, id, in.object[v], in.flags[v]);
+      out.previous.push_back(previous);
+    };
     for (size_t v = 0; v < in.size(); ++v) {
-      const bool lattice = in.flags[v] & kLatticePoint;
-      if (!lattice && in.ids[v] % 5 == 0) continue;
-      const Vec3 d = lattice ? Vec3{} : shift_;
-      out.points.push_back(in.positions[v] + d, in.ids[v], in.object[v], in.flags[v]);
-      out.previous.push_back(in.positions[v]);
-      if (lattice) continue;
-      if (last >= 0) {
-        const Vec3 born = 0.5 * (in.positions[last] + in.positions[v]);
-        out.points.push_back(born + shift_, kNewId, in.object[v], 0);
-        out.previous.push_back(born);
+      const Vec3 p = in.positions[v];
+      if (in.flags[v] & kLatticePoint) {
+        add(p, shift_, in.ids[v], v);
+        continue;
       }
-      last = int64_t(v);
+      add(p, shift_, in.ids[v] % 5 == 0 ? kNewId : in.ids[v], v);
+      if (in.ids[v] % 11 == 0) add(center_ + 0.6 * (p - center_), shift_, kNewId, v);
     }
+    center_ += shift_;
     return out;
   }
 
  private:
-  Vec3 shift_;
+  Vec3 shift_, center_;
 };
 
 }  // namespace
@@ -185,7 +185,7 @@ class ChurnMotion final : public Motion {
 TEST(Motion, AddingAndRemovingPointsKeepsIdsUniqueAndPreviousPositionsRight) {
   const Scene s =
       scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}), 0.08);
-  const Vec3 shift{0.05, 0.0, 0.0};
+  const Vec3 shift{0.1, 0.0, 0.0};
   Simulation sim(initial_frame(s, 2), std::make_unique<ChurnMotion>(shift), make_locator("grid"),
                  2);
   std::set<uint64_t> ever;
@@ -205,7 +205,7 @@ TEST(Motion, AddingAndRemovingPointsKeepsIdsUniqueAndPreviousPositionsRight) {
       if (it == before.end()) {
         EXPECT_EQ(ever.count(id), 0u) << "an id came back";
         ++fresh;
-      } else if (!(f.points.flags[v] & kLatticePoint)) {
+      } else {
         EXPECT_EQ(f.points.positions[v], it->second + shift);
       }
       ever.insert(id);
@@ -214,7 +214,7 @@ TEST(Motion, AddingAndRemovingPointsKeepsIdsUniqueAndPreviousPositionsRight) {
     // Relabeling followed the translation: the labels match the moved sphere.
     std::vector<SceneObject> moved;
     moved.push_back({make_sphere(0.5, Transform{double(k) * shift, {}, 1.0}), 1});
-    EXPECT_LE(mislabeled_share(f, moved), 0.01) << "frame " << k;
+    EXPECT_LE(mislabeled_share(f, moved), 0.005) << "frame " << k;
   }
 }
 

@@ -176,7 +176,7 @@ Scene load_scene(const std::string& file_or_name) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(origin + ": not valid JSON: " + e.what());
   }
   return parse_scene(json, origin);
