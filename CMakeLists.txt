@@ -36,8 +36,11 @@ add_library(ddmesh_lib
   src/ddmesh/io/json_reader.cpp
   src/ddmesh/io/ply.cpp
   src/ddmesh/locate/brute_force.cpp
+  src/ddmesh/locate/cgal_hierarchy.cpp
   src/ddmesh/locate/compact_grid.cpp
+  src/ddmesh/locate/fast_grid.cpp
   src/ddmesh/locate/locator.cpp
+  src/ddmesh/locate/walk.cpp
   src/ddmesh/motion/motion.cpp
   src/ddmesh/motion/rigid.cpp
   src/ddmesh/relabel.cpp

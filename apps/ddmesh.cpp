@@ -36,7 +36,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run_cmd->add_option("--locator", run.locator, "point locator for relabeling")
       ->check(CLI::IsMember(ddmesh::locator_names()));
-  run_cmd->add_option("--grid-density", run.grid_density, "the compact grid's rho")
+  run_cmd
+      ->add_option("--grid-density", run.grid_density,
+                   "the grids' density rho (default 1 for grid, 2 for grid+)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
 

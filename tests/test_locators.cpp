@@ -1,4 +1,4 @@
-// The compact grid against the brute-force oracle, on random Delaunay meshes.
+// Every locator against the brute-force oracle, on random Delaunay meshes.
 #include <gtest/gtest.h>
 
 #include "ddmesh/delaunay.hpp"
@@ -6,6 +6,7 @@
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/locate/brute_force.hpp"
 #include "ddmesh/locate/compact_grid.hpp"
+#include "ddmesh/locate/fast_grid.hpp"
 #include "ddmesh/random.hpp"
 #include "ddmesh/relabel.hpp"
 
@@ -31,7 +32,7 @@ TestMesh random_mesh(size_t n, uint64_t seed, bool integer) {
     if (integer) p = {6 * std::floor(p.x / 6), 6 * std::floor(p.y / 6), 6 * std::floor(p.z / 6)};
     t.points.push_back(p);
   }
-  auto tet = delaunay_tetrahedralize(t.points);
+  auto tet = delaunay_tetrahedralize(t.points, /*keep_triangulation=*/true);
   std::vector<Vec3> kept;
   for (uint32_t i : tet.kept) kept.push_back(t.points[i]);
   t.points = kept;
@@ -55,29 +56,39 @@ std::vector<Vec3> queries_for(const TestMesh& t, uint64_t seed, double s) {
   for (size_t i = 0; i < t.points.size(); i += 3) q.push_back(t.points[i]);
   for (size_t c = 0; c < t.mesh.size(); c += 7) {
     const auto p = corners(t, int32_t(c));
-    q.push_back((p[0] + p[1] + p[2]) / 3.0);
+    const Vec3 on_face = (p[0] + p[1] + p[2]) / 3.0;
+    q.push_back(on_face);
     q.push_back((p[1] + p[3]) / 2.0);
+    // A hair off the face, where double orientation tests cannot decide.
+    const Vec3 n = cross(p[1] - p[0], p[2] - p[0]);
+    q.push_back(on_face + (1e-14 * s / norm(n)) * n);
+    q.push_back(on_face - (1e-14 * s / norm(n)) * n);
   }
   return q;
 }
 
-void expect_grid_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s,
-                                double rho) {
+// A vertex near q for the walk's start, or -1 for a third of the queries (the jump grid).
+int32_t near_vertex_for(const TestMesh& t, size_t i) {
+  return i % 3 == 0 ? -1 : int32_t(mix64(i) % t.points.size());
+}
+
+void expect_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s,
+                           PointLocator& locator, const std::string& name) {
   BruteForceLocator brute;
-  CompactGrid grid(rho);
   brute.build(t.points, t.mesh);
-  grid.build(t.points, t.mesh);
+  locator.build(t.points, t.mesh);
   size_t found = 0;
-  for (const Vec3& q : queries) {
-    uint64_t tests = 0;
-    const int32_t b = brute.locate(q, tests);
-    const int32_t g = grid.locate(q, tests);
-    ASSERT_EQ(g, b) << "query " << q.x << " " << q.y << " " << q.z;
+  LocateCounters counters;
+  for (size_t i = 0; i < queries.size(); ++i) {
+    const Vec3 q = queries[i];
+    const int32_t b = brute.locate(q, -1, counters);
+    const int32_t g = locator.locate(q, near_vertex_for(t, i), counters);
+    ASSERT_EQ(g, b) << name << ": query " << i << " at " << q.x << " " << q.y << " " << q.z;
     const bool in_closed_cube =
         q.x >= 0 && q.y >= 0 && q.z >= 0 && q.x <= s && q.y <= s && q.z <= s;
     const bool in_open_cube = q.x > 0 && q.y > 0 && q.z > 0 && q.x < s && q.y < s && q.z < s;
-    if (in_open_cube) EXPECT_GE(g, 0) << "a point inside the hull was not found";
-    if (!in_closed_cube) EXPECT_EQ(g, -1) << "a point outside the hull was found";
+    if (in_open_cube) EXPECT_GE(g, 0) << name << ": a point inside the hull was not found";
+    if (!in_closed_cube) EXPECT_EQ(g, -1) << name << ": a point outside the hull was found";
     if (g >= 0) {
       EXPECT_TRUE(tetrahedron_contains(corners(t, g), q));
       ++found;
@@ -86,26 +97,59 @@ void expect_grid_matches_oracle(const TestMesh& t, const std::vector<Vec3>& quer
   EXPECT_GT(found, queries.size() / 2);
 }
 
+void expect_all_match_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s) {
+  for (const std::string name : {"grid", "grid+", "walk", "cgal"}) {
+    auto locator = make_locator(name);
+    expect_matches_oracle(t, queries, s, *locator, name);
+  }
+}
+
 }  // namespace
 
-TEST(CompactGrid, MatchesBruteForceOnRandomMesh) {
+TEST(Locators, MatchBruteForceOnRandomMesh) {
   const TestMesh t = random_mesh(3000, 7, false);
-  expect_grid_matches_oracle(t, queries_for(t, 11, 1.0), 1.0, 1.0);
+  expect_all_match_oracle(t, queries_for(t, 11, 1.0), 1.0);
 }
 
-TEST(CompactGrid, MatchesBruteForceOnFacesEdgesAndVertices) {
+TEST(Locators, MatchBruteForceOnFacesEdgesAndVertices) {
   const TestMesh t = random_mesh(2000, 8, true);
-  expect_grid_matches_oracle(t, queries_for(t, 12, 600.0), 600.0, 1.0);
+  expect_all_match_oracle(t, queries_for(t, 12, 600.0), 600.0);
 }
 
-TEST(CompactGrid, MatchesBruteForceAtOtherDensities) {
+TEST(Locators, GridsMatchBruteForceAtOtherDensities) {
   const TestMesh t = random_mesh(1500, 9, false);
-  for (double rho : {0.05, 0.5, 4.0})
-    expect_grid_matches_oracle(t, queries_for(t, 13, 1.0), 1.0, rho);
+  for (double rho : {0.05, 0.5, 4.0}) {
+    CompactGrid grid(rho);
+    FastGrid fast(rho);
+    expect_matches_oracle(t, queries_for(t, 13, 1.0), 1.0, grid, "grid");
+    expect_matches_oracle(t, queries_for(t, 13, 1.0), 1.0, fast, "grid+");
+  }
+}
+
+TEST(FastGrid, ListsAreShorterThanTheLiteralGrids) {
+  // Surface samples of a sphere and a coarse lattice: large flat tetrahedra.
+  Rng rng(5);
+  TestMesh t;
+  for (int i = 0; i < 4000; ++i) {
+    const double z = rng.uniform(-1, 1), a = rng.uniform(0, 6.283185307179586);
+    const double r = std::sqrt(1 - z * z);
+    t.points.push_back({r * std::cos(a), r * std::sin(a), z});
+  }
+  for (int i = 0; i <= 6; ++i)
+    for (int j = 0; j <= 6; ++j)
+      for (int k = 0; k <= 6; ++k)
+        t.points.push_back({-1.6 + 0.53 * i, -1.6 + 0.53 * j, -1.6 + 0.53 * k});
+  t.mesh = delaunay_tetrahedralize(t.points).mesh;
+  CompactGrid grid(1.0);
+  FastGrid fast(1.0);
+  grid.build(t.points, t.mesh);
+  fast.build(t.points, t.mesh);
+  EXPECT_LT(fast.list_entries(), grid.list_entries() / 2)
+      << fast.list_entries() << " vs " << grid.list_entries();
 }
 
 TEST(CompactGrid, ThesisLayoutOfArrays) {
-  // C has M + 1 offsets, M = rho N within rounding, and every list is sorted (Figure 14).
+  // M = rho N grid cells within rounding, and every tetrahedron in one list at least.
   const TestMesh t = random_mesh(2000, 10, false);
   CompactGrid grid(1.0);
   grid.build(t.points, t.mesh);
@@ -127,27 +171,31 @@ TEST(CompactGrid, RefusesAGridThatWouldNotFitInMemory) {
   }
 }
 
-TEST(Relabel, GridAndBruteForceGiveTheSameLabels) {
+TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
   const TestMesh t = random_mesh(2500, 12, false);
   std::vector<Label> labels(t.mesh.size());
   for (size_t c = 0; c < labels.size(); ++c) labels[c] = Label(mix64(c) % 3);
   Rng rng(3);
   std::vector<Vec3> q;
-  for (int i = 0; i < 5000; ++i)
+  std::vector<int32_t> near;
+  for (int i = 0; i < 5000; ++i) {
     q.push_back({rng.uniform(-0.1, 1.1), rng.uniform(-0.1, 1.1), rng.uniform(-0.1, 1.1)});
+    near.push_back(near_vertex_for(t, size_t(i)));
+  }
   BruteForceLocator brute;
-  CompactGrid grid;
   brute.build(t.points, t.mesh);
-  grid.build(t.points, t.mesh);
-  RelabelStats sb, sg1, sg2;
-  const auto lb = relabel(brute, labels, q, 1, &sb);
-  const auto lg1 = relabel(grid, labels, q, 1, &sg1);
-  const auto lg2 = relabel(grid, labels, q, 2, &sg2);
-  EXPECT_EQ(lg1, lb);
-  EXPECT_EQ(lg2, lb);
-  EXPECT_EQ(sg1.inside_tests, sg2.inside_tests);
-  EXPECT_EQ(sg1.outside, sb.outside);
-  EXPECT_GT(sg1.outside, 0u);
+  RelabelStats sb;
+  const auto expected = relabel(brute, labels, q, near, 1, &sb);
+  EXPECT_GT(sb.outside, 0u);
+  for (const std::string name : {"grid", "grid+", "walk", "cgal"}) {
+    auto locator = make_locator(name);
+    locator->build(t.points, t.mesh);
+    RelabelStats s1, s2;
+    EXPECT_EQ(relabel(*locator, labels, q, near, 1, &s1), expected) << name;
+    EXPECT_EQ(relabel(*locator, labels, q, near, 2, &s2), expected) << name << ", 2 threads";
+    EXPECT_EQ(s1.outside, sb.outside) << name;
+    EXPECT_EQ(s1.inside_tests, s2.inside_tests) << name;
+  }
 }
 
 TEST(Delaunay, RefusesFewerThanFourPointsAndCoplanarPoints) {

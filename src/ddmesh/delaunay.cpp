@@ -1,36 +1,25 @@
 #include "ddmesh/delaunay.hpp"
 
-#include <CGAL/Delaunay_triangulation_3.h>
-#include <CGAL/Delaunay_triangulation_cell_base_3.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_cell_base_with_info_3.h>
-#include <CGAL/Triangulation_vertex_base_with_info_3.h>
-
 #include <algorithm>
 #include <string>
 
+#include "ddmesh/cgal_triangulation.hpp"
 #include "ddmesh/error.hpp"
 
 namespace ddmesh {
 
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, K>;
-using Cb = CGAL::Triangulation_cell_base_with_info_3<int32_t, K,
-                                                     CGAL::Delaunay_triangulation_cell_base_3<K>>;
-using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
-using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
-
-}  // namespace
-
-Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions) {
-  std::vector<std::pair<K::Point_3, uint32_t>> input;
+// Inserts the points (spatially sorted, each with its index as info) and extracts the
+// finite cells, numbering them in the cells' info.
+template <typename Delaunay>
+Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions) {
+  std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
   input.reserve(positions.size());
   for (size_t i = 0; i < positions.size(); ++i)
-    input.emplace_back(K::Point_3(positions[i].x, positions[i].y, positions[i].z),
+    input.emplace_back(cgal::K::Point_3(positions[i].x, positions[i].y, positions[i].z),
                        static_cast<uint32_t>(i));
-  Delaunay dt(input.begin(), input.end());  // spatially sorted insertion
+  dt.insert(input.begin(), input.end());
   if (dt.dimension() < 3) {
     if (positions.size() < 4)
       throw InputError("a tetrahedral mesh needs at least 4 points, got " +
@@ -47,11 +36,13 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions) {
   std::sort(out.kept.begin(), out.kept.end());
   std::vector<uint32_t> compact(positions.size(), UINT32_MAX);
   for (size_t i = 0; i < out.kept.size(); ++i) compact[out.kept[i]] = static_cast<uint32_t>(i);
+  if (out.kept.size() < positions.size())  // merged duplicates: renumber the vertex infos
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      v->info() = compact[v->info()];
 
   int32_t n = 0;
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) c->info() = n++;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
-    if (dt.is_infinite(c)) c->info() = -1;
+    c->info() = dt.is_infinite(c) ? -1 : n++;
 
   TetMesh& mesh = out.mesh;
   mesh.cells.resize(n);
@@ -59,10 +50,24 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions) {
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     const int32_t id = c->info();
     for (int i = 0; i < 4; ++i) {
-      mesh.cells[id][i] = compact[c->vertex(i)->info()];
+      mesh.cells[id][i] = c->vertex(i)->info();
       mesh.neighbors[id][i] = c->neighbor(i)->info();
     }
   }
+  return out;
+}
+
+}  // namespace
+
+Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
+                                           bool keep_triangulation) {
+  if (!keep_triangulation) {
+    cgal::CompactDelaunay dt;
+    return triangulate(dt, positions);
+  }
+  auto kept = std::make_shared<CgalTriangulation>();
+  Tetrahedralization out = triangulate(kept->dt, positions);
+  out.mesh.triangulation = std::move(kept);
   return out;
 }
 

@@ -16,8 +16,11 @@ struct Tetrahedralization {
 
 // Delaunay tetrahedralization of the positions (CGAL Delaunay_triangulation_3 over
 // Exact_predicates_inexact_constructions_kernel). Only finite cells are returned, positively
-// oriented, with their face neighbors. Labels are left empty.
+// oriented, with their face neighbors. Labels are left empty. With keep_triangulation, the
+// triangulation is built with CGAL's Delaunay hierarchy (Fast_location) and kept in
+// mesh.triangulation, its vertex and cell infos holding the mesh's indices.
 // Throws InputError when the points do not span 3D (fewer than 4 points, or all coplanar).
-Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions);
+Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
+                                           bool keep_triangulation = false);
 
 }  // namespace ddmesh

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "ddmesh/vec3.hpp"
@@ -34,6 +35,10 @@ struct PointSet {
   }
 };
 
+// The CGAL triangulation (with its Delaunay hierarchy) a mesh was extracted from, kept only
+// for the `cgal` locator; opaque outside delaunay.cpp and locate/cgal_hierarchy.cpp.
+struct CgalTriangulation;
+
 // A tetrahedral mesh over a PointSet's positions.
 //   cells      #C by 4 vertex indices, each positively oriented (orientation(v0,v1,v2,v3) > 0)
 //   neighbors  #C by 4: neighbors[c][i] is the cell across the face opposite vertex i, -1 on the
@@ -42,6 +47,7 @@ struct TetMesh {
   std::vector<std::array<uint32_t, 4>> cells;
   std::vector<std::array<int32_t, 4>> neighbors;
   std::vector<Label> labels;
+  std::shared_ptr<const CgalTriangulation> triangulation;  // the CGAL triangulation, or null
 
   size_t size() const { return cells.size(); }
 };

@@ -1,5 +1,8 @@
 #include "ddmesh/relabel.hpp"
 
+#include <algorithm>
+#include <unordered_map>
+
 #include "ddmesh/geometry.hpp"
 
 namespace ddmesh {
@@ -21,22 +24,62 @@ std::vector<Vec3> reverse_advected_circumcenters(const std::vector<Vec3>& positi
   return queries;
 }
 
+std::vector<int32_t> old_indices(const PointSet& before, const PointSet& now) {
+  // Ids are allocated densely from 0, so a table indexed by id is the fast map; fall back to
+  // a hash map should they be sparse.
+  uint64_t max_id = 0;
+  for (uint64_t id : before.ids) max_id = std::max(max_id, id);
+  std::vector<int32_t> out(now.size(), -1);
+  if (max_id < 8 * (before.size() + now.size()) + 1024) {
+    std::vector<int32_t> index_of(max_id + 1, -1);
+    for (size_t i = 0; i < before.size(); ++i) index_of[before.ids[i]] = int32_t(i);
+    for (size_t i = 0; i < now.size(); ++i)
+      if (now.ids[i] <= max_id) out[i] = index_of[now.ids[i]];
+  } else {
+    std::unordered_map<uint64_t, int32_t> index_of;
+    for (size_t i = 0; i < before.size(); ++i) index_of[before.ids[i]] = int32_t(i);
+    for (size_t i = 0; i < now.size(); ++i)
+      if (const auto it = index_of.find(now.ids[i]); it != index_of.end()) out[i] = it->second;
+  }
+  return out;
+}
+
+std::vector<int32_t> near_old_vertices(const TetMesh& mesh, const std::vector<int32_t>& old_index,
+                                       int threads) {
+  const int64_t n = int64_t(mesh.size());
+  std::vector<int32_t> near(n, -1);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int64_t c = 0; c < n; ++c)
+    for (uint32_t v : mesh.cells[c])
+      if (old_index[v] >= 0) {
+        near[c] = old_index[v];
+        break;
+      }
+  return near;
+}
+
 std::vector<Label> relabel(const PointLocator& locator, const std::vector<Label>& old_labels,
-                           const std::vector<Vec3>& queries, int threads, RelabelStats* stats) {
+                           const std::vector<Vec3>& queries, const std::vector<int32_t>& near,
+                           int threads, RelabelStats* stats) {
   const int64_t n = int64_t(queries.size());
   std::vector<Label> labels(n);
-  uint64_t tests = 0, outside = 0;
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096) reduction(+ : tests, outside)
-  for (int64_t q = 0; q < n; ++q) {
-    uint64_t t = 0;
-    const int32_t cell = locator.locate(queries[q], t);
-    tests += t;
-    if (cell < 0) ++outside;
-    labels[q] = cell < 0 ? kAir : old_labels[cell];
+  uint64_t tests = 0, steps = 0, outside = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside)
+  {
+    LocateCounters counters;
+#pragma omp for schedule(dynamic, 4096)
+    for (int64_t q = 0; q < n; ++q) {
+      const int32_t cell = locator.locate(queries[q], near.empty() ? -1 : near[q], counters);
+      if (cell < 0) ++outside;
+      labels[q] = cell < 0 ? kAir : old_labels[cell];
+    }
+    tests += counters.inside_tests;
+    steps += counters.walk_steps;
   }
   if (stats) {
     stats->queries += uint64_t(n);
     stats->inside_tests += tests;
+    stats->walk_steps += steps;
     stats->outside += outside;
   }
   return labels;

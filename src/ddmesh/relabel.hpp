@@ -19,9 +19,20 @@ std::vector<Vec3> reverse_advected_circumcenters(const std::vector<Vec3>& positi
                                                  const std::vector<Vec3>& previous,
                                                  const TetMesh& mesh, int threads);
 
+// For each new cell, a vertex of the old frame close to its query: the old index of the
+// first of its vertices that was already a point of the old frame, -1 when none was.
+//   mesh       the new frame's cells
+//   old_index  #V for each new point its index in the old frame, -1 for a created point
+std::vector<int32_t> near_old_vertices(const TetMesh& mesh, const std::vector<int32_t>& old_index,
+                                       int threads);
+
+// For each point of `now`, its index in `before` (matched by id), -1 when it is new.
+std::vector<int32_t> old_indices(const PointSet& before, const PointSet& now);
+
 struct RelabelStats {
   uint64_t queries = 0;
   uint64_t inside_tests = 0;  // point-in-tetrahedron tests made by the locator
+  uint64_t walk_steps = 0;    // cell-to-cell moves of walking locators
   uint64_t outside = 0;       // queries that no old cell contains (labeled air)
 };
 
@@ -29,8 +40,10 @@ struct RelabelStats {
 //   locator     built over the old frame's mesh
 //   old_labels  #C_old labels of the old frame
 //   queries     #Q query points
+//   near        #Q old vertices near each query (near_old_vertices), or empty
 // Runs on `threads` threads (OpenMP); the result does not depend on the thread count.
 std::vector<Label> relabel(const PointLocator& locator, const std::vector<Label>& old_labels,
-                           const std::vector<Vec3>& queries, int threads, RelabelStats* stats);
+                           const std::vector<Vec3>& queries, const std::vector<int32_t>& near,
+                           int threads, RelabelStats* stats);
 
 }  // namespace ddmesh

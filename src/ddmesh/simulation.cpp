@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 #include <stdexcept>
 
 #include "ddmesh/delaunay.hpp"
@@ -97,6 +98,7 @@ nlohmann::json FrameMetrics::to_json() const {
       {"queries", queries},
       {"inside_tests", inside_tests},
       {"inside_tests_per_query", queries ? double(inside_tests) / double(queries) : 0.0},
+      {"walk_steps", walk_steps},
       {"outside_queries", outside_queries},
       {"merged_points", merged_points},
       {"border_vertices", border_vertices},
@@ -106,10 +108,10 @@ nlohmann::json FrameMetrics::to_json() const {
   return j;
 }
 
-Frame initial_frame(const Scene& scene, int threads) {
+Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
   Frame f;
   f.points = sample_scene(scene);
-  Tetrahedralization t = delaunay_tetrahedralize(f.points.positions);
+  Tetrahedralization t = delaunay_tetrahedralize(f.points.positions, keep_triangulation);
   if (t.kept.size() < f.points.size()) keep_only(f.points, t.kept);
   f.mesh = std::move(t.mesh);
   f.mesh.labels = label_from_solids(f.points.positions, f.mesh, scene.objects, threads);
@@ -145,7 +147,10 @@ double Simulation::identity_drift() {
   const auto& P = frame_.points.positions;
   locator_->build(P, frame_.mesh);
   const auto queries = reverse_advected_circumcenters(P, P, frame_.mesh, threads_);
-  const auto labels = relabel(*locator_, frame_.mesh.labels, queries, threads_, nullptr);
+  std::vector<int32_t> same(P.size());
+  std::iota(same.begin(), same.end(), 0);
+  const auto near = near_old_vertices(frame_.mesh, same, threads_);
+  const auto labels = relabel(*locator_, frame_.mesh.labels, queries, near, threads_, nullptr);
   size_t differ = 0;
   for (size_t c = 0; c < labels.size(); ++c) differ += labels[c] != frame_.mesh.labels[c];
   return labels.empty() ? 0.0 : double(differ) / double(labels.size());
@@ -161,7 +166,8 @@ FrameMetrics Simulation::step() {
     if (id == kNewId) id = next_id_++;
   t.motion = clock.lap();
 
-  Tetrahedralization tet = delaunay_tetrahedralize(moved.points.positions);
+  Tetrahedralization tet =
+      delaunay_tetrahedralize(moved.points.positions, locator_->needs_triangulation());
   const size_t merged = moved.points.size() - tet.kept.size();
   if (merged) {
     keep_only(moved.points, tet.kept);
@@ -175,7 +181,8 @@ FrameMetrics Simulation::step() {
   RelabelStats stats;
   const auto queries =
       reverse_advected_circumcenters(moved.points.positions, moved.previous, tet.mesh, threads_);
-  tet.mesh.labels = relabel(*locator_, frame_.mesh.labels, queries, threads_, &stats);
+  const auto near = near_old_vertices(tet.mesh, old_indices(frame_.points, moved.points), threads_);
+  tet.mesh.labels = relabel(*locator_, frame_.mesh.labels, queries, near, threads_, &stats);
   t.relabel = clock.lap();
 
   frame_.points = std::move(moved.points);
@@ -188,6 +195,7 @@ FrameMetrics Simulation::step() {
   m.timings.relabel = t.relabel;
   m.queries = stats.queries;
   m.inside_tests = stats.inside_tests;
+  m.walk_steps = stats.walk_steps;
   m.outside_queries = stats.outside;
   m.merged_points = merged;
   return m;
@@ -269,7 +277,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
   Stopwatch total_clock;
   Frame first;
   try {
-    first = initial_frame(scene, options.threads);
+    first = initial_frame(scene, options.threads, locator->needs_triangulation());
   } catch (const InputError& e) {
     throw InputError(origin + ": the initial mesh: " + e.what());
   }
@@ -314,6 +322,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
   for (int k = 0; k < frames; ++k) finish_frame(sim.step());
 
   const double steps = sum.motion + sum.remesh + sum.locator_build + sum.relabel;
+  const double relabel_step = sum.locator_build + sum.relabel;  // the thesis' relabel step
   run["status"] = "complete";
   run["totals"] = {{"frames_written", frames + 1},
                    {"seconds", total_clock.lap()},
@@ -324,8 +333,8 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
                      {"relabel", sum.relabel},
                      {"surface", sum.surface},
                      {"output", sum.output}}},
-                   {"relabel_share_of_frame", sum.total() > 0 ? sum.relabel / sum.total() : 0.0},
-                   {"relabel_share_of_steps", steps > 0 ? sum.relabel / steps : 0.0}};
+                   {"relabel_share_of_frame", sum.total() > 0 ? relabel_step / sum.total() : 0.0},
+                   {"relabel_share_of_steps", steps > 0 ? relabel_step / steps : 0.0}};
   write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
   return dir.string();
 }

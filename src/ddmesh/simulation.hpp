@@ -24,7 +24,7 @@ struct FrameMetrics {
   int frame = 0;
   size_t vertices = 0, cells = 0;
   StepTimings timings;
-  uint64_t queries = 0, inside_tests = 0, outside_queries = 0;
+  uint64_t queries = 0, inside_tests = 0, walk_steps = 0, outside_queries = 0;
   size_t merged_points = 0;  // points the motion put onto another point, dropped
   size_t border_vertices = 0, floaters = 0;
   std::map<Label, MaterialStats> materials;
@@ -33,9 +33,10 @@ struct FrameMetrics {
   nlohmann::json to_json() const;
 };
 
-// Frame 0: sample the scene, tetrahedralize, label from the solids.
+// Frame 0: sample the scene, tetrahedralize, label from the solids. keep_triangulation keeps
+// CGAL's triangulation with the mesh, for the `cgal` locator.
 // Throws InputError when the samples do not make a 3D mesh.
-Frame initial_frame(const Scene& scene, int threads);
+Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = false);
 
 // Runs the frame loop over a frame, one step at a time.
 class Simulation {
@@ -69,7 +70,7 @@ struct RunOptions {
   std::string out_dir;  // empty: out/<scene name>
   int threads = 1;
   std::string locator = "grid";
-  double grid_density = 1.0;
+  double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
 };
 

@@ -19,13 +19,13 @@ void BruteForceLocator::build(const std::vector<Vec3>& positions, const TetMesh&
   }
 }
 
-int32_t BruteForceLocator::locate(Vec3 q, uint64_t& inside_tests) const {
+int32_t BruteForceLocator::locate(Vec3 q, int32_t /*near_vertex*/, LocateCounters& counters) const {
   const auto& P = *positions_;
   for (size_t c = 0; c < boxes_.size(); ++c) {
     const auto& [lo, hi] = boxes_[c];
     if (q.x < lo.x || q.y < lo.y || q.z < lo.z || q.x > hi.x || q.y > hi.y || q.z > hi.z) continue;
     const auto& v = mesh_->cells[c];
-    ++inside_tests;
+    ++counters.inside_tests;
     if (tetrahedron_contains({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, q)) return int32_t(c);
   }
   return -1;

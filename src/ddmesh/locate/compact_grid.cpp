@@ -98,7 +98,7 @@ void CompactGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
     for_each_overlapped(t, [&](uint64_t j) { L_[--C_[j]] = uint32_t(t); });
 }
 
-int32_t CompactGrid::locate(Vec3 q, uint64_t& inside_tests) const {
+int32_t CompactGrid::locate(Vec3 q, int32_t /*near_vertex*/, LocateCounters& counters) const {
   if (!(q.x >= lo_.x && q.y >= lo_.y && q.z >= lo_.z && q.x <= hi_.x && q.y <= hi_.y &&
         q.z <= hi_.z))
     return -1;  // outside the bounding box, or NaN
@@ -108,7 +108,7 @@ int32_t CompactGrid::locate(Vec3 q, uint64_t& inside_tests) const {
   const auto& P = *positions_;
   for (uint64_t k = C_[i]; k < C_[i + 1]; ++k) {
     const auto& v = mesh_->cells[L_[k]];
-    ++inside_tests;
+    ++counters.inside_tests;
     if (tetrahedron_contains({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, q)) return int32_t(L_[k]);
   }
   return -1;

@@ -2,14 +2,20 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/locate/brute_force.hpp"
+#include "ddmesh/locate/cgal_hierarchy.hpp"
 #include "ddmesh/locate/compact_grid.hpp"
+#include "ddmesh/locate/fast_grid.hpp"
+#include "ddmesh/locate/walk.hpp"
 
 namespace ddmesh {
 
-std::vector<std::string> locator_names() { return {"grid", "brute"}; }
+std::vector<std::string> locator_names() { return {"cgal", "grid", "grid+", "walk", "brute"}; }
 
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density) {
-  if (name == "grid") return std::make_unique<CompactGrid>(grid_density);
+  if (name == "cgal") return std::make_unique<CgalHierarchyLocator>();
+  if (name == "grid") return std::make_unique<CompactGrid>(grid_density > 0 ? grid_density : 1);
+  if (name == "grid+") return std::make_unique<FastGrid>(grid_density > 0 ? grid_density : 2);
+  if (name == "walk") return std::make_unique<WalkLocator>();
   if (name == "brute") return std::make_unique<BruteForceLocator>();
   std::string known;
   for (const auto& n : locator_names()) known += (known.empty() ? "" : ", ") + n;

@@ -13,6 +13,12 @@ namespace ddmesh {
 // Finds the cell of a tetrahedral mesh that contains a query point. Every locator answers
 // with the same cell: the unique cell containing the point, points on faces, edges and
 // vertices decided by the symbolic perturbation of tetrahedron_contains (geometry.hpp).
+// Work counted by a locator, added to by each locate() call.
+struct LocateCounters {
+  uint64_t inside_tests = 0;  // point-in-tetrahedron tests (a walk counts each cell it visits)
+  uint64_t walk_steps = 0;    // moves from a cell to a neighbor, for walking locators
+};
+
 class PointLocator {
  public:
   virtual ~PointLocator() = default;
@@ -20,20 +26,29 @@ class PointLocator {
   // Index the mesh. positions and mesh must outlive the locator (it keeps references).
   virtual void build(const std::vector<Vec3>& positions, const TetMesh& mesh) = 0;
 
-  // Index of the cell containing q, or -1 when q is outside every cell.
-  // Adds the number of point-in-tetrahedron tests it made to inside_tests.
-  // Safe to call from several threads at once after build().
-  virtual int32_t locate(Vec3 q, uint64_t& inside_tests) const = 0;
+  // Index of the cell containing q, or -1 when q is outside every cell. near_vertex is a
+  // vertex of the mesh close to q, or -1: relabeling passes a vertex of the query's new cell
+  // that was already a point of the old frame (the Lagrangian correspondence); locators
+  // that cannot use it ignore it. Safe to call from several threads at once after build().
+  virtual int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const = 0;
 
   // Bytes held by the locator's own index (not counting the mesh).
   virtual size_t memory_bytes() const = 0;
+
+  // Whether build() needs the mesh's CGAL triangulation (TetMesh::triangulation).
+  virtual bool needs_triangulation() const { return false; }
 };
 
 // Names accepted by make_locator, for the command line's --locator.
 std::vector<std::string> locator_names();
 
-// A new locator by name ("grid", "brute"); throws InputError for an unknown name.
-// grid_density is the thesis' rho, used by the grid.
-std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density = 1.0);
+// A new locator by name; throws InputError for an unknown name.
+//   cgal   CGAL's Delaunay hierarchy, the Tychonievich & Jones baseline
+//   grid   the thesis' compact uniform grid, literal
+//   grid+  the compact grid made fast
+//   walk   a visibility walk from the Lagrangian start cell
+//   brute  every cell tested, the oracle
+// grid_density is the grids' rho; 0 picks each grid's default (1 for grid, 2 for grid+).
+std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density = 0);
 
 }  // namespace ddmesh

@@ -1,0 +1,42 @@
+// ddmesh: grid+, the thesis' compact uniform grid made fast.
+#pragma once
+
+#include <array>
+
+#include "ddmesh/locate/locator.hpp"
+
+namespace ddmesh {
+
+// The compact grid's two arrays C and L (thesis chapter 3.1), with four changes:
+// - a tetrahedron goes only into the grid cells of its bounding box that are not wholly
+//   outside one of its four face planes (a conservative tetrahedron/box overlap test), so
+//   the large flat tetrahedra of surface-sampled meshes stop filling long lists;
+// - the four corners of each tetrahedron are copied side by side (96 bytes a cell), so an
+//   inside test reads one place in memory instead of four;
+// - the counting and filling loops run in parallel (atomic counters), each list sorted
+//   after, so that the grid is the same whatever the thread count;
+// - a default density rho of 2, tuned on this machine (docs/performance.md).
+class FastGrid final : public PointLocator {
+ public:
+  explicit FastGrid(double density = 2.0);
+
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
+  size_t memory_bytes() const override;
+
+  uint64_t list_entries() const { return L_.size(); }
+
+ private:
+  int64_t grid_coordinate(double p, int axis) const;
+  template <typename Visit>
+  void for_each_overlapped(size_t t, Visit&& visit) const;
+
+  double density_;
+  Vec3 lo_, hi_, scale_, cell_size_;
+  std::array<int64_t, 3> res_{};
+  std::vector<std::array<Vec3, 4>> corners_;  // #C tetrahedron corners
+  std::vector<uint64_t> C_;                   // M + 1 offsets into L
+  std::vector<uint32_t> L_;                   // tetrahedron lists
+};
+
+}  // namespace ddmesh
