@@ -56,7 +56,7 @@ target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}
 target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
 target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 
-add_executable(ddmesh apps/ddmesh.cpp)
+add_executable(ddmesh apps/ddmesh.cpp bench/side_by_side.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib CLI11::CLI11)
 
 if(DDMESH_TESTS)

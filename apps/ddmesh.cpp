@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "../bench/side_by_side.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/scene.hpp"
@@ -44,6 +45,31 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("scenes", "list the built-in scenes");
 
+  ddmesh::BenchOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks of the locators");
+  bench_cmd->require_subcommand(1);
+  auto* bench_relabel = bench_cmd->add_subcommand(
+      "relabel", "relabel the same frame with every locator and compare with cgal");
+  auto* bench_frame = bench_cmd->add_subcommand(
+      "frame", "time whole frames with the cgal pipeline and with the other locators");
+  for (auto* cmd : {bench_relabel, bench_frame}) {
+    cmd->add_option("--scene", bench.scene, "scene file or built-in name (torus, cube, ...)");
+    cmd->add_option("--cells", bench.cells, "target cell count (the spacing is scaled)")
+        ->check(CLI::Range(100.0, 2e8));
+    cmd->add_option("--threads", bench.threads, "thread counts, e.g. 1,2")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 1024));
+    cmd->add_option("--repeat", bench.repeat, "runs per measurement (median)")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--json", bench.json, "write the results as JSON");
+    cmd->add_option("--locators", bench.locators, "locators to compare (default: all)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(ddmesh::locator_names()));
+    cmd->add_option("--grid-density", bench.grid_density, "the grids' rho (default: each's own)")
+        ->check(CLI::PositiveNumber);
+  }
+  bench_frame->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -55,6 +81,8 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand("scenes")) return list_scenes();
+    if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
+    if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
     const std::string dir = ddmesh::run_simulation(scene, scene_arg, run);
     if (!run.quiet)

@@ -10,12 +10,6 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
-int exact_orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
-  const auto o = CGAL::orientation(K::Point_3(p.x, p.y, p.z), K::Point_3(q.x, q.y, q.z),
-                                   K::Point_3(r.x, r.y, r.z), K::Point_3(s.x, s.y, s.z));
-  return o == CGAL::POSITIVE ? 1 : (o == CGAL::NEGATIVE ? -1 : 0);
-}
-
 // Sign of det[b-a, c-a] of three points in the plane, exact (CGAL's filtered Orientation_2).
 int exact_orientation_2(double ax, double ay, double bx, double by, double cx, double cy) {
   const auto o = CGAL::orientation(K::Point_2(ax, ay), K::Point_2(bx, by), K::Point_2(cx, cy));
@@ -24,24 +18,15 @@ int exact_orientation_2(double ax, double ay, double bx, double by, double cx, d
 
 }  // namespace
 
-int orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
-  const Vec3 u = q - p, v = r - p, w = s - p;
-  const double vw_x = v.y * w.z, wv_x = v.z * w.y;
-  const double vw_y = v.z * w.x, wv_y = v.x * w.z;
-  const double vw_z = v.x * w.y, wv_z = v.y * w.x;
-  const double det = u.x * (vw_x - wv_x) + u.y * (vw_y - wv_y) + u.z * (vw_z - wv_z);
-  const double permanent = std::fabs(u.x) * (std::fabs(vw_x) + std::fabs(wv_x)) +
-                           std::fabs(u.y) * (std::fabs(vw_y) + std::fabs(wv_y)) +
-                           std::fabs(u.z) * (std::fabs(vw_z) + std::fabs(wv_z));
-  // Shewchuk's o3derrboundA = (7 + 56 eps) eps with eps = 2^-53, for det computed as above.
-  const double bound = 7.7715611723761027e-16 * permanent;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  return exact_orientation(p, q, r, s);
+namespace detail {
+
+int exact_orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
+  const auto o = CGAL::orientation(K::Point_3(p.x, p.y, p.z), K::Point_3(q.x, q.y, q.z),
+                                   K::Point_3(r.x, r.y, r.z), K::Point_3(s.x, s.y, s.z));
+  return o == CGAL::POSITIVE ? 1 : (o == CGAL::NEGATIVE ? -1 : 0);
 }
 
-int perturbed_side(Vec3 a, Vec3 b, Vec3 c, Vec3 q) {
-  if (const int o = orientation(a, b, c, q)) return o;
+int perturbation_sign(Vec3 a, Vec3 b, Vec3 c) {
   // orientation(a,b,c,q) = (q - a) . n with n = (b - a) x (c - a); moving q by (e, e^2, e^3)
   // adds e n.x + e^2 n.y + e^3 n.z, whose sign is that of the first non-zero component of n.
   // Each component is a 2D orientation of the face projected on a coordinate plane.
@@ -50,13 +35,7 @@ int perturbed_side(Vec3 a, Vec3 b, Vec3 c, Vec3 q) {
   return exact_orientation_2(a.x, a.y, b.x, b.y, c.x, c.y);
 }
 
-bool tetrahedron_contains(const std::array<Vec3, 4>& t, Vec3 q) {
-  // q is inside when it lies behind every outward face, i.e. on the positive side of the
-  // face reversed (the side of the opposite vertex).
-  for (const auto& f : kOutwardFace)
-    if (perturbed_side(t[f[0]], t[f[2]], t[f[1]], q) < 0) return false;
-  return true;
-}
+}  // namespace detail
 
 Vec3 circumcenter(const std::array<Vec3, 4>& t) {
   // c = p0 + (|a|^2 (b x c) + |b|^2 (c x a) + |c|^2 (a x b)) / (2 a . (b x c)),

@@ -46,7 +46,8 @@ std::vector<std::string> locator_names();
 //   cgal   CGAL's Delaunay hierarchy, the Tychonievich & Jones baseline
 //   grid   the thesis' compact uniform grid, literal
 //   grid+  the compact grid made fast
-//   walk   a visibility walk from the Lagrangian start cell
+//   walk   jump and walk: a visibility walk from a seed grid's cell
+//   walk-lagrange  a visibility walk from a cell of the query cell's old vertex
 //   brute  every cell tested, the oracle
 // grid_density is the grids' rho; 0 picks each grid's default (1 for grid, 2 for grid+).
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density = 0);

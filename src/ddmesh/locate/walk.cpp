@@ -3,59 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
 
 namespace ddmesh {
 
-void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
-  positions_ = &positions;
-  mesh_ = &mesh;
-  vertex_cell_.assign(positions.size(), -1);
-  const int64_t n = int64_t(mesh.size());
-  for (int64_t c = 0; c < n; ++c)
-    for (uint32_t v : mesh.cells[c]) vertex_cell_[v] = int32_t(c);
-
-  Vec3 hi = lo_ = positions.empty() ? Vec3{} : positions[0];
-  for (const Vec3& p : positions) {
-    lo_ = min(lo_, p);
-    hi = max(hi, p);
-  }
-  const Vec3 S = hi - lo_;
-  const double volume = std::max(S.x * S.y * S.z, 1e-300);
-  const double k = std::cbrt(std::max(1.0, double(n) / 16.0) / volume);
-  for (int i = 0; i < 3; ++i) {
-    res_[i] = std::clamp<int64_t>(std::llround(S[i] * k), 1, 1 << 20);
-    scale_[i] = S[i] > 0 ? double(res_[i]) / S[i] : 0.0;
-  }
-  // Each grid cell's seed: a mesh cell incident to a vertex lying in it. Empty grid cells
-  // take the seed of the last non-empty one before them.
-  seeds_.assign(size_t(res_[0] * res_[1] * res_[2]), -1);
-  for (size_t v = 0; v < positions.size(); ++v) {
-    if (vertex_cell_[v] < 0) continue;
-    const Vec3 p = positions[v];
-    int64_t g[3];
-    for (int i = 0; i < 3; ++i)
-      g[i] = std::clamp<int64_t>(int64_t((p[i] - lo_[i]) * scale_[i]), 0, res_[i] - 1);
-    seeds_[size_t((g[2] * res_[1] + g[1]) * res_[0] + g[0])] = vertex_cell_[v];
-  }
-  int32_t last = n > 0 ? 0 : -1;
-  for (int32_t& s : seeds_) s = s < 0 ? last : (last = s);
+WalkLocator::WalkLocator(Start start, double seed_ratio) : start_(start), seed_ratio_(seed_ratio) {
+  if (!(seed_ratio > 0) || !std::isfinite(seed_ratio))
+    throw InputError("the walk's seed ratio must be a positive number");
 }
 
-int32_t WalkLocator::seed_cell(Vec3 q) const {
-  int64_t g[3];
-  for (int i = 0; i < 3; ++i) {
-    const double t = std::floor((q[i] - lo_[i]) * scale_[i]);
-    g[i] = int64_t(std::fmin(std::fmax(t, 0.0), double(res_[i] - 1)));  // NaN goes to 0
-  }
-  return seeds_[size_t((g[2] * res_[1] + g[1]) * res_[0] + g[0])];
-}
-
-int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const {
-  if (mesh_->size() == 0 || !is_finite(q)) return -1;
+WalkLocator::Walked WalkLocator::walk(Vec3 q, int32_t cell, LocateCounters& counters) const {
   const auto& P = *positions_;
-  int32_t cell =
-      near_vertex >= 0 && vertex_cell_[near_vertex] >= 0 ? vertex_cell_[near_vertex] : seed_cell(q);
   int32_t from = -1;
   // Every step crosses a face toward the query, so a walk in a Delaunay mesh never revisits
   // a cell; the bound only guards against a mesh that is not Delaunay.
@@ -64,14 +23,18 @@ int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counter
     const auto& v = mesh_->cells[cell];
     const auto& nb = mesh_->neighbors[cell];
     const std::array<Vec3, 4> t = {P[v[0]], P[v[1]], P[v[2]], P[v[3]]};
+    const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
     int exit = -1;
     for (int i = 0; i < 4 && exit < 0; ++i) {
       if (nb[i] == from && from >= 0) continue;  // the face just crossed: q is on this side
       const auto& f = kOutwardFace[i];
-      if (perturbed_side(t[f[0]], t[f[2]], t[f[1]], q) < 0) exit = i;
+      int side = orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]],
+                                              t[f[1]], q);
+      if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
+      if (side < 0) exit = i;
     }
-    if (exit < 0) return cell;
-    if (nb[exit] < 0) return -1;  // beyond a hull face: outside the convex hull
+    if (exit < 0) return {cell, cell};
+    if (nb[exit] < 0) return {-1, cell};  // beyond a hull face: outside the convex hull
     from = cell;
     cell = nb[exit];
     ++counters.walk_steps;
@@ -80,9 +43,76 @@ int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counter
   for (size_t c = 0; c < mesh_->size(); ++c) {
     const auto& v = mesh_->cells[c];
     ++counters.inside_tests;
-    if (tetrahedron_contains({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, q)) return int32_t(c);
+    if (tetrahedron_contains({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, q))
+      return {int32_t(c), int32_t(c)};
   }
-  return -1;
+  return {-1, cell};
+}
+
+size_t WalkLocator::grid_index(Vec3 q) const {
+  int64_t g[3];
+  for (int i = 0; i < 3; ++i) {
+    const double t = std::floor((q[i] - lo_[i]) * scale_[i]);
+    g[i] = int64_t(std::fmin(std::fmax(t, 0.0), double(res_[i] - 1)));  // NaN goes to 0
+  }
+  return size_t((g[2] * res_[1] + g[1]) * res_[0] + g[0]);
+}
+
+void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+  positions_ = &positions;
+  mesh_ = &mesh;
+  const int64_t n = int64_t(mesh.size());
+  seeds_.clear();
+  vertex_cell_.clear();
+  if (n == 0) return;
+  if (start_ == Start::kLagrangian) {
+    vertex_cell_.assign(positions.size(), -1);
+    for (int64_t c = 0; c < n; ++c)
+      for (uint32_t v : mesh.cells[c]) vertex_cell_[v] = int32_t(c);
+  }
+
+  Vec3 hi = lo_ = positions[0];
+  for (const Vec3& p : positions) {
+    lo_ = min(lo_, p);
+    hi = max(hi, p);
+  }
+  const Vec3 S = hi - lo_;
+  const double volume = std::max(S.x * S.y * S.z, 1e-300);
+  const double k = std::cbrt(std::max(1.0, double(n) / seed_ratio_) / volume);
+  for (int i = 0; i < 3; ++i) {
+    res_[i] = std::clamp<int64_t>(std::llround(S[i] * k), 1, 1 << 20);
+    scale_[i] = S[i] > 0 ? double(res_[i]) / S[i] : 0.0;
+    cell_size_[i] = S[i] / double(res_[i]);
+  }
+  // Seed each grid cell with the mesh cell containing its center, walking from the seed of
+  // the grid cell before it: first down the x = 0 column of every row, then along the rows
+  // in parallel. Each walk is short, as consecutive centers are one grid cell apart.
+  seeds_.assign(size_t(res_[0] * res_[1] * res_[2]), 0);
+  auto center = [&](int64_t x, int64_t y, int64_t z) {
+    return lo_ + Vec3{(double(x) + 0.5) * cell_size_.x, (double(y) + 0.5) * cell_size_.y,
+                      (double(z) + 0.5) * cell_size_.z};
+  };
+  LocateCounters ignored;
+  int32_t at = 0;
+  for (int64_t z = 0; z < res_[2]; ++z)
+    for (int64_t y = 0; y < res_[1]; ++y)
+      seeds_[size_t((z * res_[1] + y) * res_[0])] = at = walk(center(0, y, z), at, ignored).last;
+  const int64_t rows = res_[1] * res_[2];
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int64_t row = 0; row < rows; ++row) {
+    LocateCounters c;
+    int32_t seed = seeds_[size_t(row * res_[0])];
+    for (int64_t x = 1; x < res_[0]; ++x)
+      seeds_[size_t(row * res_[0] + x)] = seed =
+          walk(center(x, row % res_[1], row / res_[1]), seed, c).last;
+  }
+}
+
+int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const {
+  if (seeds_.empty() || !is_finite(q)) return -1;
+  const bool lagrangian = start_ == Start::kLagrangian && near_vertex >= 0;
+  const int32_t start = lagrangian ? vertex_cell_[near_vertex] : seeds_[grid_index(q)];
+  return walk(q, start, counters).cell;
 }
 
 size_t WalkLocator::memory_bytes() const {

@@ -10,27 +10,39 @@ namespace ddmesh {
 // A visibility walk (Devillers, Pion & Teillaud 2002, "Walking in a triangulation"): from
 // the current cell, cross a face whose plane separates it from the query, until no face
 // does (the cell contains the query) or the walk leaves the hull (no cell does). In a
-// Delaunay triangulation such a walk always ends. The start cell is a cell incident to
-// near_vertex (the Lagrangian correspondence between frames: a vertex of the query's new
-// cell was a vertex of the old mesh), or, without one, the seed cell of a coarse uniform
-// grid over the mesh ("jump and walk", Muecke, Saias & Zhu 1996). Each visited cell counts
-// as an inside test; each move as a walk step.
+// Delaunay triangulation such a walk always ends. Each visited cell counts as an inside
+// test, each move as a walk step. Two ways to pick the start cell:
+// - kJump ("walk"): jump and walk (Muecke, Saias & Zhu 1996) over a uniform grid of about
+//   one grid cell per `seed_ratio` mesh cells, each grid cell holding the mesh cell that
+//   contains its center; the walk starts from the grid cell of the query.
+// - kLagrangian ("walk-lagrange"): a cell incident to near_vertex, the Lagrangian
+//   correspondence between frames (a vertex of the query's new cell was a vertex of the old
+//   mesh); the jump grid where there is none.
 class WalkLocator final : public PointLocator {
  public:
+  enum class Start { kJump, kLagrangian };
+  explicit WalkLocator(Start start = Start::kJump, double seed_ratio = 2.0);
+
   void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   size_t memory_bytes() const override;
 
  private:
-  int32_t seed_cell(Vec3 q) const;
+  struct Walked {
+    int32_t cell;  // the cell containing q, or -1
+    int32_t last;  // the last cell visited (a hull cell when q is outside)
+  };
+  Walked walk(Vec3 q, int32_t start, LocateCounters& counters) const;
+  size_t grid_index(Vec3 q) const;
 
+  Start start_;
+  double seed_ratio_;
   const std::vector<Vec3>* positions_ = nullptr;
   const TetMesh* mesh_ = nullptr;
-  std::vector<int32_t> vertex_cell_;  // #V a cell incident to each vertex
-  // The jump grid: about one grid cell per 16 mesh cells, each with a mesh cell near it.
-  Vec3 lo_, scale_;
+  std::vector<int32_t> vertex_cell_;  // #V a cell incident to each vertex (kLagrangian)
+  Vec3 lo_, scale_, cell_size_;
   std::array<int64_t, 3> res_{};
-  std::vector<int32_t> seeds_;
+  std::vector<int32_t> seeds_;  // per grid cell, the mesh cell containing its center
 };
 
 }  // namespace ddmesh

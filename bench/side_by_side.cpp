@@ -1,0 +1,244 @@
+#include "side_by_side.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "ddmesh/delaunay.hpp"
+#include "ddmesh/error.hpp"
+#include "ddmesh/relabel.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/simulation.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// The scene with its spacing scaled so that frame 0 has about `cells` cells. Measured on
+// this kind of mesh: a surface sample takes ~1.6 h^2 of area, and Delaunay makes ~6.7 cells
+// a point.
+Scene scaled_scene(const std::string& name, double cells) {
+  Scene scene = load_scene(name);
+  double area = 0;
+  for (const auto& o : scene.objects) area += o.solid->area();
+  const auto [lo, hi] = scene.domain_box();
+  const double volume = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  auto estimate = [&](double h) {
+    const double s = scene.lattice_spacing * h;
+    return 6.7 * (area / (1.6 * h * h) + volume / (s * s * s));
+  };
+  double a = 1e-4, b = 10;  // bisect on log h: estimate() decreases with h
+  for (int i = 0; i < 100; ++i) {
+    const double m = std::sqrt(a * b);
+    (estimate(m) > cells ? a : b) = m;
+  }
+  nlohmann::json json = scene.source;
+  json["spacing"] = std::sqrt(a * b);
+  return parse_scene(json, name);
+}
+
+std::string join(const std::vector<int>& v) {
+  std::string s;
+  for (int x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+  return s;
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  if (path.empty()) return;
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  if (!out) throw InputError(path + ": cannot write the benchmark JSON");
+}
+
+}  // namespace
+
+int bench_relabel(const BenchOptions& o) {
+  const Scene scene = scaled_scene(o.scene, o.cells);
+  omp_set_num_threads(*std::max_element(o.threads.begin(), o.threads.end()));
+  std::printf("scene %s, spacing %.5g: building frame 0...\n", scene.name.c_str(), scene.spacing);
+  std::fflush(stdout);
+  const Frame old = initial_frame(scene, 2, /*keep_triangulation=*/true);
+  auto motion = make_motion(scene, o.scene);
+  const MovedPoints moved = motion->advance(old, 1);
+
+  // The new frame, triangulated both ways: the hierarchy is what the cgal pipeline pays for.
+  std::vector<double> compact_s, hierarchy_s;
+  Tetrahedralization next;
+  for (int r = 0; r < o.repeat; ++r) {
+    auto t0 = Clock::now();
+    next = delaunay_tetrahedralize(moved.points.positions, false);
+    compact_s.push_back(seconds_since(t0));
+    t0 = Clock::now();
+    delaunay_tetrahedralize(moved.points.positions, true);
+    hierarchy_s.push_back(seconds_since(t0));
+  }
+  if (next.kept.size() != moved.points.size())
+    throw std::runtime_error("the benchmark's motion merged points");
+  const double hierarchy_extra = std::max(0.0, median(hierarchy_s) - median(compact_s));
+  const TetMesh& mesh = next.mesh;
+  const size_t queries = mesh.size();
+  const auto near = near_old_vertices(mesh, old_indices(old.points, moved.points), 2);
+
+  std::vector<std::string> names = o.locators;
+  if (names.empty()) {
+    names = {"cgal", "grid", "grid+", "walk"};
+    if (queries <= 30000) names.push_back("brute");
+  }
+  if (std::find(names.begin(), names.end(), "cgal") == names.end())
+    names.insert(names.begin(), "cgal");
+
+  nlohmann::json results = nlohmann::json::array();
+  std::map<int, double> floor_by_threads;
+  std::printf("old frame %zu cells, new frame %zu cells; remesh %.3f s compact, %.3f s with "
+              "hierarchy (median of %d)\n",
+              old.mesh.size(), queries, median(compact_s), median(hierarchy_s), o.repeat);
+  for (int t : o.threads) {
+    omp_set_num_threads(t);
+    std::vector<double> floor_runs;
+    std::vector<Vec3> q;
+    for (int r = 0; r < o.repeat; ++r) {
+      const auto t0 = Clock::now();
+      q = reverse_advected_circumcenters(moved.points.positions, moved.previous, mesh, t);
+      floor_runs.push_back(seconds_since(t0));
+    }
+    const double floor_s = median(floor_runs);
+    floor_by_threads[t] = floor_s;
+    std::printf("\n%d thread%s; floor (reverse-advected circumcenters alone) %.4f s, %.1f ns "
+                "a cell\n",
+                t, t == 1 ? "" : "s", floor_s, 1e9 * floor_s / double(queries));
+    std::printf("%-7s %9s %9s %9s %8s %8s %7s %9s %9s %8s %6s\n", "locator", "build_s",
+                "query_s", "total_s", "ns/query", "tests/q", "steps/q", "memory_MB", "vs_cgal",
+                "x_floor", "differ");
+    std::vector<Label> reference;
+    double cgal_total = 0;
+    for (const std::string& name : names) {
+      std::vector<double> build_runs, query_runs;
+      RelabelStats stats;
+      std::vector<Label> labels;
+      size_t memory = 0;
+      for (int r = 0; r < o.repeat; ++r) {
+        auto locator = make_locator(name, o.grid_density);
+        auto t0 = Clock::now();
+        locator->build(old.points.positions, old.mesh);
+        build_runs.push_back(name == "cgal" ? hierarchy_extra : seconds_since(t0));
+        stats = RelabelStats{};
+        t0 = Clock::now();
+        labels = relabel(*locator, old.mesh.labels, q, near, t, &stats);
+        query_runs.push_back(seconds_since(t0));
+        memory = locator->memory_bytes();
+      }
+      const double build = median(build_runs), query = median(query_runs), total = build + query;
+      if (name == "cgal") {
+        reference = labels;
+        cgal_total = total;
+      }
+      size_t differ = 0;
+      for (size_t c = 0; c < labels.size(); ++c) differ += labels[c] != reference[c];
+      const double per_q = double(queries);
+      nlohmann::json r = {{"locator", name},
+                          {"threads", t},
+                          {"build_s", build},
+                          {"query_s", query},
+                          {"total_s", total},
+                          {"ns_per_query", 1e9 * total / per_q},
+                          {"memory_bytes", memory},
+                          {"speedup_vs_cgal", cgal_total / total},
+                          {"multiple_of_floor", total / floor_s},
+                          {"labels_differing_from_cgal", differ}};
+      // CGAL's own orientation tests are not counted.
+      r["inside_tests_per_query"] =
+          name == "cgal" ? nlohmann::json(nullptr)
+                         : nlohmann::json(double(stats.inside_tests) / per_q);
+      if (name == "walk") r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
+      std::printf("%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %9.1f %8.2fx %7.2fx %6zu\n",
+                  name.c_str(), build, query, total, 1e9 * total / per_q,
+                  name == "cgal" ? "-" : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
+                  name == "walk" ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str() : "-",
+                  double(memory) / 1e6, cgal_total / total, total / floor_s, differ);
+      results.push_back(r);
+    }
+  }
+  std::printf("\ncgal build_s: the extra remesh time the Delaunay hierarchy costs (%.3f s).\n",
+              hierarchy_extra);
+  nlohmann::json out = {{"scene", scene.name},
+                        {"spacing", scene.spacing},
+                        {"cells", old.mesh.size()},
+                        {"queries", queries},
+                        {"points", moved.points.size()},
+                        {"repeat", o.repeat},
+                        {"remesh_compact_s", median(compact_s)},
+                        {"remesh_hierarchy_s", median(hierarchy_s)},
+                        {"floor_s", floor_by_threads.begin()->second},
+                        {"results", results}};
+  for (const auto& [t, f] : floor_by_threads) out["floor_s_by_threads"][std::to_string(t)] = f;
+  write_json(o.json, out);
+  return 0;
+}
+
+int bench_frame(const BenchOptions& o) {
+  const Scene scene = scaled_scene(o.scene, o.cells);
+  std::vector<std::string> names = o.locators;
+  if (names.empty()) names = {"cgal", "grid", "grid+", "walk"};
+  if (std::find(names.begin(), names.end(), "cgal") == names.end())
+    names.insert(names.begin(), "cgal");
+  nlohmann::json results = nlohmann::json::array();
+  std::printf("scene %s, spacing %.5g, %d frames a run, median per frame\n", scene.name.c_str(),
+              scene.spacing, o.frames);
+  std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion",
+              "remesh", "build", "relabel", "surface", "frame_s", "relabel%");
+  for (int t : o.threads) {
+    omp_set_num_threads(t);
+    for (const std::string& name : names) {
+      auto locator = make_locator(name, o.grid_density);
+      Simulation sim(initial_frame(scene, t, locator->needs_triangulation()),
+                     make_motion(scene, o.scene), std::move(locator), t);
+      std::map<std::string, std::vector<double>> steps;
+      size_t cells = 0;
+      for (int f = 0; f < o.frames; ++f) {
+        const FrameMetrics m = sim.step();
+        cells = m.cells;
+        steps["motion"].push_back(m.timings.motion);
+        steps["remesh"].push_back(m.timings.remesh);
+        steps["locator_build"].push_back(m.timings.locator_build);
+        steps["relabel"].push_back(m.timings.relabel);
+        steps["surface"].push_back(m.timings.surface);
+        steps["frame"].push_back(m.timings.total());
+      }
+      nlohmann::json r = {{"locator", name}, {"threads", t}, {"cells", cells}};
+      for (const auto& [k, v] : steps) r[k + "_s"] = median(v);
+      const double share =
+          (r["locator_build_s"].get<double>() + r["relabel_s"].get<double>()) /
+          r["frame_s"].get<double>();
+      r["relabel_share"] = share;
+      std::printf("%-7s %7d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.1f%%\n", name.c_str(), t,
+                  r["motion_s"].get<double>(), r["remesh_s"].get<double>(),
+                  r["locator_build_s"].get<double>(), r["relabel_s"].get<double>(),
+                  r["surface_s"].get<double>(), r["frame_s"].get<double>(), 100 * share);
+      std::fflush(stdout);
+      results.push_back(r);
+    }
+  }
+  write_json(o.json, {{"scene", scene.name}, {"spacing", scene.spacing}, {"frames", o.frames},
+                      {"results", results}});
+  return 0;
+}
+
+}  // namespace ddmesh
