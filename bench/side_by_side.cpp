@@ -107,9 +107,10 @@ int bench_relabel(const BenchOptions& o) {
 
   nlohmann::json results = nlohmann::json::array();
   std::map<int, double> floor_by_threads;
-  std::printf("old frame %zu cells, new frame %zu cells; remesh %.3f s compact, %.3f s with "
-              "hierarchy (median of %d)\n",
-              old.mesh.size(), queries, median(compact_s), median(hierarchy_s), o.repeat);
+  std::printf(
+      "old frame %zu cells, new frame %zu cells; remesh %.3f s compact, %.3f s with "
+      "hierarchy (median of %d)\n",
+      old.mesh.size(), queries, median(compact_s), median(hierarchy_s), o.repeat);
   for (int t : o.threads) {
     omp_set_num_threads(t);
     std::vector<double> floor_runs;
@@ -121,12 +122,13 @@ int bench_relabel(const BenchOptions& o) {
     }
     const double floor_s = median(floor_runs);
     floor_by_threads[t] = floor_s;
-    std::printf("\n%d thread%s; floor (reverse-advected circumcenters alone) %.4f s, %.1f ns "
-                "a cell\n",
-                t, t == 1 ? "" : "s", floor_s, 1e9 * floor_s / double(queries));
-    std::printf("%-7s %9s %9s %9s %8s %8s %7s %9s %9s %8s %6s\n", "locator", "build_s",
-                "query_s", "total_s", "ns/query", "tests/q", "steps/q", "memory_MB", "vs_cgal",
-                "x_floor", "differ");
+    std::printf(
+        "\n%d thread%s; floor (reverse-advected circumcenters alone) %.4f s, %.1f ns "
+        "a cell\n",
+        t, t == 1 ? "" : "s", floor_s, 1e9 * floor_s / double(queries));
+    std::printf("%-7s %9s %9s %9s %8s %8s %7s %9s %9s %8s %6s\n", "locator", "build_s", "query_s",
+                "total_s", "ns/query", "tests/q", "steps/q", "memory_MB", "vs_cgal", "x_floor",
+                "differ");
     std::vector<Label> reference;
     double cgal_total = 0;
     for (const std::string& name : names) {
@@ -134,8 +136,9 @@ int bench_relabel(const BenchOptions& o) {
       RelabelStats stats;
       std::vector<Label> labels;
       size_t memory = 0;
+      // One locator rebuilt every run, as in the frame loop (its arrays keep their memory).
+      auto locator = make_locator(name, o.grid_density);
       for (int r = 0; r < o.repeat; ++r) {
-        auto locator = make_locator(name, o.grid_density);
         auto t0 = Clock::now();
         locator->build(old.points.positions, old.mesh);
         build_runs.push_back(name == "cgal" ? hierarchy_extra : seconds_since(t0));
@@ -164,15 +167,18 @@ int bench_relabel(const BenchOptions& o) {
                           {"multiple_of_floor", total / floor_s},
                           {"labels_differing_from_cgal", differ}};
       // CGAL's own orientation tests are not counted.
-      r["inside_tests_per_query"] =
-          name == "cgal" ? nlohmann::json(nullptr)
-                         : nlohmann::json(double(stats.inside_tests) / per_q);
+      r["inside_tests_per_query"] = name == "cgal"
+                                        ? nlohmann::json(nullptr)
+                                        : nlohmann::json(double(stats.inside_tests) / per_q);
       if (name == "walk") r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
-      std::printf("%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %9.1f %8.2fx %7.2fx %6zu\n",
-                  name.c_str(), build, query, total, 1e9 * total / per_q,
-                  name == "cgal" ? "-" : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
-                  name == "walk" ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str() : "-",
-                  double(memory) / 1e6, cgal_total / total, total / floor_s, differ);
+      std::printf(
+          "%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %9.1f %8.2fx %7.2fx %6zu\n", name.c_str(), build,
+          query, total, 1e9 * total / per_q,
+          name == "cgal" ? "-"
+                         : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
+          name == "walk" ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str()
+                         : "-",
+          double(memory) / 1e6, cgal_total / total, total / floor_s, differ);
       results.push_back(r);
     }
   }
@@ -202,8 +208,8 @@ int bench_frame(const BenchOptions& o) {
   nlohmann::json results = nlohmann::json::array();
   std::printf("scene %s, spacing %.5g, %d frames a run, median per frame\n", scene.name.c_str(),
               scene.spacing, o.frames);
-  std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion",
-              "remesh", "build", "relabel", "surface", "frame_s", "relabel%");
+  std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion", "remesh",
+              "build", "relabel", "surface", "frame_s", "relabel%");
   for (int t : o.threads) {
     omp_set_num_threads(t);
     for (const std::string& name : names) {
@@ -224,9 +230,8 @@ int bench_frame(const BenchOptions& o) {
       }
       nlohmann::json r = {{"locator", name}, {"threads", t}, {"cells", cells}};
       for (const auto& [k, v] : steps) r[k + "_s"] = median(v);
-      const double share =
-          (r["locator_build_s"].get<double>() + r["relabel_s"].get<double>()) /
-          r["frame_s"].get<double>();
+      const double share = (r["locator_build_s"].get<double>() + r["relabel_s"].get<double>()) /
+                           r["frame_s"].get<double>();
       r["relabel_share"] = share;
       std::printf("%-7s %7d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.1f%%\n", name.c_str(), t,
                   r["motion_s"].get<double>(), r["remesh_s"].get<double>(),
@@ -236,7 +241,9 @@ int bench_frame(const BenchOptions& o) {
       results.push_back(r);
     }
   }
-  write_json(o.json, {{"scene", scene.name}, {"spacing", scene.spacing}, {"frames", o.frames},
+  write_json(o.json, {{"scene", scene.name},
+                      {"spacing", scene.spacing},
+                      {"frames", o.frames},
                       {"results", results}});
   return 0;
 }

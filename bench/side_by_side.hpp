@@ -7,14 +7,14 @@
 namespace ddmesh {
 
 struct BenchOptions {
-  std::string scene = "torus";     // scene file or built-in name
-  double cells = 300000;           // target cell count; the spacing is scaled to reach it
-  std::vector<int> threads{1, 2};  // thread counts to measure
-  int repeat = 3;                  // runs per measurement; the median is reported
-  std::string json;                // write the results here too, if not empty
+  std::string scene = "torus";        // scene file or built-in name
+  double cells = 300000;              // target cell count; the spacing is scaled to reach it
+  std::vector<int> threads{1, 2};     // thread counts to measure
+  int repeat = 3;                     // runs per measurement; the median is reported
+  std::string json;                   // write the results here too, if not empty
   std::vector<std::string> locators;  // empty: every locator (brute only on small meshes)
-  int frames = 3;                  // bench frame: frames to run
-  double grid_density = 0;         // the grids' rho; 0: each grid's default
+  int frames = 3;                     // bench frame: frames to run
+  double grid_density = 0;            // the grids' rho; 0: each grid's default
 };
 
 // Relabels the same new frame with every locator, R times each, and reports build, query

@@ -98,7 +98,7 @@ void expect_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, 
 }
 
 void expect_all_match_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s) {
-  for (const std::string name : {"grid", "grid+", "walk", "cgal"}) {
+  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "cgal"}) {
     auto locator = make_locator(name);
     expect_matches_oracle(t, queries, s, *locator, name);
   }
@@ -187,7 +187,7 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
   RelabelStats sb;
   const auto expected = relabel(brute, labels, q, near, 1, &sb);
   EXPECT_GT(sb.outside, 0u);
-  for (const std::string name : {"grid", "grid+", "walk", "cgal"}) {
+  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "cgal"}) {
     auto locator = make_locator(name);
     locator->build(t.points, t.mesh);
     RelabelStats s1, s2;

@@ -26,8 +26,10 @@ Scene scene_of(json objects, double spacing = 0.06, json motion = {{"type", "rig
                      "test scene");
 }
 
-Simulation simulation_of(const Scene& s, const std::string& locator = "grid") {
-  return Simulation(initial_frame(s, 2), make_motion(s, "test scene"), make_locator(locator), 2);
+Simulation simulation_of(const Scene& s, const std::string& name = "grid") {
+  auto locator = make_locator(name);
+  const bool keep = locator->needs_triangulation();
+  return Simulation(initial_frame(s, 2, keep), make_motion(s, "test scene"), std::move(locator), 2);
 }
 
 void expect_closed_surface(const Scene& s, int euler, double analytic_volume) {
@@ -137,14 +139,19 @@ TEST(Relabel, IdentityDriftIsSmallAndReported) {
   EXPECT_TRUE(m.to_json().contains("identity_drift"));
 }
 
-TEST(Relabel, GridAndBruteForceRunsAreIdentical) {
+TEST(Relabel, EveryLocatorRunsTheSameFrames) {
   const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
                            0.1, {{"type", "jitter"}, {"jitter", 0.2}});
-  Simulation grid = simulation_of(s, "grid"), brute = simulation_of(s, "brute");
-  for (int k = 0; k < 3; ++k) {
-    grid.step();
+  Simulation brute = simulation_of(s, "brute");
+  std::vector<Simulation> others;
+  for (const char* name : {"cgal", "grid", "grid+", "walk", "walk-lagrange"})
+    others.push_back(simulation_of(s, name));
+  for (int k = 1; k <= 3; ++k) {
     brute.step();
-    ASSERT_EQ(grid.frame().mesh.labels, brute.frame().mesh.labels) << "frame " << k + 1;
+    for (auto& sim : others) {
+      sim.step();
+      ASSERT_EQ(sim.frame().mesh.labels, brute.frame().mesh.labels) << "frame " << k;
+    }
   }
 }
 

@@ -40,8 +40,7 @@ inline int orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
 // same points: det[b-a, c-a, q-a] = -det[A, B, C], filtered with Shewchuk's orient3d bound
 // for that form; exact on the points when the filter cannot decide. For callers that test
 // one query against several faces sharing vertices, and so subtract q once per vertex.
-inline int orientation_from_differences(Vec3 A, Vec3 B, Vec3 C, Vec3 a, Vec3 b, Vec3 c,
-                                        Vec3 q) {
+inline int orientation_from_differences(Vec3 A, Vec3 B, Vec3 C, Vec3 a, Vec3 b, Vec3 c, Vec3 q) {
   const double bc_x = B.y * C.z, cb_x = B.z * C.y;
   const double bc_y = B.z * C.x, cb_y = B.x * C.z;
   const double bc_z = B.x * C.y, cb_z = B.y * C.x;

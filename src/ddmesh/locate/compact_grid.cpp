@@ -8,6 +8,7 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/grid_coordinate.hpp"
 
 namespace ddmesh {
 
@@ -38,11 +39,7 @@ void CompactGrid::check_memory(double bytes, double grid_cells, uint64_t entries
 }
 
 int64_t CompactGrid::grid_coordinate(double p, int axis) const {
-  // Equations (3) and (4): floor((p_i - min_i) / S_i * M_i), clamped to the grid. The map is
-  // monotone in p under rounding, so a point inside a tetrahedron falls in a grid cell that
-  // the tetrahedron's bounding box was inserted into.
-  const double t = std::floor((p - lo_[axis]) * scale_[axis]);
-  return static_cast<int64_t>(std::fmin(std::fmax(t, 0.0), double(res_[axis] - 1)));
+  return ddmesh::grid_coordinate(p, lo_[axis], scale_[axis], res_[axis]);
 }
 
 void CompactGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {

@@ -9,6 +9,8 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/grid_coordinate.hpp"
+#include "ddmesh/locate/walk.hpp"
 
 namespace ddmesh {
 
@@ -32,9 +34,7 @@ FastGrid::FastGrid(double density) : density_(density) {
 }
 
 int64_t FastGrid::grid_coordinate(double p, int axis) const {
-  // As the compact grid: monotone in p, so a point in a tetrahedron maps into its range.
-  const double t = std::floor((p - lo_[axis]) * scale_[axis]);
-  return static_cast<int64_t>(std::fmin(std::fmax(t, 0.0), double(res_[axis] - 1)));
+  return ddmesh::grid_coordinate(p, lo_[axis], scale_[axis], res_[axis]);
 }
 
 template <typename Visit>
@@ -49,6 +49,21 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
   const int64_t y0 = grid_coordinate(pmin.y, 1), y1 = grid_coordinate(pmax.y, 1);
   const int64_t z0 = grid_coordinate(pmin.z, 2), z1 = grid_coordinate(pmax.z, 2);
   const bool single = x0 == x1 && y0 == y1 && z0 == z1;
+  if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > kMaxBoxCells) {
+    // A large tetrahedron: only the grid cells of its corners and its centroid, the walk
+    // reaches it from there.
+    std::array<uint64_t, 5> at;
+    const Vec3 centroid = 0.25 * (p[0] + p[1] + p[2] + p[3]);
+    for (int i = 0; i < 5; ++i) {
+      const Vec3 c = i < 4 ? p[i] : centroid;
+      at[i] = uint64_t((grid_coordinate(c.z, 2) * res_[1] + grid_coordinate(c.y, 1)) * res_[0] +
+                       grid_coordinate(c.x, 0));
+    }
+    std::sort(at.begin(), at.end());
+    for (int i = 0; i < 5; ++i)
+      if (i == 0 || at[i] != at[i - 1]) visit(at[i]);
+    return;
+  }
   // Outward face normals n and offsets n . a, for the plane test.
   std::array<Vec3, 4> n;
   std::array<double, 4> d, tol;
@@ -85,6 +100,8 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
 }
 
 void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+  positions_ = &positions;
+  mesh_ = &mesh;
   const int64_t N = int64_t(mesh.size());
   check_memory(double(N) * (sizeof(corners_[0]) + 16.0 * density_ + 12.0), size_t(N));
   lo_ = hi_ = positions.empty() ? Vec3{} : positions[0];
@@ -129,6 +146,11 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   for (int64_t i = 0; i < int64_t(M); ++i)
     if (C_[i + 1] - C_[i] > 1)
       std::sort(L_.begin() + int64_t(C_[i]), L_.begin() + int64_t(C_[i + 1]));
+  // Where a list is empty, a walk starts from the head of the last non-empty list before it.
+  start_.assign(M, N > 0 ? 0 : -1);
+  int32_t last = N > 0 ? 0 : -1;
+  for (uint64_t i = 0; i < M; ++i)
+    start_[i] = C_[i + 1] > C_[i] ? (last = int32_t(L_[C_[i]])) : last;
 }
 
 int32_t FastGrid::locate(Vec3 q, int32_t, LocateCounters& counters) const {
@@ -142,12 +164,14 @@ int32_t FastGrid::locate(Vec3 q, int32_t, LocateCounters& counters) const {
     ++counters.inside_tests;
     if (tetrahedron_contains(corners_[L_[k]], q)) return int32_t(L_[k]);
   }
-  return -1;
+  if (start_.empty() || start_[i] < 0) return -1;
+  // Not in a listed tetrahedron: a large one holds it, or none does. Walk from nearby.
+  return visibility_walk(*positions_, *mesh_, q, start_[i], counters).cell;
 }
 
 size_t FastGrid::memory_bytes() const {
   return corners_.capacity() * sizeof(corners_[0]) + C_.capacity() * sizeof(uint64_t) +
-         L_.capacity() * sizeof(uint32_t);
+         L_.capacity() * sizeof(uint32_t) + start_.capacity() * sizeof(int32_t);
 }
 
 }  // namespace ddmesh

@@ -7,18 +7,23 @@
 
 namespace ddmesh {
 
-// The compact grid's two arrays C and L (thesis chapter 3.1), with four changes:
-// - a tetrahedron goes only into the grid cells of its bounding box that are not wholly
-//   outside one of its four face planes (a conservative tetrahedron/box overlap test), so
-//   the large flat tetrahedra of surface-sampled meshes stop filling long lists;
+// The compact grid's two arrays C and L (thesis chapter 3.1), with these changes:
+// - a small tetrahedron (bounding box over at most kMaxBoxCells grid cells) goes only into
+//   the grid cells of its box that are not wholly outside one of its four face planes (a
+//   conservative tetrahedron/box overlap test); a large one only into the grid cells of its
+//   corners and centroid. The large flat tetrahedra of surface-sampled meshes no longer fill
+//   long lists, and the build does a bounded amount of work a tetrahedron;
+// - a query that no listed tetrahedron contains walks the mesh (visibility_walk) from the
+//   head of its grid cell's list, or of the last non-empty list before it: the answer stays
+//   exact, as a large tetrahedron or the outside is then close by;
 // - the four corners of each tetrahedron are copied side by side (96 bytes a cell), so an
 //   inside test reads one place in memory instead of four;
 // - the counting and filling loops run in parallel (atomic counters), each list sorted
 //   after, so that the grid is the same whatever the thread count;
-// - a default density rho of 2, tuned on this machine (docs/performance.md).
+// - a default density rho of 1, tuned on this machine (docs/performance.md).
 class FastGrid final : public PointLocator {
  public:
-  explicit FastGrid(double density = 2.0);
+  explicit FastGrid(double density = 1.0);
 
   void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
@@ -31,12 +36,17 @@ class FastGrid final : public PointLocator {
   template <typename Visit>
   void for_each_overlapped(size_t t, Visit&& visit) const;
 
+  static constexpr int64_t kMaxBoxCells = 8;  // larger boxes: corner and centroid cells only
+
   double density_;
+  const std::vector<Vec3>* positions_ = nullptr;
+  const TetMesh* mesh_ = nullptr;
   Vec3 lo_, hi_, scale_, cell_size_;
   std::array<int64_t, 3> res_{};
   std::vector<std::array<Vec3, 4>> corners_;  // #C tetrahedron corners
   std::vector<uint64_t> C_;                   // M + 1 offsets into L
   std::vector<uint32_t> L_;                   // tetrahedron lists
+  std::vector<int32_t> start_;                // M walk starts, for queries the lists miss
 };
 
 }  // namespace ddmesh

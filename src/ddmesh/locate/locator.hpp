@@ -49,7 +49,8 @@ std::vector<std::string> locator_names();
 //   walk   jump and walk: a visibility walk from a seed grid's cell
 //   walk-lagrange  a visibility walk from a cell of the query cell's old vertex
 //   brute  every cell tested, the oracle
-// grid_density is the grids' rho; 0 picks each grid's default (1 for grid, 2 for grid+).
+// grid_density is the grids' rho (M = rho N grid cells for N mesh cells); 0 picks each
+// one's default: 1 for grid (the thesis), 1 for grid+, 1/8 for the walks' seed grid.
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density = 0);
 
 }  // namespace ddmesh

@@ -5,31 +5,32 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/grid_coordinate.hpp"
 
 namespace ddmesh {
 
-WalkLocator::WalkLocator(Start start, double seed_ratio) : start_(start), seed_ratio_(seed_ratio) {
-  if (!(seed_ratio > 0) || !std::isfinite(seed_ratio))
-    throw InputError("the walk's seed ratio must be a positive number");
+WalkLocator::WalkLocator(Start start, double density) : start_(start), density_(density) {
+  if (!(density > 0) || !std::isfinite(density))
+    throw InputError("the walk's grid density must be a positive number");
 }
 
-WalkLocator::Walked WalkLocator::walk(Vec3 q, int32_t cell, LocateCounters& counters) const {
-  const auto& P = *positions_;
+WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3 q, int32_t cell,
+                           LocateCounters& counters) {
   int32_t from = -1;
   // Every step crosses a face toward the query, so a walk in a Delaunay mesh never revisits
   // a cell; the bound only guards against a mesh that is not Delaunay.
-  for (size_t visited = 0; visited <= mesh_->size(); ++visited) {
+  for (size_t visited = 0; visited <= mesh.size(); ++visited) {
     ++counters.inside_tests;
-    const auto& v = mesh_->cells[cell];
-    const auto& nb = mesh_->neighbors[cell];
+    const auto& v = mesh.cells[cell];
+    const auto& nb = mesh.neighbors[cell];
     const std::array<Vec3, 4> t = {P[v[0]], P[v[1]], P[v[2]], P[v[3]]};
     const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
     int exit = -1;
     for (int i = 0; i < 4 && exit < 0; ++i) {
       if (nb[i] == from && from >= 0) continue;  // the face just crossed: q is on this side
       const auto& f = kOutwardFace[i];
-      int side = orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]],
-                                              t[f[1]], q);
+      int side =
+          orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]], t[f[1]], q);
       if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
       if (side < 0) exit = i;
     }
@@ -40,8 +41,8 @@ WalkLocator::Walked WalkLocator::walk(Vec3 q, int32_t cell, LocateCounters& coun
     ++counters.walk_steps;
   }
   // Not reached on a Delaunay mesh; answer by testing every cell.
-  for (size_t c = 0; c < mesh_->size(); ++c) {
-    const auto& v = mesh_->cells[c];
+  for (size_t c = 0; c < mesh.size(); ++c) {
+    const auto& v = mesh.cells[c];
     ++counters.inside_tests;
     if (tetrahedron_contains({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, q))
       return {int32_t(c), int32_t(c)};
@@ -50,12 +51,10 @@ WalkLocator::Walked WalkLocator::walk(Vec3 q, int32_t cell, LocateCounters& coun
 }
 
 size_t WalkLocator::grid_index(Vec3 q) const {
-  int64_t g[3];
-  for (int i = 0; i < 3; ++i) {
-    const double t = std::floor((q[i] - lo_[i]) * scale_[i]);
-    g[i] = int64_t(std::fmin(std::fmax(t, 0.0), double(res_[i] - 1)));  // NaN goes to 0
-  }
-  return size_t((g[2] * res_[1] + g[1]) * res_[0] + g[0]);
+  return size_t((grid_coordinate(q.z, lo_.z, scale_.z, res_[2]) * res_[1] +
+                 grid_coordinate(q.y, lo_.y, scale_.y, res_[1])) *
+                    res_[0] +
+                grid_coordinate(q.x, lo_.x, scale_.x, res_[0]));
 }
 
 void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
@@ -78,7 +77,7 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
   }
   const Vec3 S = hi - lo_;
   const double volume = std::max(S.x * S.y * S.z, 1e-300);
-  const double k = std::cbrt(std::max(1.0, double(n) / seed_ratio_) / volume);
+  const double k = std::cbrt(std::max(1.0, double(n) * density_) / volume);
   for (int i = 0; i < 3; ++i) {
     res_[i] = std::clamp<int64_t>(std::llround(S[i] * k), 1, 1 << 20);
     scale_[i] = S[i] > 0 ? double(res_[i]) / S[i] : 0.0;
@@ -96,7 +95,8 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
   int32_t at = 0;
   for (int64_t z = 0; z < res_[2]; ++z)
     for (int64_t y = 0; y < res_[1]; ++y)
-      seeds_[size_t((z * res_[1] + y) * res_[0])] = at = walk(center(0, y, z), at, ignored).last;
+      seeds_[size_t((z * res_[1] + y) * res_[0])] = at =
+          visibility_walk(positions, mesh, center(0, y, z), at, ignored).last;
   const int64_t rows = res_[1] * res_[2];
 #pragma omp parallel for schedule(dynamic, 16)
   for (int64_t row = 0; row < rows; ++row) {
@@ -104,7 +104,7 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
     int32_t seed = seeds_[size_t(row * res_[0])];
     for (int64_t x = 1; x < res_[0]; ++x)
       seeds_[size_t(row * res_[0] + x)] = seed =
-          walk(center(x, row % res_[1], row / res_[1]), seed, c).last;
+          visibility_walk(positions, mesh, center(x, row % res_[1], row / res_[1]), seed, c).last;
   }
 }
 
@@ -112,7 +112,7 @@ int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counter
   if (seeds_.empty() || !is_finite(q)) return -1;
   const bool lagrangian = start_ == Start::kLagrangian && near_vertex >= 0;
   const int32_t start = lagrangian ? vertex_cell_[near_vertex] : seeds_[grid_index(q)];
-  return walk(q, start, counters).cell;
+  return visibility_walk(*positions_, *mesh_, q, start, counters).cell;
 }
 
 size_t WalkLocator::memory_bytes() const {

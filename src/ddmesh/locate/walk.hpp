@@ -7,13 +7,24 @@
 
 namespace ddmesh {
 
+// Where a visibility walk ended: the cell containing the query, or -1; and the last cell it
+// visited (a hull cell when the query is outside).
+struct WalkResult {
+  int32_t cell;
+  int32_t last;
+};
+
+// Walks from `start` to the cell containing q (see WalkLocator).
+WalkResult visibility_walk(const std::vector<Vec3>& positions, const TetMesh& mesh, Vec3 q,
+                           int32_t start, LocateCounters& counters);
+
 // A visibility walk (Devillers, Pion & Teillaud 2002, "Walking in a triangulation"): from
 // the current cell, cross a face whose plane separates it from the query, until no face
 // does (the cell contains the query) or the walk leaves the hull (no cell does). In a
 // Delaunay triangulation such a walk always ends. Each visited cell counts as an inside
 // test, each move as a walk step. Two ways to pick the start cell:
 // - kJump ("walk"): jump and walk (Muecke, Saias & Zhu 1996) over a uniform grid of about
-//   one grid cell per `seed_ratio` mesh cells, each grid cell holding the mesh cell that
+//   M = density * N grid cells for N mesh cells, each grid cell holding the mesh cell that
 //   contains its center; the walk starts from the grid cell of the query.
 // - kLagrangian ("walk-lagrange"): a cell incident to near_vertex, the Lagrangian
 //   correspondence between frames (a vertex of the query's new cell was a vertex of the old
@@ -21,22 +32,17 @@ namespace ddmesh {
 class WalkLocator final : public PointLocator {
  public:
   enum class Start { kJump, kLagrangian };
-  explicit WalkLocator(Start start = Start::kJump, double seed_ratio = 2.0);
+  explicit WalkLocator(Start start = Start::kJump, double density = 0.125);
 
   void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   size_t memory_bytes() const override;
 
  private:
-  struct Walked {
-    int32_t cell;  // the cell containing q, or -1
-    int32_t last;  // the last cell visited (a hull cell when q is outside)
-  };
-  Walked walk(Vec3 q, int32_t start, LocateCounters& counters) const;
   size_t grid_index(Vec3 q) const;
 
   Start start_;
-  double seed_ratio_;
+  double density_;
   const std::vector<Vec3>* positions_ = nullptr;
   const TetMesh* mesh_ = nullptr;
   std::vector<int32_t> vertex_cell_;  // #V a cell incident to each vertex (kLagrangian)
