@@ -214,8 +214,9 @@ int bench_frame(const BenchOptions& o) {
     omp_set_num_threads(t);
     for (const std::string& name : names) {
       auto locator = make_locator(name, o.grid_density);
-      Simulation sim(initial_frame(scene, t, locator->needs_triangulation()),
-                     make_motion(scene, o.scene), std::move(locator), t);
+      const bool keep = locator->needs_triangulation();
+      Simulation sim(initial_frame(scene, t, keep), make_motion(scene, o.scene), std::move(locator),
+                     t);
       std::map<std::string, std::vector<double>> steps;
       size_t cells = 0;
       for (int f = 0; f < o.frames; ++f) {

@@ -61,25 +61,20 @@ std::vector<int32_t> near_old_vertices(const TetMesh& mesh, const std::vector<in
 std::vector<Label> relabel(const PointLocator& locator, const std::vector<Label>& old_labels,
                            const std::vector<Vec3>& queries, const std::vector<int32_t>& near,
                            int threads, RelabelStats* stats) {
+  LocateCounters counters;
+  const std::vector<int32_t> cells = locator.locate_all(queries, near, threads, counters);
   const int64_t n = int64_t(queries.size());
   std::vector<Label> labels(n);
-  uint64_t tests = 0, steps = 0, outside = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside)
-  {
-    LocateCounters counters;
-#pragma omp for schedule(dynamic, 4096)
-    for (int64_t q = 0; q < n; ++q) {
-      const int32_t cell = locator.locate(queries[q], near.empty() ? -1 : near[q], counters);
-      if (cell < 0) ++outside;
-      labels[q] = cell < 0 ? kAir : old_labels[cell];
-    }
-    tests += counters.inside_tests;
-    steps += counters.walk_steps;
+  uint64_t outside = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : outside)
+  for (int64_t q = 0; q < n; ++q) {
+    outside += cells[q] < 0;
+    labels[q] = cells[q] < 0 ? kAir : old_labels[cells[q]];
   }
   if (stats) {
     stats->queries += uint64_t(n);
-    stats->inside_tests += tests;
-    stats->walk_steps += steps;
+    stats->inside_tests += counters.inside_tests;
+    stats->walk_steps += counters.walk_steps;
     stats->outside += outside;
   }
   return labels;

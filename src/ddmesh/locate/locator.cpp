@@ -9,6 +9,26 @@
 
 namespace ddmesh {
 
+std::vector<int32_t> PointLocator::locate_all(const std::vector<Vec3>& queries,
+                                              const std::vector<int32_t>& near, int threads,
+                                              LocateCounters& counters) const {
+  const int64_t n = int64_t(queries.size());
+  std::vector<int32_t> cells(n);
+  uint64_t tests = 0, steps = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
+  {
+    LocateCounters local;
+#pragma omp for schedule(dynamic, 4096)
+    for (int64_t q = 0; q < n; ++q)
+      cells[q] = locate(queries[q], near.empty() ? -1 : near[q], local);
+    tests += local.inside_tests;
+    steps += local.walk_steps;
+  }
+  counters.inside_tests += tests;
+  counters.walk_steps += steps;
+  return cells;
+}
+
 std::vector<std::string> locator_names() {
   return {"cgal", "grid", "grid+", "walk", "walk-lagrange", "brute"};
 }

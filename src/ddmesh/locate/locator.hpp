@@ -32,6 +32,13 @@ class PointLocator {
   // that cannot use it ignore it. Safe to call from several threads at once after build().
   virtual int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const = 0;
 
+  // locate() for every query, on `threads` threads: cells[i] answers queries[i], near[i]
+  // being its near vertex (near may be empty). A locator may interleave the queries'
+  // work; the cells do not depend on the order nor on the thread count.
+  virtual std::vector<int32_t> locate_all(const std::vector<Vec3>& queries,
+                                          const std::vector<int32_t>& near, int threads,
+                                          LocateCounters& counters) const;
+
   // Bytes held by the locator's own index (not counting the mesh).
   virtual size_t memory_bytes() const = 0;
 

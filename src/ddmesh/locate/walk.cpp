@@ -108,11 +108,115 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
   }
 }
 
+int32_t WalkLocator::start_cell(Vec3 q, int32_t near_vertex) const {
+  const bool lagrangian = start_ == Start::kLagrangian && near_vertex >= 0;
+  return lagrangian ? vertex_cell_[near_vertex] : seeds_[grid_index(q)];
+}
+
 int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const {
   if (seeds_.empty() || !is_finite(q)) return -1;
-  const bool lagrangian = start_ == Start::kLagrangian && near_vertex >= 0;
-  const int32_t start = lagrangian ? vertex_cell_[near_vertex] : seeds_[grid_index(q)];
-  return visibility_walk(*positions_, *mesh_, q, start, counters).cell;
+  return visibility_walk(*positions_, *mesh_, q, start_cell(q, near_vertex), counters).cell;
+}
+
+namespace {
+
+// Where one interleaved walk is: its query, its cell, the cell it came from, and, once the
+// cell's vertices and neighbors are read, those.
+struct Lane {
+  int64_t query = -1;
+  int32_t cell = -1, from = -1;
+  bool read = false;
+  std::array<uint32_t, 4> v;
+  std::array<int32_t, 4> nb;
+  size_t visited = 0;
+};
+
+constexpr int kLanes = 8;
+
+}  // namespace
+
+std::vector<int32_t> WalkLocator::locate_all(const std::vector<Vec3>& queries,
+                                             const std::vector<int32_t>& near, int threads,
+                                             LocateCounters& counters) const {
+  const int64_t n = int64_t(queries.size());
+  std::vector<int32_t> cells(n, -1);
+  if (seeds_.empty()) return cells;
+  const auto& P = *positions_;
+  const auto& mesh = *mesh_;
+  constexpr int64_t kChunk = 4096;
+  uint64_t tests = 0, steps = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
+  {
+    LocateCounters local;
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t begin = 0; begin < n; begin += kChunk) {
+      const int64_t end = std::min(n, begin + kChunk);
+      int64_t next = begin;
+      std::array<Lane, kLanes> lanes;
+      // Gives a lane its next finite query, if any is left.
+      auto take = [&](Lane& lane) {
+        lane.query = -1;
+        while (next < end && !is_finite(queries[next])) ++next;
+        if (next == end) return;
+        lane.query = next++;
+        lane.cell = start_cell(queries[lane.query], near.empty() ? -1 : near[lane.query]);
+        lane.from = -1;
+        lane.read = false;
+        lane.visited = 0;
+        __builtin_prefetch(&mesh.cells[lane.cell]);
+        __builtin_prefetch(&mesh.neighbors[lane.cell]);
+      };
+      for (Lane& lane : lanes) take(lane);
+      for (int active = kLanes; active > 0;) {
+        active = 0;
+        for (Lane& lane : lanes) {
+          if (lane.query < 0) continue;
+          ++active;
+          if (!lane.read) {  // read the cell and prefetch its corners for the next turn
+            lane.v = mesh.cells[lane.cell];
+            lane.nb = mesh.neighbors[lane.cell];
+            for (uint32_t k : lane.v) __builtin_prefetch(&P[k]);
+            lane.read = true;
+            continue;
+          }
+          const Vec3 q = queries[lane.query];
+          if (++lane.visited > mesh.size()) {  // not a Delaunay mesh: the plain walk decides
+            cells[lane.query] = visibility_walk(P, mesh, q, lane.cell, local).cell;
+            take(lane);
+            continue;
+          }
+          ++local.inside_tests;
+          const std::array<Vec3, 4> t = {P[lane.v[0]], P[lane.v[1]], P[lane.v[2]], P[lane.v[3]]};
+          const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
+          int exit = -1;
+          for (int i = 0; i < 4 && exit < 0; ++i) {
+            if (lane.nb[i] == lane.from && lane.from >= 0) continue;
+            const auto& f = kOutwardFace[i];
+            int side = orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]],
+                                                    t[f[1]], q);
+            if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
+            if (side < 0) exit = i;
+          }
+          if (exit < 0 || lane.nb[exit] < 0) {
+            cells[lane.query] = exit < 0 ? lane.cell : -1;
+            take(lane);
+            continue;
+          }
+          lane.from = lane.cell;
+          lane.cell = lane.nb[exit];
+          lane.read = false;
+          ++local.walk_steps;
+          __builtin_prefetch(&mesh.cells[lane.cell]);
+          __builtin_prefetch(&mesh.neighbors[lane.cell]);
+        }
+      }
+    }
+    tests += local.inside_tests;
+    steps += local.walk_steps;
+  }
+  counters.inside_tests += tests;
+  counters.walk_steps += steps;
+  return cells;
 }
 
 size_t WalkLocator::memory_bytes() const {
