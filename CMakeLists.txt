@@ -15,6 +15,8 @@ endif()
 option(DDMESH_TESTS "Build the tests" ON)
 
 find_package(CGAL REQUIRED)
+find_package(TBB REQUIRED)
+include(CGAL_TBB_support)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -54,7 +56,8 @@ set_target_properties(ddmesh_lib PROPERTIES OUTPUT_NAME ddmesh)
 target_include_directories(ddmesh_lib PUBLIC src)
 target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}")
 target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
-target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX
+                                        nlohmann_json::nlohmann_json)
 
 add_executable(ddmesh apps/ddmesh.cpp bench/side_by_side.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib CLI11::CLI11)

@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
       "relabel", "relabel the same frame with every locator and compare with cgal");
   auto* bench_frame = bench_cmd->add_subcommand(
       "frame", "time whole frames with the cgal pipeline and with the other locators");
-  for (auto* cmd : {bench_relabel, bench_frame}) {
+  auto* bench_remesh = bench_cmd->add_subcommand(
+      "remesh", "triangulate the same points serially and with CGAL's Parallel_tag");
+  for (auto* cmd : {bench_relabel, bench_frame, bench_remesh}) {
     cmd->add_option("--scene", bench.scene, "scene file or built-in name (torus, cube, ...)");
     cmd->add_option("--cells", bench.cells, "target cell count (the spacing is scaled)")
         ->check(CLI::Range(100.0, 2e8));
@@ -68,6 +70,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--grid-density", bench.grid_density, "the grids' rho (default: each's own)")
         ->check(CLI::PositiveNumber);
   }
+  bench_relabel->add_option("--warmup", bench.warmup, "frames run before the measured one")
+      ->check(CLI::Range(0, 1000));
   bench_frame->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
 
   try {
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("scenes")) return list_scenes();
     if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
+    if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);
     const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
     const std::string dir = ddmesh::run_simulation(scene, scene_arg, run);
     if (!run.quiet)

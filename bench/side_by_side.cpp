@@ -73,11 +73,16 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 int bench_relabel(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
   omp_set_num_threads(*std::max_element(o.threads.begin(), o.threads.end()));
-  std::printf("scene %s, spacing %.5g: building frame 0...\n", scene.name.c_str(), scene.spacing);
+  std::printf("scene %s, spacing %.5g: frame 0 and %d warm-up frame%s...\n", scene.name.c_str(),
+              scene.spacing, o.warmup, o.warmup == 1 ? "" : "s");
   std::fflush(stdout);
-  const Frame old = initial_frame(scene, 2, /*keep_triangulation=*/true);
-  auto motion = make_motion(scene, o.scene);
-  const MovedPoints moved = motion->advance(old, 1);
+  // Frame 0's samples lie on the surfaces, an atypical start: the measured step is the one
+  // after `warmup` frames of the cgal pipeline (which keeps the CGAL triangulation).
+  Simulation warm(initial_frame(scene, 2, /*keep_triangulation=*/true), make_motion(scene, o.scene),
+                  make_locator("cgal"), 2);
+  for (int k = 0; k < o.warmup; ++k) warm.step();
+  const Frame& old = warm.frame();
+  const MovedPoints moved = make_motion(scene, o.scene)->advance(old, warm.index() + 1);
 
   // The new frame, triangulated both ways: the hierarchy is what the cgal pipeline pays for.
   std::vector<double> compact_s, hierarchy_s;
@@ -95,7 +100,8 @@ int bench_relabel(const BenchOptions& o) {
   const double hierarchy_extra = std::max(0.0, median(hierarchy_s) - median(compact_s));
   const TetMesh& mesh = next.mesh;
   const size_t queries = mesh.size();
-  const auto near = near_old_vertices(mesh, old_indices(old.points, moved.points), 2);
+  const auto near =
+      near_old_vertices(mesh, old_indices(old.points, moved.points), 2);  // for walk-lagrange
 
   std::vector<std::string> names = o.locators;
   if (names.empty()) {
@@ -185,6 +191,7 @@ int bench_relabel(const BenchOptions& o) {
   std::printf("\ncgal build_s: the extra remesh time the Delaunay hierarchy costs (%.3f s).\n",
               hierarchy_extra);
   nlohmann::json out = {{"scene", scene.name},
+                        {"warmup_frames", o.warmup},
                         {"spacing", scene.spacing},
                         {"cells", old.mesh.size()},
                         {"queries", queries},
@@ -245,6 +252,48 @@ int bench_frame(const BenchOptions& o) {
   write_json(o.json, {{"scene", scene.name},
                       {"spacing", scene.spacing},
                       {"frames", o.frames},
+                      {"results", results}});
+  return 0;
+}
+
+int bench_remesh(const BenchOptions& o) {
+  const Scene scene = scaled_scene(o.scene, o.cells);
+  const Frame old = initial_frame(scene, 2);
+  const MovedPoints moved = make_motion(scene, o.scene)->advance(old, 1);
+  const auto& P = moved.points.positions;
+  std::vector<double> serial;
+  size_t cells = 0;
+  for (int r = 0; r < o.repeat; ++r) {
+    const auto t0 = Clock::now();
+    cells = delaunay_tetrahedralize(P).mesh.size();
+    serial.push_back(seconds_since(t0));
+  }
+  std::printf("scene %s: %zu points, %zu cells; serial remesh %.3f s (median of %d)\n",
+              scene.name.c_str(), P.size(), cells, median(serial), o.repeat);
+  nlohmann::json results = nlohmann::json::array();
+  for (int t : o.threads)
+    for (int grid : {10, 50, 100}) {
+      std::vector<double> runs;
+      size_t parallel_cells = 0;
+      for (int r = 0; r < o.repeat; ++r) {
+        const auto t0 = Clock::now();
+        parallel_cells = delaunay_tetrahedralize_parallel(P, t, grid).mesh.size();
+        runs.push_back(seconds_since(t0));
+      }
+      const double s = median(runs);
+      std::printf("Parallel_tag, %d thread%s, lock grid %3d: %.3f s, %.2fx serial%s\n", t,
+                  t == 1 ? " " : "s", grid, s, median(serial) / s,
+                  parallel_cells == cells ? "" : " (cell count differs!)");
+      results.push_back({{"threads", t},
+                         {"lock_grid", grid},
+                         {"seconds", s},
+                         {"speedup_vs_serial", median(serial) / s},
+                         {"cells", parallel_cells}});
+    }
+  write_json(o.json, {{"scene", scene.name},
+                      {"points", P.size()},
+                      {"cells", cells},
+                      {"serial_s", median(serial)},
                       {"results", results}});
   return 0;
 }

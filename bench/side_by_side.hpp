@@ -14,6 +14,7 @@ struct BenchOptions {
   std::string json;                   // write the results here too, if not empty
   std::vector<std::string> locators;  // empty: every locator (brute only on small meshes)
   int frames = 3;                     // bench frame: frames to run
+  int warmup = 2;                     // bench relabel: frames run before the measured one
   double grid_density = 0;            // the grids' rho; 0: each grid's default
 };
 
@@ -24,5 +25,8 @@ int bench_relabel(const BenchOptions& options);
 // Runs whole frames with the Tychonievich & Jones pipeline (`cgal`) and with the other
 // locators, and reports the median time of each step and the relabel step's share.
 int bench_frame(const BenchOptions& options);
+
+// Triangulates the same moved points serially and with CGAL's parallel insertion.
+int bench_remesh(const BenchOptions& options);
 
 }  // namespace ddmesh

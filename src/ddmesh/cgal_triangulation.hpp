@@ -8,6 +8,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <CGAL/Spatial_lock_grid_3.h>
+#endif
 
 #include "ddmesh/mesh.hpp"
 
@@ -24,6 +27,13 @@ using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using CompactDelaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
 // With the Delaunay hierarchy (Devillers 2002): what Tychonievich & Jones located with.
 using HierarchyDelaunay = CGAL::Delaunay_triangulation_3<K, Tds, CGAL::Fast_location>;
+#ifdef CGAL_LINKED_WITH_TBB
+// CGAL's parallel insertion (TBB threads, a spatial grid of locks).
+using ParallelTds = CGAL::Triangulation_data_structure_3<Vb, Cb, CGAL::Parallel_tag>;
+using ParallelDelaunay =
+    CGAL::Delaunay_triangulation_3<K, ParallelTds, CGAL::Default,
+                                   CGAL::Spatial_lock_grid_3<CGAL::Tag_priority_blocking>>;
+#endif
 }  // namespace cgal
 
 struct CgalTriangulation {

@@ -1,7 +1,12 @@
 #include "ddmesh/delaunay.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
 
 #include "ddmesh/cgal_triangulation.hpp"
 #include "ddmesh/error.hpp"
@@ -69,6 +74,25 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
   Tetrahedralization out = triangulate(kept->dt, positions);
   out.mesh.triangulation = std::move(kept);
   return out;
+}
+
+Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& positions, int threads,
+                                                    int lock_grid) {
+#ifdef CGAL_LINKED_WITH_TBB
+  Vec3 lo = positions.empty() ? Vec3{} : positions[0], hi = lo;
+  for (const Vec3& p : positions) {
+    lo = min(lo, p);
+    hi = max(hi, p);
+  }
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  cgal::ParallelDelaunay::Lock_data_structure locks(
+      CGAL::Bbox_3(lo.x, lo.y, lo.z, hi.x, hi.y, hi.z), lock_grid);
+  cgal::ParallelDelaunay dt(&locks);
+  return triangulate(dt, positions);
+#else
+  (void)positions, (void)threads, (void)lock_grid;
+  throw std::runtime_error("ddmesh was built without TBB: no parallel triangulation");
+#endif
 }
 
 }  // namespace ddmesh

@@ -23,4 +23,12 @@ struct Tetrahedralization {
 Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
                                            bool keep_triangulation = false);
 
+// The same with CGAL's parallel insertion (Parallel_tag) on `threads` TBB threads and a
+// lock grid of lock_grid^3 cells over the points' bounding box. The cells are the same
+// Delaunay cells, but their order varies from run to run: ddmesh measures it (bench
+// remesh) and does not remesh with it, as its outputs must not depend on scheduling.
+// Throws std::runtime_error when ddmesh was built without TBB.
+Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& positions, int threads,
+                                                    int lock_grid = 50);
+
 }  // namespace ddmesh

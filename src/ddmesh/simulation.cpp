@@ -147,9 +147,12 @@ double Simulation::identity_drift() {
   const auto& P = frame_.points.positions;
   locator_->build(P, frame_.mesh);
   const auto queries = reverse_advected_circumcenters(P, P, frame_.mesh, threads_);
-  std::vector<int32_t> same(P.size());
-  std::iota(same.begin(), same.end(), 0);
-  const auto near = near_old_vertices(frame_.mesh, same, threads_);
+  std::vector<int32_t> near;
+  if (locator_->uses_near_vertex()) {
+    std::vector<int32_t> same(P.size());
+    std::iota(same.begin(), same.end(), 0);
+    near = near_old_vertices(frame_.mesh, same, threads_);
+  }
   const auto labels = relabel(*locator_, frame_.mesh.labels, queries, near, threads_, nullptr);
   size_t differ = 0;
   for (size_t c = 0; c < labels.size(); ++c) differ += labels[c] != frame_.mesh.labels[c];
@@ -181,7 +184,10 @@ FrameMetrics Simulation::step() {
   RelabelStats stats;
   const auto queries =
       reverse_advected_circumcenters(moved.points.positions, moved.previous, tet.mesh, threads_);
-  const auto near = near_old_vertices(tet.mesh, old_indices(frame_.points, moved.points), threads_);
+  const auto near =
+      locator_->uses_near_vertex()
+          ? near_old_vertices(tet.mesh, old_indices(frame_.points, moved.points), threads_)
+          : std::vector<int32_t>{};
   tet.mesh.labels = relabel(*locator_, frame_.mesh.labels, queries, near, threads_, &stats);
   t.relabel = clock.lap();
 

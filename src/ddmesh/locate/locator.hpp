@@ -44,6 +44,9 @@ class PointLocator {
 
   // Whether build() needs the mesh's CGAL triangulation (TetMesh::triangulation).
   virtual bool needs_triangulation() const { return false; }
+
+  // Whether locate() uses near_vertex (otherwise relabeling need not compute it).
+  virtual bool uses_near_vertex() const { return false; }
 };
 
 // Names accepted by make_locator, for the command line's --locator.

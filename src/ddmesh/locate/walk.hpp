@@ -42,6 +42,7 @@ class WalkLocator final : public PointLocator {
                                   const std::vector<int32_t>& near, int threads,
                                   LocateCounters& counters) const override;
   size_t memory_bytes() const override;
+  bool uses_near_vertex() const override { return start_ == Start::kLagrangian; }
 
  private:
   size_t grid_index(Vec3 q) const;
