@@ -105,7 +105,7 @@ int bench_relabel(const BenchOptions& o) {
 
   std::vector<std::string> names = o.locators;
   if (names.empty()) {
-    names = {"cgal", "grid", "grid+", "walk"};
+    names = {"cgal", "grid", "grid+", "walk", "walk-lagrange"};
     if (queries <= 30000) names.push_back("brute");
   }
   if (std::find(names.begin(), names.end(), "cgal") == names.end())

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -187,4 +188,29 @@ TEST(Cli, RefusesAnOutputFolderHoldingSomethingElse) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(fs::exists(d / "out" / "thesis.tex"));
   EXPECT_FALSE(fs::exists(d / "out" / "frames"));
+}
+
+TEST(Cli, BenchRelabelComparesEveryLocatorWithCgal) {
+  const fs::path d = temp_dir("bench");
+  const fs::path json = d / "bench.json";
+  const Result r =
+      run("bench relabel --scene sphere --cells 8000 --repeat 1 --warmup 1 "
+          "--threads 1,2 --json " +
+          json.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_GT(j.at("queries").get<int>(), 1000);
+  EXPECT_GT(j.at("floor_s").get<double>(), 0);
+  std::set<std::string> seen;
+  for (const auto& row : j.at("results")) {
+    const std::string name = row.at("locator");
+    seen.insert(name + "/" + std::to_string(row.at("threads").get<int>()));
+    EXPECT_EQ(row.at("labels_differing_from_cgal").get<int>(), 0) << name;
+    EXPECT_GT(row.at("total_s").get<double>(), 0) << name;
+    for (const char* k : {"build_s", "query_s", "ns_per_query", "memory_bytes", "speedup_vs_cgal"})
+      EXPECT_TRUE(row.contains(k)) << name << " " << k;
+  }
+  for (const char* name : {"cgal", "grid", "grid+", "walk", "walk-lagrange", "brute"})
+    for (const char* t : {"1", "2"})
+      EXPECT_EQ(seen.count(std::string(name) + "/" + t), 1u) << name << " " << t;
 }

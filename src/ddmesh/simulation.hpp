@@ -69,7 +69,7 @@ struct RunOptions {
   int frames = -1;      // -1: the scene's
   std::string out_dir;  // empty: out/<scene name>
   int threads = 1;
-  std::string locator = "grid";
+  std::string locator = "walk";
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
 };
