@@ -160,14 +160,16 @@ TEST(CompactGrid, ThesisLayoutOfArrays) {
   EXPECT_GE(grid.list_entries(), t.mesh.size());  // every tetrahedron is in one list at least
 }
 
-TEST(CompactGrid, RefusesAGridThatWouldNotFitInMemory) {
+TEST(Locators, RefuseAGridThatWouldNotFitInMemory) {
   const TestMesh t = random_mesh(200, 11, false);
-  CompactGrid grid(1e12);
-  try {
-    grid.build(t.points, t.mesh);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("compact grid"), std::string::npos) << e.what();
+  for (const std::string name : {"grid", "grid+", "walk"}) {
+    auto locator = make_locator(name, 1e12);
+    try {
+      locator->build(t.points, t.mesh);
+      FAIL() << name << ": expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("memory"), std::string::npos) << e.what();
+    }
   }
 }
 

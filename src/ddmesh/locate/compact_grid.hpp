@@ -4,6 +4,7 @@
 #include <array>
 
 #include "ddmesh/locate/locator.hpp"
+#include "ddmesh/locate/uniform_grid.hpp"
 
 namespace ddmesh {
 
@@ -21,21 +22,19 @@ class CompactGrid final : public PointLocator {
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   size_t memory_bytes() const override;
 
-  std::array<int64_t, 3> resolution() const { return res_; }
+  std::array<int64_t, 3> resolution() const { return grid_.res; }
   uint64_t list_entries() const { return L_.size(); }
 
  private:
-  int64_t grid_coordinate(double p, int axis) const;
   // Throws InputError when `bytes` exceed half the machine's memory.
-  void check_memory(double bytes, double grid_cells, uint64_t entries);
+  void check_memory(double bytes, double grid_cells, uint64_t entries) const;
 
   double density_;
   const std::vector<Vec3>* positions_ = nullptr;
   const TetMesh* mesh_ = nullptr;
-  Vec3 lo_, hi_, scale_;          // bounding box and M_i / S_i per axis
-  std::array<int64_t, 3> res_{};  // M_x, M_y, M_z
-  std::vector<uint64_t> C_;       // M + 1 offsets into L
-  std::vector<uint32_t> L_;       // tetrahedron lists
+  UniformGrid grid_;
+  std::vector<uint64_t> C_;  // M + 1 offsets into L
+  std::vector<uint32_t> L_;  // tetrahedron lists
 };
 
 }  // namespace ddmesh

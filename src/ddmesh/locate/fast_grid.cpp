@@ -1,7 +1,5 @@
 #include "ddmesh/locate/fast_grid.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -9,32 +7,13 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
-#include "ddmesh/locate/grid_coordinate.hpp"
 #include "ddmesh/locate/walk.hpp"
 
 namespace ddmesh {
 
-namespace {
-
-void check_memory(double bytes, size_t cells) {
-  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  const double budget = pages > 0 && page > 0 ? double(pages) * double(page) / 2 : 1e10;
-  if (bytes <= budget) return;
-  std::ostringstream msg;
-  msg << "grid+: " << cells << " tetrahedra would need " << std::llround(bytes / (1 << 20))
-      << " MiB, more than half of this machine's memory";
-  throw InputError(msg.str());
-}
-
-}  // namespace
-
 FastGrid::FastGrid(double density) : density_(density) {
   if (!(density > 0) || !std::isfinite(density))
     throw InputError("grid density rho must be a positive number");
-}
-
-int64_t FastGrid::grid_coordinate(double p, int axis) const {
-  return ddmesh::grid_coordinate(p, lo_[axis], scale_[axis], res_[axis]);
 }
 
 template <typename Visit>
@@ -45,9 +24,9 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
     pmin = min(pmin, p[i]);
     pmax = max(pmax, p[i]);
   }
-  const int64_t x0 = grid_coordinate(pmin.x, 0), x1 = grid_coordinate(pmax.x, 0);
-  const int64_t y0 = grid_coordinate(pmin.y, 1), y1 = grid_coordinate(pmax.y, 1);
-  const int64_t z0 = grid_coordinate(pmin.z, 2), z1 = grid_coordinate(pmax.z, 2);
+  const int64_t x0 = grid_.coordinate(pmin.x, 0), x1 = grid_.coordinate(pmax.x, 0);
+  const int64_t y0 = grid_.coordinate(pmin.y, 1), y1 = grid_.coordinate(pmax.y, 1);
+  const int64_t z0 = grid_.coordinate(pmin.z, 2), z1 = grid_.coordinate(pmax.z, 2);
   const bool single = x0 == x1 && y0 == y1 && z0 == z1;
   if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > kMaxBoxCells) {
     // A large tetrahedron: only the grid cells of its corners and its centroid, the walk
@@ -55,9 +34,7 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
     std::array<uint64_t, 5> at;
     const Vec3 centroid = 0.25 * (p[0] + p[1] + p[2] + p[3]);
     for (int i = 0; i < 5; ++i) {
-      const Vec3 c = i < 4 ? p[i] : centroid;
-      at[i] = uint64_t((grid_coordinate(c.z, 2) * res_[1] + grid_coordinate(c.y, 1)) * res_[0] +
-                       grid_coordinate(c.x, 0));
+      at[i] = grid_.index(i < 4 ? p[i] : centroid);
     }
     std::sort(at.begin(), at.end());
     for (int i = 0; i < 5; ++i)
@@ -74,19 +51,17 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
       d[i] = dot(n[i], p[f[0]]);
       // Rounding of n, d and the box: a relative 1e-10 is far above it.
       const double scale = std::fabs(p[f[0]].x) + std::fabs(p[f[0]].y) + std::fabs(p[f[0]].z) +
-                           norm(cell_size_) + norm(pmax - pmin);
+                           norm(grid_.cell_size) + norm(pmax - pmin);
       tol[i] = 1e-10 * (std::fabs(n[i].x) + std::fabs(n[i].y) + std::fabs(n[i].z)) * scale;
     }
-  const Vec3 half = 0.5 * cell_size_;
+  const Vec3 half = 0.5 * grid_.cell_size;
   for (int64_t z = z0; z <= z1; ++z)
     for (int64_t y = y0; y <= y1; ++y)
       for (int64_t x = x0; x <= x1; ++x) {
         if (!single) {
           // The grid cell's box is wholly outside face i when its corner nearest the plane
           // is outside: n . center - sum |n_j| half_j > d.
-          const Vec3 c =
-              lo_ + Vec3{(double(x) + 0.5) * cell_size_.x, (double(y) + 0.5) * cell_size_.y,
-                         (double(z) + 0.5) * cell_size_.z};
+          const Vec3 c = grid_.center(x, y, z);
           bool outside = false;
           for (int i = 0; i < 4 && !outside; ++i) {
             const double reach = std::fabs(n[i].x) * half.x + std::fabs(n[i].y) * half.y +
@@ -95,7 +70,7 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
           }
           if (outside) continue;
         }
-        visit(uint64_t((z * res_[1] + y) * res_[0] + x));
+        visit(grid_.index(x, y, z));
       }
 }
 
@@ -103,21 +78,10 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   positions_ = &positions;
   mesh_ = &mesh;
   const int64_t N = int64_t(mesh.size());
-  check_memory(double(N) * (sizeof(corners_[0]) + 16.0 * density_ + 12.0), size_t(N));
-  lo_ = hi_ = positions.empty() ? Vec3{} : positions[0];
-  for (const Vec3& p : positions) {
-    lo_ = min(lo_, p);
-    hi_ = max(hi_, p);
-  }
-  const Vec3 S = hi_ - lo_;
-  const double V = S.x * S.y * S.z;
-  const double k = V > 0 ? std::cbrt(density_ * double(std::max<int64_t>(N, 1)) / V) : 0.0;
-  for (int i = 0; i < 3; ++i) {
-    res_[i] = std::max<int64_t>(1, std::llround(S[i] * k));
-    scale_[i] = S[i] > 0 ? double(res_[i]) / S[i] : 0.0;
-    cell_size_[i] = S[i] / double(res_[i]);
-  }
-  const uint64_t M = uint64_t(res_[0]) * uint64_t(res_[1]) * uint64_t(res_[2]);
+  check_locator_memory(double(N) * (sizeof(corners_[0]) + 16.0 * density_ + 12.0),
+                       "grid+ over " + std::to_string(N) + " tetrahedra");
+  grid_ = UniformGrid::around(positions, density_ * double(N));  // M = rho N
+  const uint64_t M = grid_.cell_count();
 
   corners_.resize(size_t(N));
 #pragma omp parallel for schedule(static)
@@ -133,7 +97,8 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
       std::atomic_ref<uint64_t>(C_[j]).fetch_add(1, std::memory_order_relaxed);
     });
   for (uint64_t i = 1; i <= M; ++i) C_[i] += C_[i - 1];
-  check_memory(double(C_[M]) * 4 + double(M) * 8 + double(N) * sizeof(corners_[0]), size_t(N));
+  check_locator_memory(double(C_[M]) * 4 + double(M) * 8 + double(N) * sizeof(corners_[0]),
+                       "grid+ lists over " + std::to_string(N) + " tetrahedra");
   L_.resize(C_[M]);
 #pragma omp parallel for schedule(dynamic, 8192)
   for (int64_t t = 0; t < N; ++t)
@@ -154,12 +119,8 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
 }
 
 int32_t FastGrid::locate(Vec3 q, int32_t, LocateCounters& counters) const {
-  if (!(q.x >= lo_.x && q.y >= lo_.y && q.z >= lo_.z && q.x <= hi_.x && q.y <= hi_.y &&
-        q.z <= hi_.z))
-    return -1;  // outside the bounding box, or NaN
-  const uint64_t i =
-      uint64_t((grid_coordinate(q.z, 2) * res_[1] + grid_coordinate(q.y, 1)) * res_[0] +
-               grid_coordinate(q.x, 0));
+  if (!grid_.contains(q)) return -1;  // outside the bounding box, or NaN
+  const uint64_t i = grid_.index(q);
   for (uint64_t k = C_[i]; k < C_[i + 1]; ++k) {
     ++counters.inside_tests;
     if (tetrahedron_contains(corners_[L_[k]], q)) return int32_t(L_[k]);

@@ -4,6 +4,7 @@
 #include <array>
 
 #include "ddmesh/locate/locator.hpp"
+#include "ddmesh/locate/uniform_grid.hpp"
 
 namespace ddmesh {
 
@@ -32,7 +33,6 @@ class FastGrid final : public PointLocator {
   uint64_t list_entries() const { return L_.size(); }
 
  private:
-  int64_t grid_coordinate(double p, int axis) const;
   template <typename Visit>
   void for_each_overlapped(size_t t, Visit&& visit) const;
 
@@ -41,8 +41,7 @@ class FastGrid final : public PointLocator {
   double density_;
   const std::vector<Vec3>* positions_ = nullptr;
   const TetMesh* mesh_ = nullptr;
-  Vec3 lo_, hi_, scale_, cell_size_;
-  std::array<int64_t, 3> res_{};
+  UniformGrid grid_;
   std::vector<std::array<Vec3, 4>> corners_;  // #C tetrahedron corners
   std::vector<uint64_t> C_;                   // M + 1 offsets into L
   std::vector<uint32_t> L_;                   // tetrahedron lists

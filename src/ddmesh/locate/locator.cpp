@@ -1,5 +1,10 @@
 #include "ddmesh/locate/locator.hpp"
 
+#include <unistd.h>
+
+#include <cmath>
+#include <sstream>
+
 #include "ddmesh/error.hpp"
 #include "ddmesh/locate/brute_force.hpp"
 #include "ddmesh/locate/cgal_hierarchy.hpp"
@@ -27,6 +32,16 @@ std::vector<int32_t> PointLocator::locate_all(const std::vector<Vec3>& queries,
   counters.inside_tests += tests;
   counters.walk_steps += steps;
   return cells;
+}
+
+void check_locator_memory(double bytes, const std::string& what) {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  const double budget = pages > 0 && page > 0 ? double(pages) * double(page) / 2 : 1e10;
+  if (bytes <= budget) return;
+  std::ostringstream msg;
+  msg << what << " would take " << std::llround(bytes / (1 << 20))
+      << " MiB, more than half of this machine's memory";
+  throw InputError(msg.str());
 }
 
 std::vector<std::string> locator_names() {

@@ -49,6 +49,10 @@ class PointLocator {
   virtual bool uses_near_vertex() const { return false; }
 };
 
+// Throws InputError, naming `what`, when a locator's index would take `bytes`, more than
+// half of this machine's memory: checked before allocating.
+void check_locator_memory(double bytes, const std::string& what);
+
 // Names accepted by make_locator, for the command line's --locator.
 std::vector<std::string> locator_names();
 

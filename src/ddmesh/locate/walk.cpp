@@ -5,7 +5,6 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
-#include "ddmesh/locate/grid_coordinate.hpp"
 
 namespace ddmesh {
 
@@ -50,13 +49,6 @@ WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3
   return {-1, cell};
 }
 
-size_t WalkLocator::grid_index(Vec3 q) const {
-  return size_t((grid_coordinate(q.z, lo_.z, scale_.z, res_[2]) * res_[1] +
-                 grid_coordinate(q.y, lo_.y, scale_.y, res_[1])) *
-                    res_[0] +
-                grid_coordinate(q.x, lo_.x, scale_.x, res_[0]));
-}
-
 void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   positions_ = &positions;
   mesh_ = &mesh;
@@ -70,47 +62,35 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
       for (uint32_t v : mesh.cells[c]) vertex_cell_[v] = int32_t(c);
   }
 
-  Vec3 hi = lo_ = positions[0];
-  for (const Vec3& p : positions) {
-    lo_ = min(lo_, p);
-    hi = max(hi, p);
-  }
-  const Vec3 S = hi - lo_;
-  const double volume = std::max(S.x * S.y * S.z, 1e-300);
-  const double k = std::cbrt(std::max(1.0, double(n) * density_) / volume);
-  for (int i = 0; i < 3; ++i) {
-    res_[i] = std::clamp<int64_t>(std::llround(S[i] * k), 1, 1 << 20);
-    scale_[i] = S[i] > 0 ? double(res_[i]) / S[i] : 0.0;
-    cell_size_[i] = S[i] / double(res_[i]);
-  }
+  grid_ = UniformGrid::around(positions, density_ * double(n));
+  check_locator_memory(double(grid_.cell_count()) * sizeof(int32_t),
+                       "the walk's seed grid of " + std::to_string(grid_.cell_count()) + " cells");
   // Seed each grid cell with the mesh cell containing its center, walking from the seed of
   // the grid cell before it: first down the x = 0 column of every row, then along the rows
   // in parallel. Each walk is short, as consecutive centers are one grid cell apart.
-  seeds_.assign(size_t(res_[0] * res_[1] * res_[2]), 0);
-  auto center = [&](int64_t x, int64_t y, int64_t z) {
-    return lo_ + Vec3{(double(x) + 0.5) * cell_size_.x, (double(y) + 0.5) * cell_size_.y,
-                      (double(z) + 0.5) * cell_size_.z};
-  };
+  const auto& res = grid_.res;
+  seeds_.assign(size_t(grid_.cell_count()), 0);
   LocateCounters ignored;
   int32_t at = 0;
-  for (int64_t z = 0; z < res_[2]; ++z)
-    for (int64_t y = 0; y < res_[1]; ++y)
-      seeds_[size_t((z * res_[1] + y) * res_[0])] = at =
-          visibility_walk(positions, mesh, center(0, y, z), at, ignored).last;
-  const int64_t rows = res_[1] * res_[2];
+  for (int64_t z = 0; z < res[2]; ++z)
+    for (int64_t y = 0; y < res[1]; ++y)
+      seeds_[grid_.index(0, y, z)] = at =
+          visibility_walk(positions, mesh, grid_.center(0, y, z), at, ignored).last;
+  const int64_t rows = res[1] * res[2];
 #pragma omp parallel for schedule(dynamic, 16)
   for (int64_t row = 0; row < rows; ++row) {
     LocateCounters c;
-    int32_t seed = seeds_[size_t(row * res_[0])];
-    for (int64_t x = 1; x < res_[0]; ++x)
-      seeds_[size_t(row * res_[0] + x)] = seed =
-          visibility_walk(positions, mesh, center(x, row % res_[1], row / res_[1]), seed, c).last;
+    const int64_t y = row % res[1], z = row / res[1];
+    int32_t seed = seeds_[grid_.index(0, y, z)];
+    for (int64_t x = 1; x < res[0]; ++x)
+      seeds_[grid_.index(x, y, z)] = seed =
+          visibility_walk(positions, mesh, grid_.center(x, y, z), seed, c).last;
   }
 }
 
 int32_t WalkLocator::start_cell(Vec3 q, int32_t near_vertex) const {
   const bool lagrangian = start_ == Start::kLagrangian && near_vertex >= 0;
-  return lagrangian ? vertex_cell_[near_vertex] : seeds_[grid_index(q)];
+  return lagrangian ? vertex_cell_[near_vertex] : seeds_[grid_.index(q)];
 }
 
 int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const {

@@ -4,6 +4,7 @@
 #include <array>
 
 #include "ddmesh/locate/locator.hpp"
+#include "ddmesh/locate/uniform_grid.hpp"
 
 namespace ddmesh {
 
@@ -45,7 +46,6 @@ class WalkLocator final : public PointLocator {
   bool uses_near_vertex() const override { return start_ == Start::kLagrangian; }
 
  private:
-  size_t grid_index(Vec3 q) const;
   int32_t start_cell(Vec3 q, int32_t near_vertex) const;
 
   Start start_;
@@ -53,8 +53,7 @@ class WalkLocator final : public PointLocator {
   const std::vector<Vec3>* positions_ = nullptr;
   const TetMesh* mesh_ = nullptr;
   std::vector<int32_t> vertex_cell_;  // #V a cell incident to each vertex (kLagrangian)
-  Vec3 lo_, scale_, cell_size_;
-  std::array<int64_t, 3> res_{};
+  UniformGrid grid_;
   std::vector<int32_t> seeds_;  // per grid cell, the mesh cell containing its center
 };
 
