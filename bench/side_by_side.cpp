@@ -32,33 +32,13 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// The scene with its spacing scaled so that frame 0 has about `cells` cells. Measured on
-// this kind of mesh: a surface sample takes ~1.6 h^2 of area, and Delaunay makes ~6.7 cells
-// a point.
+// The scene with its spacing scaled so that frame 0 has about `cells` cells.
 Scene scaled_scene(const std::string& name, double cells) {
-  Scene scene = load_scene(name);
-  double area = 0;
-  for (const auto& o : scene.objects) area += o.solid->area();
-  const auto [lo, hi] = scene.domain_box();
-  const double volume = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
-  auto estimate = [&](double h) {
-    const double s = scene.lattice_spacing * h;
-    return 6.7 * (area / (1.6 * h * h) + volume / (s * s * s));
-  };
-  double a = 1e-4, b = 10;  // bisect on log h: estimate() decreases with h
-  for (int i = 0; i < 100; ++i) {
-    const double m = std::sqrt(a * b);
-    (estimate(m) > cells ? a : b) = m;
-  }
+  const Scene scene = load_scene(name);
   nlohmann::json json = scene.source;
-  json["spacing"] = std::sqrt(a * b);
+  json.erase("spacing");
+  json["target_cells"] = cells;
   return parse_scene(json, name);
-}
-
-std::string join(const std::vector<int>& v) {
-  std::string s;
-  for (int x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
-  return s;
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {

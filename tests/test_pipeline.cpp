@@ -6,6 +6,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "ddmesh/error.hpp"
 #include "ddmesh/motion/rigid.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/scene.hpp"
@@ -77,6 +78,64 @@ TEST(InitialMesh, TorusIsClosedWithEulerCharacteristicZero) {
                                                {"material", 1},
                                                {"transform", {{"rotate_deg", {90, 0, 0}}}}}})),
                         0, 2 * std::numbers::pi * std::numbers::pi * R * r * r);
+}
+
+TEST(InitialMesh, CapsuleIsClosedWithEulerCharacteristicTwo) {
+  const double L = 0.8, r = 0.3;
+  expect_closed_surface(scene_of(json::array({{{"shape", "capsule"},
+                                               {"length", L},
+                                               {"radius", r},
+                                               {"material", 1},
+                                               {"transform", {{"rotate_deg", {30, 40, 0}}}}}})),
+                        2, std::numbers::pi * r * r * L + 4.0 / 3.0 * std::numbers::pi * r * r * r);
+}
+
+TEST(InitialMesh, YIsOneClosedPieceWithEulerCharacteristicTwo) {
+  const Scene s = scene_of(
+      json::array({{{"shape", "y"}, {"arm_length", 0.8}, {"radius", 0.22}, {"material", 1}}}),
+      0.05);
+  // The reference volume is the solid's own numerical integral of its implicit function;
+  // check it first against the three capsules it blends (their union minus the overlaps
+  // at the center is a little less than their sum).
+  const double v = s.objects[0].solid->volume();
+  const double capsule =
+      std::numbers::pi * 0.22 * 0.22 * 0.8 + 4.0 / 3.0 * std::numbers::pi * 0.22 * 0.22 * 0.22;
+  EXPECT_GT(v, 2.0 * capsule);
+  EXPECT_LT(v, 3.0 * capsule);
+  expect_closed_surface(s, 2, v);
+}
+
+TEST(InitialMesh, LinkedToriAreTwoClosedTori) {
+  const Scene s = scene_of(
+      json::array(
+          {{{"shape", "torus"}, {"major_radius", 0.7}, {"minor_radius", 0.2}, {"material", 1}},
+           {{"shape", "torus"},
+            {"major_radius", 0.7},
+            {"minor_radius", 0.2},
+            {"material", 2},
+            {"transform", {{"translate", {0.7, 0, 0}}, {"rotate_deg", {90, 0, 0}}}}}}),
+      0.045);
+  Simulation sim = simulation_of(s);
+  const FrameMetrics m = sim.measure();
+  ASSERT_EQ(m.materials.size(), 2u);
+  const double volume = 2 * std::numbers::pi * std::numbers::pi * 0.7 * 0.2 * 0.2;
+  for (const auto& [mat, st] : m.materials) {
+    EXPECT_TRUE(st.closed) << "material " << mat;
+    EXPECT_EQ(st.components, 1) << "material " << mat;
+    EXPECT_EQ(st.euler_characteristic, 0) << "material " << mat;
+    EXPECT_NEAR(st.volume, volume, 0.03 * volume) << "material " << mat;
+  }
+}
+
+TEST(Scene, TargetCellsSetsTheSpacing) {
+  const json objects = json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}});
+  const Scene s = parse_scene({{"target_cells", 30000}, {"objects", objects}}, "test");
+  const Frame f = initial_frame(s, 2);
+  EXPECT_GT(double(f.mesh.size()), 0.6 * 30000) << "spacing " << s.spacing;
+  EXPECT_LT(double(f.mesh.size()), 1.6 * 30000) << "spacing " << s.spacing;
+  EXPECT_THROW(parse_scene({{"target_cells", 30000}, {"spacing", 0.1}, {"objects", objects}}, "t"),
+               InputError);
+  EXPECT_THROW(parse_scene({{"objects", objects}}, "t"), InputError);
 }
 
 TEST(InitialMesh, SeveralMaterialsEachGetTheirSurface) {

@@ -46,10 +46,20 @@ SceneObject parse_object(const JsonReader& obj) {
     const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
     if (!(r < R)) obj.fail("minor_radius", "must be smaller than major_radius");
     out.solid = make_torus(R, r, transform);
+  } else if (shape == "capsule") {
+    obj.only_keys({"shape", "material", "color", "transform", "length", "radius"});
+    out.solid = make_capsule(obj.positive("length"), obj.positive("radius"), transform);
+  } else if (shape == "y") {
+    obj.only_keys({"shape", "material", "color", "transform", "arm_length", "radius", "blend"});
+    const double arm = obj.positive("arm_length", 1.0), r = obj.positive("radius", 0.25);
+    const double blend = obj.positive("blend", 0.4 * r);
+    if (!(r < arm)) obj.fail("radius", "must be smaller than arm_length");
+    if (!(blend < r)) obj.fail("blend", "must be smaller than radius");
+    out.solid = make_y(arm, r, blend, transform);
   } else if (!obj.has("shape")) {
-    obj.fail("shape", "missing (one of: sphere, box, torus)");
+    obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y)");
   } else {
-    obj.fail("shape", "unknown shape '" + shape + "' (known: sphere, box, torus)");
+    obj.fail("shape", "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y)");
   }
   out.material = Label(obj.integer("material", 1, 1 << 20));
   out.color = palette(out.material);
@@ -87,6 +97,25 @@ void check_size(const Scene& s, const std::string& origin) {
 
 }  // namespace
 
+double spacing_for_target_cells(const Scene& scene, double cells) {
+  // Measured on this kind of mesh: a surface sample takes ~1.6 h^2 of area, and Delaunay
+  // makes ~6.7 cells a point.
+  double area = 0;
+  for (const auto& o : scene.objects) area += o.solid->area();
+  const auto [lo, hi] = scene.domain_box();
+  const double volume = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  auto estimate = [&](double h) {
+    const double s = scene.lattice_spacing * h;
+    return 6.7 * (area / (1.6 * h * h) + volume / (s * s * s));
+  };
+  double a = 1e-6, b = 1e3;  // bisect on log h: estimate() decreases with h
+  for (int i = 0; i < 100; ++i) {
+    const double m = std::sqrt(a * b);
+    (estimate(m) > cells ? a : b) = m;
+  }
+  return std::sqrt(a * b);
+}
+
 std::array<Vec3, 2> Scene::domain_box() const {
   if (domain) return *domain;
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi = -lo;
@@ -107,14 +136,17 @@ std::array<double, 3> Scene::material_color(Label material) const {
 
 Scene parse_scene(const nlohmann::json& json, const std::string& origin) {
   const JsonReader r(json, origin);
-  r.only_keys({"name", "spacing", "domain_margin", "domain", "lattice_spacing", "frames", "seed",
-               "objects", "motion"});
+  r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
+               "frames", "seed", "objects", "motion"});
   Scene s;
   s.source = json;
   s.name = r.string("name", s.name);
   if (s.name.empty() || s.name.find('/') != std::string::npos || s.name == "." || s.name == "..")
     r.fail("name", "must be a non-empty file name without '/'");
-  s.spacing = r.positive("spacing");
+  if (r.has("spacing") == r.has("target_cells"))
+    r.fail("spacing", r.has("spacing") ? "give spacing or target_cells, not both"
+                                       : "missing (or give target_cells)");
+  if (r.has("spacing")) s.spacing = r.positive("spacing");
   s.domain_margin = r.number("domain_margin", s.domain_margin);
   if (s.domain_margin < 0) r.fail("domain_margin", "must not be negative");
   s.lattice_spacing = r.positive("lattice_spacing", s.lattice_spacing);
@@ -141,6 +173,11 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin) {
         throw InputError(origin + ": objects[" + std::to_string(i) +
                          "]: lies entirely outside the domain");
     }
+  }
+  if (r.has("target_cells")) {
+    const double cells = r.positive("target_cells");
+    if (cells < 100 || cells > 2e9) r.fail("target_cells", "must be in [100, 2e9]");
+    s.spacing = spacing_for_target_cells(s, cells);
   }
   s.motion = json.contains("motion") ? json.at("motion") : nlohmann::json{{"type", "rigid"}};
   check_size(s, origin);

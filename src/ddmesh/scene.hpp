@@ -37,6 +37,10 @@ struct Scene {
   std::array<double, 3> material_color(Label material) const;
 };
 
+// The spacing h at which the scene's frame 0 has about `cells` cells (an estimate from the
+// objects' area and the domain's volume).
+double spacing_for_target_cells(const Scene& scene, double cells);
+
 // Parses a scene. `origin` names the file in error messages. Unknown keys, wrong types and
 // out-of-range values are InputErrors that name the key (and the object index).
 Scene parse_scene(const nlohmann::json& json, const std::string& origin);

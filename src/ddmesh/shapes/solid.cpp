@@ -127,6 +127,149 @@ class Torus final : public Solid {
   double R_, r_;
 };
 
+// A capsule: the points within `r` of the segment from a to b.
+class Capsule final : public Solid {
+ public:
+  Capsule(Vec3 a, Vec3 b, double r, Transform t) : Solid(t), a_(a), b_(b), r_(r) {
+    const Vec3 axis = b - a;
+    length_ = norm(axis);
+    w_ = length_ > 0 ? axis / length_ : Vec3{0, 0, 1};
+    // An orthonormal frame (u, v, w) around the axis.
+    const Vec3 helper = std::fabs(w_.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    u_ = normalized(cross(w_, helper));
+    v_ = cross(w_, u_);
+  }
+  std::string shape() const override { return "capsule"; }
+
+ protected:
+  double local_signed_distance(Vec3 p) const override {
+    const double t = length_ > 0 ? std::clamp(dot(p - a_, w_), 0.0, length_) : 0.0;
+    return norm(p - (a_ + t * w_)) - r_;
+  }
+  double local_area() const override { return 2 * kPi * r_ * length_ + 4 * kPi * r_ * r_; }
+  double local_volume() const override {
+    return kPi * r_ * r_ * length_ + 4.0 / 3.0 * kPi * r_ * r_ * r_;
+  }
+  Vec3 local_half_extent() const override {
+    const Vec3 e = max(max(a_, -a_), max(b_, -b_));
+    return e + Vec3{r_, r_, r_};
+  }
+  SurfacePoint local_sample(Rng& rng) const override {
+    const double side = 2 * kPi * r_ * length_;
+    if (rng.uniform(0, local_area()) < side) {  // the cylinder
+      const double phi = rng.uniform(0, 2 * kPi), t = rng.uniform(0, length_);
+      const Vec3 n = std::cos(phi) * u_ + std::sin(phi) * v_;
+      return {a_ + t * w_ + r_ * n, n};
+    }
+    // The two half spheres together make one sphere (Archimedes, as for the sphere).
+    const double z = rng.uniform(-1, 1), phi = rng.uniform(0, 2 * kPi);
+    const double s = std::sqrt(std::max(0.0, 1 - z * z));
+    const Vec3 n = s * std::cos(phi) * u_ + s * std::sin(phi) * v_ + z * w_;
+    return {(z >= 0 ? b_ : a_) + r_ * n, n};
+  }
+
+ private:
+  Vec3 a_, b_, w_, u_, v_;
+  double r_, length_ = 0;
+};
+
+// Polynomial smooth minimum (Quilez): min(a, b) rounded over a width k.
+double smooth_min(double a, double b, double k) {
+  const double h = std::max(k - std::fabs(a - b), 0.0) / k;
+  return std::min(a, b) - 0.25 * h * h * k;
+}
+
+// The union of solids, their creases rounded by a smooth minimum of width `blend`. Its
+// surface is sampled from the parts' surfaces, the points projected onto the blended
+// surface by Newton steps; area and volume are estimated numerically, once.
+class SmoothUnion final : public Solid {
+ public:
+  SmoothUnion(std::string shape, std::vector<std::unique_ptr<Solid>> parts, double blend,
+              Transform t)
+      : Solid(t), shape_(std::move(shape)), parts_(std::move(parts)), blend_(blend) {
+    e_ = {};
+    for (const auto& p : parts_) {
+      const auto [lo, hi] = p->bounding_box();
+      e_ = max(e_, max(max(lo, -lo), max(hi, -hi)));
+    }
+    e_ += Vec3{blend_, blend_, blend_};
+    estimate_area_and_volume();
+  }
+  std::string shape() const override { return shape_; }
+
+ protected:
+  double local_signed_distance(Vec3 p) const override {
+    double d = parts_[0]->signed_distance(p);
+    for (size_t i = 1; i < parts_.size(); ++i)
+      d = smooth_min(d, parts_[i]->signed_distance(p), blend_);
+    return d;
+  }
+  double local_area() const override { return area_; }
+  double local_volume() const override { return volume_; }
+  Vec3 local_half_extent() const override { return e_; }
+  SurfacePoint local_sample(Rng& rng) const override {
+    for (;;) {
+      double pick = rng.uniform(0, parts_area_);
+      size_t i = 0;
+      while (i + 1 < parts_.size() && pick >= parts_[i]->area()) pick -= parts_[i++]->area();
+      const SurfacePoint s = parts_[i]->sample_surface(rng);
+      // Points of one part deep inside another are not on the union's surface.
+      if (local_signed_distance(s.position) < -0.5 * blend_) continue;
+      Vec3 p = s.position;
+      for (int k = 0; k < 4; ++k) p -= local_signed_distance(p) * gradient(p);
+      return {p, normalized(gradient(p))};
+    }
+  }
+
+ private:
+  Vec3 gradient(Vec3 p) const {  // central differences, close to unit length
+    const double h = 1e-6 * (1 + norm(e_));
+    Vec3 g;
+    for (int i = 0; i < 3; ++i) {
+      Vec3 d;
+      d[i] = h;
+      g[i] = (local_signed_distance(p + d) - local_signed_distance(p - d)) / (2 * h);
+    }
+    return g / std::max(dot(g, g), 1e-300);  // the Newton step direction, grad / |grad|^2
+  }
+  void estimate_area_and_volume() {
+    parts_area_ = 0;
+    for (const auto& p : parts_) parts_area_ += p->area();
+    // Volume: the midpoint rule on a 160^3 grid over the bounds.
+    const int n = 160;
+    const Vec3 cell = (2.0 / n) * e_;
+    uint64_t inside = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k)
+          inside += local_signed_distance(-1.0 * e_ + Vec3{(i + 0.5) * cell.x, (j + 0.5) * cell.y,
+                                                           (k + 0.5) * cell.z}) < 0;
+    volume_ = double(inside) * cell.x * cell.y * cell.z;
+    // Area: the parts' area times the share of their surface points outside the others.
+    Rng rng(12345);
+    int kept = 0;
+    const int tries = 20000;
+    area_ = parts_area_;  // used by local_sample's pick below only through parts_area_
+    for (int t = 0; t < tries; ++t) {
+      double pick = rng.uniform(0, parts_area_);
+      size_t i = 0;
+      while (i + 1 < parts_.size() && pick >= parts_[i]->area()) pick -= parts_[i++]->area();
+      const Vec3 p = parts_[i]->sample_surface(rng).position;
+      bool outside_others = true;
+      for (size_t o = 0; o < parts_.size(); ++o)
+        outside_others = outside_others && (o == i || parts_[o]->signed_distance(p) >= 0);
+      kept += outside_others;
+    }
+    area_ = parts_area_ * kept / tries;
+  }
+
+  std::string shape_;
+  std::vector<std::unique_ptr<Solid>> parts_;
+  double blend_;
+  Vec3 e_;
+  double parts_area_ = 0, area_ = 0, volume_ = 0;
+};
+
 }  // namespace
 
 Vec3 Transform::rotate(Vec3 v) const { return rotate_xyz(v, rotate_deg); }
@@ -157,6 +300,19 @@ std::unique_ptr<Solid> make_sphere(double radius, Transform t) {
 std::unique_ptr<Solid> make_box(Vec3 size, Transform t) { return std::make_unique<Box>(size, t); }
 std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Transform t) {
   return std::make_unique<Torus>(major_radius, minor_radius, t);
+}
+std::unique_ptr<Solid> make_capsule(double length, double radius, Transform t) {
+  return std::make_unique<Capsule>(Vec3{0, 0, -0.5 * length}, Vec3{0, 0, 0.5 * length}, radius, t);
+}
+std::unique_ptr<Solid> make_y(double arm_length, double radius, double blend, Transform t) {
+  // A stem down the -y axis and two arms 35 degrees either side of +y, meeting at the origin.
+  const double a = 35 * kPi / 180;
+  std::vector<std::unique_ptr<Solid>> parts;
+  for (const Vec3 end :
+       {Vec3{0, -arm_length, 0}, Vec3{-arm_length * std::sin(a), arm_length * std::cos(a), 0},
+        Vec3{arm_length * std::sin(a), arm_length * std::cos(a), 0}})
+    parts.push_back(std::make_unique<Capsule>(Vec3{}, end, radius, Transform{}));
+  return std::make_unique<SmoothUnion>("y", std::move(parts), blend, t);
 }
 
 }  // namespace ddmesh

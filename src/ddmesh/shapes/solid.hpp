@@ -65,5 +65,11 @@ std::unique_ptr<Solid> make_sphere(double radius, Transform t);
 std::unique_ptr<Solid> make_box(Vec3 size, Transform t);
 // Torus around the local z axis: ring of major_radius in the xy plane, tube of minor_radius.
 std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Transform t);
+// Capsule along the local z axis: a cylinder of a length and radius capped by half spheres.
+std::unique_ptr<Solid> make_capsule(double length, double radius, Transform t);
+// The thesis' Y: three capsule branches of arm_length and radius from the local origin (a
+// stem down -y, two arms 35 degrees either side of +y, in the xy plane), blended where they
+// meet by a smooth minimum of width `blend`.
+std::unique_ptr<Solid> make_y(double arm_length, double radius, double blend, Transform t);
 
 }  // namespace ddmesh
