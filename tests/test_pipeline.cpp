@@ -138,6 +138,120 @@ TEST(Scene, TargetCellsSetsTheSpacing) {
   EXPECT_THROW(parse_scene({{"objects", objects}}, "t"), InputError);
 }
 
+TEST(InitialMesh, GearIsOneClosedPieceWithEulerCharacteristicZero) {
+  const Scene s = scene_of(json::array({{{"shape", "gear"},
+                                         {"teeth", 10},
+                                         {"material", 1},
+                                         {"transform", {{"rotate_deg", {20, 10, 0}}}}}}),
+                           0.035);
+  expect_closed_surface(s, 0, s.objects[0].solid->volume());
+  // The outline's area is the shoelace area of its polygon: check the reference volume
+  // against the annulus between the root and tip radii it must lie within.
+  const double v = s.objects[0].solid->volume(), pi = std::numbers::pi;
+  EXPECT_GT(v, (pi * 0.8 * 0.8 - pi * 0.25 * 0.25) * 0.3);
+  EXPECT_LT(v, (pi * 1.0 * 1.0 - pi * 0.25 * 0.25) * 0.3);
+}
+
+namespace {
+
+// Distance from q to the triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+double point_triangle_distance(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 ab = b - a, ac = c - a, ap = q - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return norm(q - a);
+  const Vec3 bp = q - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return norm(q - b);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return norm(q - (a + (d1 / (d1 - d3)) * ab));
+  const Vec3 cp = q - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return norm(q - c);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return norm(q - (a + (d2 / (d2 - d6)) * ac));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return norm(q - (b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)));
+  const double denom = 1 / (va + vb + vc);
+  return norm(q - (a + (vb * denom) * ab + (vc * denom) * ac));
+}
+
+// The two sides of the Hausdorff distance between the material-1 surface of frame 0 and
+// the solid: from the surface (its vertices and face centroids) to the solid, and from
+// `samples` points of the solid's surface to the surface's triangles.
+struct SurfaceDistances {
+  double to_solid = 0, from_solid = 0;
+};
+
+SurfaceDistances surface_distances(const Scene& s, int samples) {
+  Simulation sim = simulation_of(s);
+  sim.measure();
+  const Solid& solid = *s.objects[0].solid;
+  const auto& P = sim.frame().points.positions;
+  const MaterialSurface& m = sim.surfaces().at(0);
+  SurfaceDistances d;
+  for (uint32_t v : m.vertices)
+    d.to_solid = std::max(d.to_solid, std::fabs(solid.signed_distance(P[v])));
+  for (const auto& f : m.faces) {
+    const Vec3 c = (P[m.vertices[f[0]]] + P[m.vertices[f[1]]] + P[m.vertices[f[2]]]) / 3.0;
+    d.to_solid = std::max(d.to_solid, std::fabs(solid.signed_distance(c)));
+  }
+  Rng rng(99);
+  for (int i = 0; i < samples; ++i) {
+    const Vec3 q = solid.sample_surface(rng).position;
+    double nearest = INFINITY;
+    for (const auto& f : m.faces)
+      nearest =
+          std::min(nearest, point_triangle_distance(q, P[m.vertices[f[0]]], P[m.vertices[f[1]]],
+                                                    P[m.vertices[f[2]]]));
+    d.from_solid = std::max(d.from_solid, nearest);
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(InitialMesh, SmoothSurfacesStayWithinOneSpacingOfTheSolid) {
+  const double h = 0.06;
+  for (const json& object :
+       {json{{"shape", "sphere"}, {"radius", 0.6}, {"material", 1}},
+        json{{"shape", "torus"}, {"major_radius", 0.8}, {"minor_radius", 0.3}, {"material", 1}},
+        json{{"shape", "capsule"}, {"length", 0.8}, {"radius", 0.3}, {"material", 1}}}) {
+    const SurfaceDistances d = surface_distances(scene_of(json::array({object}), h), 2000);
+    EXPECT_LT(d.to_solid, 1.0 * h) << object.dump();
+    EXPECT_LT(d.from_solid, 1.0 * h) << object.dump();
+  }
+}
+
+TEST(InitialMesh, BoxCornersAndEdgesAreKept) {
+  const double h = 0.06;
+  const Scene s = scene_of(json::array({{{"shape", "box"},
+                                         {"size", {1, 0.8, 0.6}},
+                                         {"material", 1},
+                                         {"transform", {{"rotate_deg", {10, 20, 30}}}}}}),
+                           h);
+  Simulation sim = simulation_of(s);
+  sim.measure();
+  const auto& P = sim.frame().points.positions;
+  const MaterialSurface& m = sim.surfaces().at(0);
+  const Transform t{{}, {10, 20, 30}, 1.0};
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner = t.apply({k & 1 ? 0.5 : -0.5, k & 2 ? 0.4 : -0.4, k & 4 ? 0.3 : -0.3});
+    double nearest = INFINITY;
+    for (uint32_t v : m.vertices) nearest = std::min(nearest, norm(P[v] - corner));
+    EXPECT_LT(nearest, 0.5 * h) << "corner " << k;
+  }
+  // Every point along an edge is within 0.5 h of a surface vertex.
+  const Vec3 a = t.apply({-0.5, -0.4, -0.3}), b = t.apply({0.5, -0.4, -0.3});
+  for (int i = 0; i <= 50; ++i) {
+    const Vec3 q = a + (i / 50.0) * (b - a);
+    double nearest = INFINITY;
+    for (uint32_t v : m.vertices) nearest = std::min(nearest, norm(P[v] - q));
+    EXPECT_LT(nearest, 0.5 * h) << "edge point " << i;
+  }
+  EXPECT_LT(surface_distances(s, 500).to_solid, 0.5 * h);
+}
+
 TEST(InitialMesh, SeveralMaterialsEachGetTheirSurface) {
   const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.4}, {"material", 1}},
                                         {{"shape", "box"},

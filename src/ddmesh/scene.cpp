@@ -56,10 +56,20 @@ SceneObject parse_object(const JsonReader& obj) {
     if (!(r < arm)) obj.fail("radius", "must be smaller than arm_length");
     if (!(blend < r)) obj.fail("blend", "must be smaller than radius");
     out.solid = make_y(arm, r, blend, transform);
+  } else if (shape == "gear") {
+    obj.only_keys({"shape", "material", "color", "transform", "teeth", "root_radius", "tip_radius",
+                   "hole_radius", "thickness"});
+    const int teeth = int(obj.integer("teeth", 12, 3, 1000));
+    const double root = obj.positive("root_radius", 0.8), tip = obj.positive("tip_radius", 1.0);
+    const double hole = obj.positive("hole_radius", 0.25), thick = obj.positive("thickness", 0.3);
+    if (!(root < tip)) obj.fail("root_radius", "must be smaller than tip_radius");
+    if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
+    out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (!obj.has("shape")) {
-    obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y)");
+    obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y, gear)");
   } else {
-    obj.fail("shape", "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y)");
+    obj.fail("shape",
+             "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y, gear)");
   }
   out.material = Label(obj.integer("material", 1, 1 << 20));
   out.color = palette(out.material);

@@ -62,8 +62,15 @@ PointSet sample_scene(const Scene& scene) {
 
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Solid& solid = *scene.objects[o].solid;
+    // Sharp features first, at most h apart along their edges: each is kept unless a point
+    // lies within h/2 (the same feature of another object), then registered so that the
+    // darts keep h away from it.
+    DiskGrid features(0.5 * h);
     for (const Vec3& p : solid.feature_points(h))
-      if (disks.free(p)) accept(p, int32_t(o));
+      if (features.free(p)) {
+        features.insert(p);
+        accept(p, int32_t(o));
+      }
     const double offset = solid.smooth() ? 1e-3 * h : 0.0;
     const auto tries = uint64_t(std::ceil(kTriesPerSample * solid.area() / (h * h)));
     for (uint64_t t = 0; t < tries; ++t) {

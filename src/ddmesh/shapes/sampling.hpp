@@ -9,7 +9,8 @@
 namespace ddmesh {
 
 // Blue-noise samples of every object's surface, at least h = scene.spacing apart (Poisson-
-// disk dart throwing, Cook 1986), after points along sharp edges and at corners; samples of
+// disk dart throwing, Cook 1986), after points along sharp edges and at corners (at most h
+// apart along the edges); samples of
 // curved surfaces are moved along the normal by a seeded 1e-3 h, which breaks the
 // cosphericity that slows Delaunay down. Then a lattice of air points, spacing
 // scene.lattice_spacing * h, over scene.domain_box(), with the points closer than half a lattice

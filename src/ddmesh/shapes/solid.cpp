@@ -270,6 +270,187 @@ class SmoothUnion final : public Solid {
   double parts_area_ = 0, area_ = 0, volume_ = 0;
 };
 
+// A gear: a star-shaped toothed outline in the xy plane, extruded along z over a thickness,
+// with a round hole along its axis. Each of the n teeth spans one period P = 2 pi / n: a
+// root arc (radius root) over [-P/4, P/4], a straight flank up to the tip radius over
+// [P/4, 0.35 P], a tip arc over [0.35 P, 0.65 P], a flank down over [0.65 P, 0.75 P].
+class Gear final : public Solid {
+ public:
+  Gear(int teeth, double root, double tip, double hole, double thickness, Transform t)
+      : Solid(t), n_(teeth), root_(root), tip_(tip), hole_(hole), half_(0.5 * thickness) {
+    period_ = 2 * kPi / n_;
+    // One period's outline from angle -P/4: the root arc and the tip arc, each cut into kArc
+    // chords, their end points corners; the flanks join them, the falling one ending at the
+    // next period's first point.
+    constexpr int kArc = 12;
+    auto arc = [&](double r, double a0, double a1) {
+      for (int k = 0; k <= kArc; ++k) {
+        const double a = a0 + (a1 - a0) * k / kArc;
+        period_points_.push_back({r * std::cos(a), r * std::sin(a), 0});
+        period_angles_.push_back(a);
+        period_sharp_.push_back(k == 0 || k == kArc);
+      }
+    };
+    arc(root_, -0.25 * period_, 0.25 * period_);
+    arc(tip_, 0.35 * period_, 0.65 * period_);
+    for (int k = 0; k < n_; ++k) {
+      const Transform turn{{}, {0, 0, k * period_ * 180 / kPi}, 1.0};
+      for (size_t i = 0; i < period_points_.size(); ++i) {
+        outline_.push_back(turn.rotate(period_points_[i]));
+        sharp_.push_back(period_sharp_[i]);
+      }
+    }
+    // Shoelace area and perimeter of the outline.
+    double twice_area = 0;
+    perimeter_ = 0;
+    for (size_t i = 0; i < outline_.size(); ++i) {
+      const Vec3 a = outline_[i], b = outline_[(i + 1) % outline_.size()];
+      twice_area += a.x * b.y - b.x * a.y;
+      perimeter_ += norm(b - a);
+    }
+    region_area_ = 0.5 * twice_area - kPi * hole_ * hole_;
+  }
+  std::string shape() const override { return "gear"; }
+  bool smooth() const override { return false; }
+
+  std::vector<Vec3> feature_points(double spacing) const override {
+    std::vector<Vec3> pts;
+    const double s = spacing / transform_.scale;           // in local units
+    auto segment = [&](Vec3 a, Vec3 b, bool with_start) {  // evenly spaced, at most s apart
+      const int m = std::max(1, int(std::ceil(norm(b - a) / s - 1e-9)));
+      for (int k = with_start ? 0 : 1; k < m; ++k)
+        pts.push_back(transform_.apply(a + (double(k) / m) * (b - a)));
+    };
+    // Between consecutive corners of the outline, along its polyline, at both rims.
+    const size_t V = outline_.size();
+    std::vector<size_t> corners;
+    for (size_t i = 0; i < V; ++i)
+      if (sharp_[i]) corners.push_back(i);
+    for (double z : {-half_, half_})
+      for (size_t c = 0; c < corners.size(); ++c) {
+        const size_t from = corners[c], to = corners[(c + 1) % corners.size()];
+        double length = 0;
+        for (size_t i = from; i != to; i = (i + 1) % V)
+          length += norm(outline_[(i + 1) % V] - outline_[i]);
+        const int m = std::max(1, int(std::ceil(length / s - 1e-9)));
+        // Points at arc lengths k * length / m along the polyline from this corner.
+        size_t i = from;
+        double walked = 0;
+        for (int k = 0; k < m; ++k) {
+          const double target = length * k / m;
+          while (walked + norm(outline_[(i + 1) % V] - outline_[i]) < target) {
+            walked += norm(outline_[(i + 1) % V] - outline_[i]);
+            i = (i + 1) % V;
+          }
+          const Vec3 a = outline_[i], b = outline_[(i + 1) % V];
+          const double f = (target - walked) / norm(b - a);
+          pts.push_back(transform_.apply(a + f * (b - a) + Vec3{0, 0, z}));
+        }
+      }
+    // The vertical edges at the corners, and the hole's two rims.
+    for (size_t c : corners) {
+      const Vec3 p = outline_[c];
+      segment(p + Vec3{0, 0, -half_}, p + Vec3{0, 0, half_}, false);
+    }
+    const int m = std::max(3, int(std::ceil(2 * kPi * hole_ / s)));
+    for (double z : {-half_, half_})
+      for (int k = 0; k < m; ++k) {
+        const double a = 2 * kPi * k / m;
+        pts.push_back(transform_.apply({hole_ * std::cos(a), hole_ * std::sin(a), z}));
+      }
+    return pts;
+  }
+
+ protected:
+  double local_signed_distance(Vec3 p) const override {
+    // 2D: the outline's signed distance (sign from the polar radius, the outline being
+    // star-shaped), cut by the hole; then the exact extrusion along z.
+    const double r = std::hypot(p.x, p.y);
+    double angle = std::atan2(p.y, p.x);
+    const double k = std::floor((angle + 0.25 * period_) / period_);
+    angle -= k * period_;  // now in [-P/4, 3P/4): compare with one period and its neighbors
+    const Vec3 q{r * std::cos(angle), r * std::sin(angle), 0};
+    double d = INFINITY;
+    const size_t m = period_points_.size();
+    for (int turn = -1; turn <= 1; ++turn) {
+      const double c = std::cos(turn * period_), s = std::sin(turn * period_);
+      for (size_t i = 0; i < m; ++i) {
+        const Vec3 a0 = period_points_[i];
+        const Vec3 b0 = period_point(i + 1);
+        const Vec3 a{c * a0.x - s * a0.y, s * a0.x + c * a0.y, 0};
+        const Vec3 b{c * b0.x - s * b0.y, s * b0.x + c * b0.y, 0};
+        const Vec3 ab = b - a;
+        const double t = std::clamp(dot(q - a, ab) / dot(ab, ab), 0.0, 1.0);
+        d = std::min(d, norm(q - (a + t * ab)));
+      }
+    }
+    const double outline = r < outline_radius(angle) ? -d : d;
+    const double d2 = std::max(outline, hole_ - r);
+    const double dz = std::fabs(p.z) - half_;
+    return std::min(std::max(d2, dz), 0.0) + std::hypot(std::max(d2, 0.0), std::max(dz, 0.0));
+  }
+  double local_area() const override {
+    return 2 * region_area_ + perimeter_ * 2 * half_ + 2 * kPi * hole_ * 2 * half_;
+  }
+  double local_volume() const override { return region_area_ * 2 * half_; }
+  Vec3 local_half_extent() const override { return {tip_, tip_, half_}; }
+  SurfacePoint local_sample(Rng& rng) const override {
+    const double faces = 2 * region_area_, wall = perimeter_ * 2 * half_;
+    const double pick = rng.uniform(0, local_area());
+    if (pick < faces) {  // top or bottom: uniform in the tip disk, kept inside the region
+      for (;;) {
+        const double r = tip_ * std::sqrt(rng.uniform()), a = rng.uniform(0, 2 * kPi);
+        const double reduced = a - std::floor((a + 0.25 * period_) / period_) * period_;
+        if (r <= hole_ || r >= outline_radius(reduced)) continue;
+        const double z = rng.uniform() < 0.5 ? -half_ : half_;
+        return {{r * std::cos(a), r * std::sin(a), z}, {0, 0, z > 0 ? 1.0 : -1.0}};
+      }
+    }
+    const double z = rng.uniform(-half_, half_);
+    if (pick < faces + wall) {  // the toothed wall: uniform in arc length
+      double at = rng.uniform(0, perimeter_);
+      size_t i = 0;
+      while (at > norm(outline_[(i + 1) % outline_.size()] - outline_[i])) {
+        at -= norm(outline_[(i + 1) % outline_.size()] - outline_[i]);
+        ++i;
+      }
+      const Vec3 a = outline_[i], b = outline_[(i + 1) % outline_.size()];
+      const Vec3 p = a + (at / norm(b - a)) * (b - a);
+      const Vec3 n = normalized(Vec3{b.y - a.y, a.x - b.x, 0});  // outline is counterclockwise
+      return {p + Vec3{0, 0, z}, n};
+    }
+    const double a = rng.uniform(0, 2 * kPi);  // the hole's wall, facing the axis
+    return {{hole_ * std::cos(a), hole_ * std::sin(a), z}, {-std::cos(a), -std::sin(a), 0}};
+  }
+
+ private:
+  // The outline point i of a period, i = size() being the next period's first point.
+  Vec3 period_point(size_t i) const {
+    if (i < period_points_.size()) return period_points_[i];
+    const double a = 0.75 * period_;
+    return {root_ * std::cos(a), root_ * std::sin(a), 0};
+  }
+  // Polar radius of the outline polygon at an angle reduced to [-P/4, 3P/4): where the ray
+  // at that angle crosses the outline's segment spanning it.
+  double outline_radius(double angle) const {
+    const size_t i = size_t(std::upper_bound(period_angles_.begin(), period_angles_.end(), angle) -
+                            period_angles_.begin());
+    const Vec3 A = period_point(i == 0 ? 0 : i - 1), B = period_point(i == 0 ? 1 : i);
+    const Vec3 dir{std::cos(angle), std::sin(angle), 0}, e = B - A;
+    // Solve t dir = A + s e for t with 2D cross products.
+    return (A.x * e.y - A.y * e.x) / (dir.x * e.y - dir.y * e.x);
+  }
+
+  int n_;
+  double root_, tip_, hole_, half_, period_ = 0;
+  std::vector<Vec3> period_points_;    // one period's outline points, counterclockwise
+  std::vector<double> period_angles_;  // their polar angles, increasing
+  std::vector<bool> period_sharp_;
+  std::vector<Vec3> outline_;  // the whole outline, counterclockwise
+  std::vector<bool> sharp_;    // whether each outline point is a corner
+  double perimeter_ = 0, region_area_ = 0;
+};
+
 }  // namespace
 
 Vec3 Transform::rotate(Vec3 v) const { return rotate_xyz(v, rotate_deg); }
@@ -300,6 +481,10 @@ std::unique_ptr<Solid> make_sphere(double radius, Transform t) {
 std::unique_ptr<Solid> make_box(Vec3 size, Transform t) { return std::make_unique<Box>(size, t); }
 std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Transform t) {
   return std::make_unique<Torus>(major_radius, minor_radius, t);
+}
+std::unique_ptr<Solid> make_gear(int teeth, double root_radius, double tip_radius,
+                                 double hole_radius, double thickness, Transform t) {
+  return std::make_unique<Gear>(teeth, root_radius, tip_radius, hole_radius, thickness, t);
 }
 std::unique_ptr<Solid> make_capsule(double length, double radius, Transform t) {
   return std::make_unique<Capsule>(Vec3{0, 0, -0.5 * length}, Vec3{0, 0, 0.5 * length}, radius, t);

@@ -65,6 +65,11 @@ std::unique_ptr<Solid> make_sphere(double radius, Transform t);
 std::unique_ptr<Solid> make_box(Vec3 size, Transform t);
 // Torus around the local z axis: ring of major_radius in the xy plane, tube of minor_radius.
 std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Transform t);
+// Gear around the local z axis: `teeth` trapezoidal teeth between root_radius and
+// tip_radius, extruded over `thickness` (z in [-thickness/2, thickness/2]), with a round
+// hole of hole_radius through its axle. Its rims, tooth corners and hole rims are sharp.
+std::unique_ptr<Solid> make_gear(int teeth, double root_radius, double tip_radius,
+                                 double hole_radius, double thickness, Transform t);
 // Capsule along the local z axis: a cylinder of a length and radius capped by half spheres.
 std::unique_ptr<Solid> make_capsule(double length, double radius, Transform t);
 // The thesis' Y: three capsule branches of arm_length and radius from the local origin (a
