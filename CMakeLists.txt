@@ -47,6 +47,7 @@ add_library(ddmesh_lib
   src/ddmesh/motion/rigid.cpp
   src/ddmesh/relabel.cpp
   src/ddmesh/scene.cpp
+  src/ddmesh/shapes/mesh_solid.cpp
   src/ddmesh/shapes/sampling.cpp
   src/ddmesh/shapes/solid.cpp
   src/ddmesh/simulation.cpp

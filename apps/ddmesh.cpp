@@ -7,6 +7,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/scene.hpp"
+#include "ddmesh/shapes/mesh_solid.hpp"
 #include "ddmesh/simulation.hpp"
 
 namespace {
@@ -18,6 +19,27 @@ int list_scenes() {
                 scene.objects.size() == 1 ? "" : "s", scene.spacing, scene.frames);
   }
   return 0;
+}
+
+int check(const std::string& path) {
+  const ddmesh::MeshReport r = ddmesh::check_mesh(path);
+  if (r.vertices > 0) {
+    std::printf("%s\n  vertices %zu, faces %zu\n  closed %s, manifold %s, self-intersections %zu\n",
+                path.c_str(), r.vertices, r.faces, r.closed ? "yes" : "no",
+                r.manifold ? "yes" : "no", r.self_intersections);
+    if (r.faces > 0)
+      std::printf(
+          "  components %zu, genus %lld, volume %.6g, area %.6g, sharp edges %zu\n"
+          "  bounding box [%g, %g, %g] - [%g, %g, %g]\n",
+          r.components, (long long)r.genus, r.volume, r.area, r.sharp_edges, r.lo.x, r.lo.y, r.lo.z,
+          r.hi.x, r.hi.y, r.hi.z);
+  }
+  if (r.acceptable()) {
+    std::printf("  accepted\n");
+    return 0;
+  }
+  std::fprintf(stderr, "ddmesh: error: %s\n", r.problem.c_str());
+  return 2;
 }
 
 }  // namespace
@@ -44,6 +66,9 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
 
   app.add_subcommand("scenes", "list the built-in scenes");
+  std::string mesh_path;
+  auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
+  check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
 
   ddmesh::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks of the locators");
@@ -85,6 +110,7 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand("scenes")) return list_scenes();
+    if (check_cmd->parsed()) return check(mesh_path);
     if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);

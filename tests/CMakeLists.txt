@@ -3,6 +3,7 @@ add_executable(ddmesh_tests
   test_geometry.cpp
   test_locators.cpp
   test_pipeline.cpp
+  test_meshes.cpp
   test_cli.cpp)
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE

@@ -9,6 +9,7 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/json_reader.hpp"
+#include "ddmesh/shapes/mesh_solid.hpp"
 
 namespace ddmesh {
 
@@ -29,7 +30,7 @@ Transform parse_transform(const JsonReader& obj) {
   return {t.vec3("translate", {}), t.vec3("rotate_deg", {}), t.positive("scale", 1.0)};
 }
 
-SceneObject parse_object(const JsonReader& obj) {
+SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   SceneObject out;
   const std::string shape = obj.string("shape", "");
   const Transform transform = parse_transform(obj);
@@ -65,11 +66,24 @@ SceneObject parse_object(const JsonReader& obj) {
     if (!(root < tip)) obj.fail("root_radius", "must be smaller than tip_radius");
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
+  } else if (shape == "mesh") {
+    obj.only_keys({"shape", "material", "color", "transform", "path", "fit"});
+    std::string path = obj.string("path", "");
+    if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
+    if (!base_dir.empty() && std::filesystem::path(path).is_relative())
+      path = (std::filesystem::path(base_dir) / path).string();
+    std::optional<double> fit;
+    if (obj.has("fit")) fit = obj.positive("fit");
+    try {
+      out.solid = make_mesh_solid(path, fit, transform);
+    } catch (const InputError& e) {
+      throw InputError(obj.where() + ": " + e.what());
+    }
   } else if (!obj.has("shape")) {
-    obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y, gear)");
+    obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y, gear, mesh)");
   } else {
     obj.fail("shape",
-             "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y, gear)");
+             "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y, gear, mesh)");
   }
   out.material = Label(obj.integer("material", 1, 1 << 20));
   out.color = palette(out.material);
@@ -144,7 +158,8 @@ std::array<double, 3> Scene::material_color(Label material) const {
   return palette(material);
 }
 
-Scene parse_scene(const nlohmann::json& json, const std::string& origin) {
+Scene parse_scene(const nlohmann::json& json, const std::string& origin,
+                  const std::string& base_dir) {
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
                "frames", "seed", "objects", "motion"});
@@ -167,8 +182,8 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin) {
   if (!objects.is_array() || objects.empty())
     r.fail("objects", "must be a non-empty array of objects");
   for (size_t i = 0; i < objects.size(); ++i)
-    s.objects.push_back(
-        parse_object(JsonReader(objects[i], origin + ": objects[" + std::to_string(i) + "]")));
+    s.objects.push_back(parse_object(
+        JsonReader(objects[i], origin + ": objects[" + std::to_string(i) + "]"), base_dir));
   if (r.has("domain")) {
     const JsonReader d = r.child("domain");
     d.only_keys({"min", "max"});
@@ -196,11 +211,12 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin) {
 
 Scene load_scene(const std::string& file_or_name) {
   namespace fs = std::filesystem;
-  std::string text, origin = file_or_name;
+  std::string text, origin = file_or_name, base_dir;
   std::error_code ec;
   if (fs::exists(file_or_name, ec)) {
     if (fs::is_directory(file_or_name, ec))
       throw InputError(file_or_name + ": is a directory, not a scene file");
+    base_dir = fs::path(file_or_name).parent_path().string();
     std::ifstream in(file_or_name, std::ios::binary);
     if (!in) throw InputError(file_or_name + ": cannot be read");
     std::ostringstream ss;
@@ -226,7 +242,7 @@ Scene load_scene(const std::string& file_or_name) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(origin + ": not valid JSON: " + e.what());
   }
-  return parse_scene(json, origin);
+  return parse_scene(json, origin, base_dir);
 }
 
 }  // namespace ddmesh

@@ -41,9 +41,11 @@ struct Scene {
 // objects' area and the domain's volume).
 double spacing_for_target_cells(const Scene& scene, double cells);
 
-// Parses a scene. `origin` names the file in error messages. Unknown keys, wrong types and
-// out-of-range values are InputErrors that name the key (and the object index).
-Scene parse_scene(const nlohmann::json& json, const std::string& origin);
+// Parses a scene. `origin` names the file in error messages; relative mesh paths are taken
+// from `base_dir` (the scene file's folder). Unknown keys, wrong types and out-of-range
+// values are InputErrors that name the key (and the object index).
+Scene parse_scene(const nlohmann::json& json, const std::string& origin,
+                  const std::string& base_dir = "");
 
 // Reads a scene from a JSON file, or from a built-in scene of that name.
 Scene load_scene(const std::string& file_or_name);

@@ -1,0 +1,298 @@
+#include "ddmesh/shapes/mesh_solid.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+
+#include "ddmesh/error.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+
+// Why an OFF file that CGAL could not read is bad, naming the vertex or face: a missing
+// header, a truncated file, a non-finite coordinate, an index out of range. Empty when no
+// such reason is found.
+std::string diagnose_off(const std::string& path) {
+  std::ifstream in(path);
+  std::string word;
+  auto next = [&](std::string& w) {  // next token, skipping # comments
+    while (in >> w) {
+      if (w[0] != '#') return true;
+      std::getline(in, w);
+    }
+    return false;
+  };
+  if (!next(word)) return "the file is empty";
+  if (word != "OFF") return "no OFF header";
+  long nv = -1, nf = -1, ne = -1;
+  std::string a, b, c;
+  if (!next(a) || !next(b) || !next(c)) return "truncated in the header";
+  try {
+    nv = std::stol(a), nf = std::stol(b), ne = std::stol(c);
+  } catch (const std::exception&) {
+    return "the header's counts are not integers";
+  }
+  (void)ne;
+  if (nv < 0 || nf < 0) return "negative counts in the header";
+  for (long v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k) {
+      if (!next(word))
+        return "truncated: the file ends in vertex " + std::to_string(v) + " of " +
+               std::to_string(nv);
+      char* end = nullptr;
+      const double x = std::strtod(word.c_str(), &end);
+      if (*end != 0 || !std::isfinite(x))
+        return "vertex " + std::to_string(v) + " has a non-finite or unreadable coordinate '" +
+               word + "'";
+    }
+  for (long f = 0; f < nf; ++f) {
+    if (!next(word))
+      return "truncated: the file ends before face " + std::to_string(f) + " of " +
+             std::to_string(nf);
+    const long n = std::atol(word.c_str());
+    std::string rest;
+    for (long k = 0; k < n; ++k) {
+      if (!next(word)) return "truncated: the file ends in face " + std::to_string(f);
+      const long i = std::atol(word.c_str());
+      if (i < 0 || i >= nv)
+        return "face " + std::to_string(f) + " refers to vertex " + word +
+               ", which does not exist (" + std::to_string(nv) + " vertices)";
+    }
+    std::getline(in, rest);  // face colors, if any
+  }
+  return "";
+}
+
+// Reads the file as a polygon soup and checks it, building the mesh when it is acceptable.
+MeshReport read_and_check(const std::string& path, Mesh* out) {
+  MeshReport r;
+  auto fail = [&](const std::string& why) {
+    r.problem = path + ": " + why;
+    return r;
+  };
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fail("no such mesh file");
+  std::vector<K::Point_3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  bool read = false;
+  try {
+    read = CGAL::IO::read_polygon_soup(path, points, polygons);
+  } catch (const std::exception& e) {
+    return fail(std::string("cannot be read: ") + e.what());
+  }
+  if (!read) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    const std::string why = ext == ".off" || ext == ".OFF" ? diagnose_off(path) : "";
+    return fail(!why.empty() ? why
+                             : "cannot be read as OFF, OBJ, STL or PLY (unknown extension, or "
+                               "a malformed or truncated file)");
+  }
+  if (points.empty() || polygons.empty()) return fail("the mesh is empty");
+  for (size_t v = 0; v < points.size(); ++v)
+    if (!is_finite(vec(points[v])))
+      return fail("vertex " + std::to_string(v) + " has a non-finite coordinate");
+  for (size_t f = 0; f < polygons.size(); ++f) {
+    if (polygons[f].size() < 3)
+      return fail("face " + std::to_string(f) + " has fewer than 3 vertices");
+    for (size_t v : polygons[f])
+      if (v >= points.size())
+        return fail("face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
+                    ", which does not exist (" + std::to_string(points.size()) + " vertices)");
+  }
+  // Edge use in the soup: 1 means a boundary (open), more than 2 a non-manifold edge.
+  std::map<std::pair<size_t, size_t>, std::pair<int, size_t>> uses;  // edge -> (count, a face)
+  for (size_t f = 0; f < polygons.size(); ++f)
+    for (size_t k = 0; k < polygons[f].size(); ++k) {
+      size_t a = polygons[f][k], b = polygons[f][(k + 1) % polygons[f].size()];
+      if (a > b) std::swap(a, b);
+      auto& u = uses[{a, b}];
+      ++u.first;
+      u.second = f;
+    }
+  r.closed = true;
+  r.manifold = true;
+  std::string open_edge, nonmanifold_edge;
+  for (const auto& [e, u] : uses) {
+    const std::string name = "edge (" + std::to_string(e.first) + ", " + std::to_string(e.second) +
+                             ") of face " + std::to_string(u.second);
+    if (u.first == 1 && r.closed) {
+      r.closed = false;
+      open_edge = name;
+    }
+    if (u.first > 2 && r.manifold) {
+      r.manifold = false;
+      nonmanifold_edge = name + " is shared by " + std::to_string(u.first) + " faces";
+    }
+  }
+  if (r.manifold && !PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
+    r.manifold = false;
+    nonmanifold_edge =
+        "a vertex joins separate fans of faces, or faces are oriented inconsistently";
+  }
+  r.vertices = points.size();
+  if (!r.manifold) return fail("not manifold: " + nonmanifold_edge);
+  if (!r.closed) return fail("not closed: " + open_edge + " has no neighbor");
+
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  PMP::triangulate_faces(mesh);
+  r.faces = mesh.number_of_faces();
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(mesh, std::back_inserter(pairs));
+  r.self_intersections = pairs.size();
+  auto property = mesh.add_property_map<Mesh::Face_index, std::size_t>("f:component", 0).first;
+  r.components = PMP::connected_components(mesh, property);
+  const int64_t chi = int64_t(mesh.number_of_vertices()) - int64_t(mesh.number_of_edges()) +
+                      int64_t(mesh.number_of_faces());
+  r.genus = int64_t(r.components) - chi / 2;
+  r.volume = PMP::volume(mesh);
+  if (r.volume < 0) {  // inward facing: turn it around
+    PMP::reverse_face_orientations(mesh);
+    r.volume = -r.volume;
+  }
+  r.area = PMP::area(mesh);
+  r.lo = r.hi = vec(mesh.point(*mesh.vertices().begin()));
+  for (auto v : mesh.vertices()) {
+    r.lo = min(r.lo, vec(mesh.point(v)));
+    r.hi = max(r.hi, vec(mesh.point(v)));
+  }
+  const double cos_sharp = std::cos(kSharpAngleDeg * std::numbers::pi / 180);
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge(e);
+    const K::Vector_3 n1 = PMP::compute_face_normal(mesh.face(h), mesh);
+    const K::Vector_3 n2 = PMP::compute_face_normal(mesh.face(mesh.opposite(h)), mesh);
+    r.sharp_edges += n1 * n2 < cos_sharp;
+  }
+  if (r.self_intersections)
+    return fail("self-intersecting: faces " + std::to_string(size_t(pairs[0].first)) + " and " +
+                std::to_string(size_t(pairs[0].second)) + " intersect (" +
+                std::to_string(pairs.size()) + " pairs in all)");
+  if (!(r.volume > 0)) return fail("encloses no volume");
+  if (out) *out = std::move(mesh);
+  return r;
+}
+
+class MeshSolid final : public Solid {
+ public:
+  MeshSolid(Mesh mesh, const MeshReport& report, Transform t)
+      : Solid(t), mesh_(std::move(mesh)), volume_(report.volume), area_(report.area) {
+    tree_.insert(faces(mesh_).first, faces(mesh_).second, mesh_);
+    tree_.accelerate_distance_queries();
+    side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(tree_);
+    for (auto v : mesh_.vertices()) e_ = max(e_, max(vec(mesh_.point(v)), -vec(mesh_.point(v))));
+    for (auto f : mesh_.faces()) {
+      const auto h = mesh_.halfedge(f);
+      const K::Triangle_3 tri(mesh_.point(mesh_.source(h)), mesh_.point(mesh_.target(h)),
+                              mesh_.point(mesh_.target(mesh_.next(h))));
+      triangles_.push_back(f);
+      cumulative_.push_back((cumulative_.empty() ? 0.0 : cumulative_.back()) +
+                            std::sqrt(tri.squared_area()));
+    }
+    const double cos_sharp = std::cos(kSharpAngleDeg * std::numbers::pi / 180);
+    for (auto e : mesh_.edges()) {
+      const auto h = mesh_.halfedge(e);
+      const K::Vector_3 n1 = PMP::compute_face_normal(mesh_.face(h), mesh_);
+      const K::Vector_3 n2 = PMP::compute_face_normal(mesh_.face(mesh_.opposite(h)), mesh_);
+      if (n1 * n2 < cos_sharp)
+        sharp_.push_back({vec(mesh_.point(mesh_.source(h))), vec(mesh_.point(mesh_.target(h)))});
+    }
+  }
+  std::string shape() const override { return "mesh"; }
+  bool smooth() const override { return sharp_.empty(); }
+
+  std::vector<Vec3> feature_points(double spacing) const override {
+    std::vector<Vec3> pts;
+    const double s = spacing / transform_.scale;
+    for (const auto& [a, b] : sharp_) {
+      const int m = std::max(1, int(std::ceil(norm(b - a) / s - 1e-9)));
+      for (int k = 0; k <= m; ++k) pts.push_back(transform_.apply(a + (double(k) / m) * (b - a)));
+    }
+    return pts;
+  }
+
+ protected:
+  double local_signed_distance(Vec3 p) const override {
+    const K::Point_3 q(p.x, p.y, p.z);
+    const double d = std::sqrt(tree_.squared_distance(q));
+    return (*side_)(q) == CGAL::ON_BOUNDED_SIDE ? -d : d;
+  }
+  double local_area() const override { return area_; }
+  double local_volume() const override { return volume_; }
+  Vec3 local_half_extent() const override { return e_; }
+  SurfacePoint local_sample(Rng& rng) const override {
+    const double pick = rng.uniform(0, cumulative_.back());
+    const size_t i = size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) -
+                            cumulative_.begin());
+    const auto f = triangles_[std::min(i, triangles_.size() - 1)];
+    const auto h = mesh_.halfedge(f);
+    const Vec3 a = vec(mesh_.point(mesh_.source(h))), b = vec(mesh_.point(mesh_.target(h))),
+               c = vec(mesh_.point(mesh_.target(mesh_.next(h))));
+    // Uniform in the triangle: reflect (u, v) beyond the diagonal back inside.
+    double u = rng.uniform(), v = rng.uniform();
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const Vec3 n = cross(b - a, c - a);
+    return {a + u * (b - a) + v * (c - a), n / norm(n)};
+  }
+
+ private:
+  Mesh mesh_;
+  Tree tree_;
+  std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> side_;
+  double volume_, area_;
+  Vec3 e_;
+  std::vector<Mesh::Face_index> triangles_;
+  std::vector<double> cumulative_;  // running sums of the triangles' areas
+  std::vector<std::pair<Vec3, Vec3>> sharp_;
+};
+
+}  // namespace
+
+MeshReport check_mesh(const std::string& path) { return read_and_check(path, nullptr); }
+
+std::unique_ptr<Solid> make_mesh_solid(const std::string& path, std::optional<double> fit,
+                                       Transform t) {
+  Mesh mesh;
+  MeshReport report = read_and_check(path, &mesh);
+  if (!report.acceptable()) throw InputError(report.problem);
+  if (fit) {
+    const Vec3 center = 0.5 * (report.lo + report.hi), size = report.hi - report.lo;
+    const double s = *fit / std::max({size.x, size.y, size.z});
+    for (auto v : mesh.vertices()) {
+      const Vec3 p = s * (vec(mesh.point(v)) - center);
+      mesh.point(v) = K::Point_3(p.x, p.y, p.z);
+    }
+    report.volume *= s * s * s;
+    report.area *= s * s;
+  }
+  return std::make_unique<MeshSolid>(std::move(mesh), report, t);
+}
+
+}  // namespace ddmesh

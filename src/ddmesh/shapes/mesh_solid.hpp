@@ -1,0 +1,41 @@
+// ddmesh: solids bounded by closed triangle meshes read from OFF, OBJ, STL or PLY files.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "ddmesh/shapes/solid.hpp"
+
+namespace ddmesh {
+
+// What ddmesh sees in a mesh file (`ddmesh check`).
+struct MeshReport {
+  size_t vertices = 0, faces = 0;  // faces after triangulating polygons
+  bool closed = false, manifold = false;
+  size_t self_intersections = 0;  // pairs of intersecting faces
+  size_t components = 0;
+  int64_t genus = 0;  // of a closed manifold mesh: components - chi / 2
+  double volume = 0, area = 0;
+  Vec3 lo, hi;             // bounding box
+  size_t sharp_edges = 0;  // edges whose faces meet at more than kSharpAngle
+  std::string problem;     // empty when ddmesh accepts the mesh, else why not
+
+  bool acceptable() const { return problem.empty(); }
+};
+
+// Angle between face normals above which an edge is a sharp feature, in degrees.
+constexpr double kSharpAngleDeg = 40;
+
+// Reads and checks a mesh file. Never throws for a bad mesh: the report says what is wrong
+// (file, vertex or face index) in `problem`.
+MeshReport check_mesh(const std::string& path);
+
+// The solid bounded by the mesh in `path`, which check_mesh must accept (else InputError
+// with its problem). With `fit`, the mesh is first centered and scaled uniformly so that its
+// bounding box's largest side is `fit`. Inside tests use CGAL's Side_of_triangle_mesh
+// over an AABB tree, distances the same tree; sharp edges are sampled as features.
+std::unique_ptr<Solid> make_mesh_solid(const std::string& path, std::optional<double> fit,
+                                       Transform t);
+
+}  // namespace ddmesh

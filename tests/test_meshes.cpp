@@ -1,0 +1,204 @@
+// Triangle-mesh solids: `ddmesh check`, bad meshes refused, a mesh sampled into a closed surface.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "ddmesh/error.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/shapes/mesh_solid.hpp"
+#include "ddmesh/simulation.hpp"
+
+namespace fs = std::filesystem;
+using namespace ddmesh;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(DDMESH_EXE) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ddmesh_mesh_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+using Tri = std::array<int, 3>;
+
+std::string off(const std::vector<Vec3>& v, const std::vector<Tri>& f) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "OFF\n" << v.size() << " " << f.size() << " 0\n";
+  for (const Vec3& p : v) s << p.x << " " << p.y << " " << p.z << "\n";
+  for (const Tri& t : f) s << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  return s.str();
+}
+
+// An octahedron subdivided `levels` times and pushed onto the sphere of radius r.
+void icosphere(double r, int levels, std::vector<Vec3>& v, std::vector<Tri>& f) {
+  v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto middle = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back(0.5 * (v[a] + v[b]));
+      return mid[key] = int(v.size()) - 1;
+    };
+    std::vector<Tri> next;
+    for (const Tri& t : f) {
+      const int a = middle(t[0], t[1]), b = middle(t[1], t[2]), c = middle(t[2], t[0]);
+      next.insert(next.end(), {{t[0], a, c}, {t[1], b, a}, {t[2], c, b}, {a, b, c}});
+    }
+    f = next;
+  }
+  for (Vec3& p : v) p = (r / norm(p)) * p;
+}
+
+// A tetrahedron's four faces, outward, on vertices base..base+3.
+void tetrahedron(Vec3 o, double s, std::vector<Vec3>& v, std::vector<Tri>& f) {
+  const int b = int(v.size());
+  v.insert(v.end(), {o, o + Vec3{s, 0, 0}, o + Vec3{0, s, 0}, o + Vec3{0, 0, s}});
+  f.insert(f.end(),
+           {{b, b + 2, b + 1}, {b, b + 1, b + 3}, {b, b + 3, b + 2}, {b + 1, b + 2, b + 3}});
+}
+
+}  // namespace
+
+TEST(Meshes, CheckReportsAGoodMesh) {
+  const fs::path d = temp_dir("good");
+  std::vector<Vec3> v;
+  std::vector<Tri> f;
+  icosphere(0.6, 3, v, f);
+  std::ofstream(d / "sphere.off") << off(v, f);
+  const MeshReport r = check_mesh((d / "sphere.off").string());
+  EXPECT_TRUE(r.acceptable()) << r.problem;
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.manifold);
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.genus, 0);
+  EXPECT_EQ(r.faces, f.size());
+  EXPECT_NEAR(r.volume, 4.0 / 3.0 * M_PI * 0.216, 0.03 * 4.0 / 3.0 * M_PI * 0.216);
+  const Result cli = run("check " + (d / "sphere.off").string());
+  EXPECT_EQ(cli.code, 0) << cli.output;
+  EXPECT_NE(cli.output.find("genus 0"), std::string::npos) << cli.output;
+}
+
+TEST(Meshes, AMeshSceneGivesAClosedSurfaceOfTheMeshVolume) {
+  const fs::path d = temp_dir("scene");
+  std::vector<Vec3> v;
+  std::vector<Tri> f;
+  icosphere(0.6, 4, v, f);
+  std::ofstream(d / "ball.off") << off(v, f);
+  std::ofstream(d / "scene.json") << R"({"name": "ball", "spacing": 0.06, "domain_margin": 0.3,
+    "objects": [{"shape": "mesh", "path": "ball.off", "material": 1,
+                 "transform": {"translate": [0.1, 0, 0]}}]})";
+  const Scene s = load_scene((d / "scene.json").string());
+  const double volume = check_mesh((d / "ball.off").string()).volume;
+  EXPECT_NEAR(s.objects[0].solid->volume(), volume, 1e-9);
+  Simulation sim(initial_frame(s, 2), make_motion(s, "scene"), make_locator("walk"), 2);
+  const MaterialStats st = sim.measure().materials.at(1);
+  EXPECT_TRUE(st.closed);
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.euler_characteristic, 2);
+  EXPECT_NEAR(st.volume, volume, 0.03 * volume);
+}
+
+TEST(Meshes, FitScalesTheMeshIntoABox) {
+  const fs::path d = temp_dir("fit");
+  std::vector<Vec3> v;
+  std::vector<Tri> f;
+  icosphere(3.0, 2, v, f);
+  std::ofstream(d / "big.off") << off(v, f);
+  auto solid = make_mesh_solid((d / "big.off").string(), 1.0, Transform{});
+  const auto [lo, hi] = solid->bounding_box();
+  EXPECT_NEAR(hi.x - lo.x, 1.0, 1e-9);
+  EXPECT_NEAR(lo.x + hi.x, 0.0, 1e-9);
+}
+
+TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
+  const fs::path d = temp_dir("bad");
+  std::vector<Vec3> v;
+  std::vector<Tri> f;
+  icosphere(0.6, 2, v, f);
+  const std::string good = off(v, f);
+  std::map<std::string, std::pair<std::string, std::string>> cases;  // name -> text, fragment
+  {
+    auto open = f;
+    open.pop_back();
+    cases["open"] = {off(v, open), "not closed"};
+  }
+  {
+    std::vector<Vec3> tv;
+    std::vector<Tri> tf;
+    tetrahedron({0, 0, 0}, 1, tv, tf);
+    // A second tetrahedron sharing the edge (0, 1): that edge has four faces.
+    tv.insert(tv.end(), {{0.5, -1, 0}, {0.5, -0.5, -1}});
+    tf.insert(tf.end(), {{0, 4, 1}, {0, 5, 4}, {1, 4, 5}, {0, 1, 5}});
+    cases["nonmanifold"] = {off(tv, tf), "not manifold"};
+  }
+  {
+    std::vector<Vec3> tv;
+    std::vector<Tri> tf;
+    tetrahedron({0, 0, 0}, 1, tv, tf);
+    tetrahedron({0.2, 0.2, 0.2}, 1, tv, tf);
+    cases["selfintersecting"] = {off(tv, tf), "self-intersecting"};
+  }
+  {
+    auto out_of_range = f;
+    out_of_range[3][1] = 999;
+    cases["index"] = {off(v, out_of_range), "face 3 refers to vertex 999"};
+  }
+  {
+    std::string nan = good;
+    nan.replace(nan.find('\n', 4) + 1, 1, "nan");
+    cases["nan"] = {nan, "vertex 0 has a non-finite"};
+  }
+  cases["truncated"] = {good.substr(0, good.size() / 2), "truncated"};
+  cases["empty"] = {"", "empty"};
+  for (const auto& [name, c] : cases) {
+    const fs::path mesh = d / (name + ".off");
+    std::ofstream(mesh) << c.first;
+    const MeshReport r = check_mesh(mesh.string());
+    EXPECT_FALSE(r.acceptable()) << name;
+    EXPECT_NE(r.problem.find(mesh.string()), std::string::npos) << name << ": " << r.problem;
+    EXPECT_NE(r.problem.find(c.second), std::string::npos) << name << ": " << r.problem;
+    const Result cli = run("check " + mesh.string());
+    EXPECT_EQ(cli.code, 2) << name << ": " << cli.output;
+    // In a scene: exit code 2, the object named, and no output folder.
+    std::ofstream(d / "scene.json")
+        << R"({"spacing": 0.1, "objects": [{"shape": "mesh", "path": ")" + mesh.string() +
+               R"(", "material": 1}]})";
+    const Result runr =
+        run("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
+    EXPECT_EQ(runr.code, 2) << name << ": " << runr.output;
+    EXPECT_NE(runr.output.find("objects[0]"), std::string::npos) << name << ": " << runr.output;
+    EXPECT_FALSE(fs::exists(d / "out")) << name;
+  }
+  const Result missing = run("check " + (d / "nowhere.off").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("no such mesh file"), std::string::npos) << missing.output;
+}
