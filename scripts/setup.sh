@@ -1,11 +1,20 @@
 #!/usr/bin/env bash
 # Installs what ddmesh needs to build and test, with apt. Idempotent; quick when all is there.
+#   --data  also CGAL's sample meshes (Debian's libcgal-demo), a few extracted into data/
 set -euo pipefail
+cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
 )
+data=0
+for arg in "$@"; do
+  case "$arg" in
+    --data) data=1; packages+=(libcgal-demo) ;;
+    *) echo "setup.sh: unknown option $arg (known: --data)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -17,4 +26,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $sudo_cmd apt-get update -qq
   $sudo_cmd apt-get install -y -qq "${missing[@]}"
+fi
+if [ "$data" = 1 ]; then
+  meshes=(cow elephant fandisk knot1 anchor rotor)
+  mkdir -p data
+  for m in "${meshes[@]}"; do
+    [ -f "data/$m.off" ] && continue
+    tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -O "data/meshes/$m.off" > "data/$m.off.tmp"
+    mv "data/$m.off.tmp" "data/$m.off"
+  done
+  echo "setup: CGAL sample meshes in data/: ${meshes[*]}"
 fi

@@ -202,3 +202,51 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("no such mesh file"), std::string::npos) << missing.output;
 }
+
+namespace {
+
+// CGAL's sample meshes, extracted by scripts/setup.sh --data; empty when absent.
+std::string sample_mesh(const std::string& name) {
+  const fs::path p = fs::path(DDMESH_SOURCE_DIR) / "data" / (name + ".off");
+  return fs::exists(p) ? p.string() : "";
+}
+
+}  // namespace
+
+TEST(Meshes, CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing) {
+  // name, Euler characteristic of its surface (2 - 2 genus)
+  const std::vector<std::pair<std::string, int>> meshes = {
+      {"fandisk", 2}, {"elephant", -4}, {"knot1", 0}, {"anchor", -6}};
+  size_t ran = 0;
+  for (const auto& [name, euler] : meshes) {
+    const std::string path = sample_mesh(name);
+    if (path.empty()) continue;
+    ++ran;
+    const MeshReport report = check_mesh(path);
+    ASSERT_TRUE(report.acceptable()) << report.problem;
+    EXPECT_EQ(2 - 2 * report.genus, euler) << name;
+    const Vec3 size = report.hi - report.lo;
+    const double h = 0.01 * std::max({size.x, size.y, size.z});
+    const Scene s =
+        parse_scene({{"spacing", h},
+                     {"domain_margin", 10 * h},
+                     {"objects", {{{"shape", "mesh"}, {"path", path}, {"material", 1}}}}},
+                    name);
+    Simulation sim(initial_frame(s, 2), make_motion(s, name), make_locator("walk"), 2);
+    const MaterialStats st = sim.measure().materials.at(1);
+    EXPECT_TRUE(st.closed) << name;
+    EXPECT_EQ(st.components, 1) << name;
+    EXPECT_EQ(st.euler_characteristic, euler) << name;
+    EXPECT_NEAR(st.volume, report.volume, 0.03 * report.volume) << name;
+  }
+  if (ran == 0)
+    GTEST_SKIP() << "CGAL's sample meshes are not in data/: run scripts/setup.sh --data";
+}
+
+TEST(Meshes, TheCowIsRefusedForItsSelfIntersections) {
+  const std::string path = sample_mesh("cow");
+  if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";
+  const MeshReport report = check_mesh(path);
+  EXPECT_FALSE(report.acceptable());
+  EXPECT_NE(report.problem.find("self-intersecting"), std::string::npos) << report.problem;
+}
