@@ -1,6 +1,5 @@
 // Triangle-mesh solids: `ddmesh check`, bad meshes refused, a mesh sampled into a closed surface.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -16,33 +15,16 @@
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
 #include "ddmesh/simulation.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace ddmesh;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(DDMESH_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ddmesh_mesh_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test_support::Result;
+using test_support::run;
+using test_support::temp_dir;
 
 using Tri = std::array<int, 3>;
 
@@ -89,7 +71,7 @@ void tetrahedron(Vec3 o, double s, std::vector<Vec3>& v, std::vector<Tri>& f) {
 }  // namespace
 
 TEST(Meshes, CheckReportsAGoodMesh) {
-  const fs::path d = temp_dir("good");
+  const fs::path d = temp_dir("mesh_good");
   std::vector<Vec3> v;
   std::vector<Tri> f;
   icosphere(0.6, 3, v, f);
@@ -108,7 +90,7 @@ TEST(Meshes, CheckReportsAGoodMesh) {
 }
 
 TEST(Meshes, AMeshSceneGivesAClosedSurfaceOfTheMeshVolume) {
-  const fs::path d = temp_dir("scene");
+  const fs::path d = temp_dir("mesh_scene");
   std::vector<Vec3> v;
   std::vector<Tri> f;
   icosphere(0.6, 4, v, f);
@@ -128,7 +110,7 @@ TEST(Meshes, AMeshSceneGivesAClosedSurfaceOfTheMeshVolume) {
 }
 
 TEST(Meshes, FitScalesTheMeshIntoABox) {
-  const fs::path d = temp_dir("fit");
+  const fs::path d = temp_dir("mesh_fit");
   std::vector<Vec3> v;
   std::vector<Tri> f;
   icosphere(3.0, 2, v, f);
@@ -140,7 +122,7 @@ TEST(Meshes, FitScalesTheMeshIntoABox) {
 }
 
 TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
-  const fs::path d = temp_dir("bad");
+  const fs::path d = temp_dir("mesh_bad");
   std::vector<Vec3> v;
   std::vector<Tri> f;
   icosphere(0.6, 2, v, f);

@@ -17,25 +17,6 @@ int exact_orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s);  // CGAL's exact Orientat
 int perturbation_sign(Vec3 a, Vec3 b, Vec3 c);          // see perturbed_side
 }  // namespace detail
 
-// Sign of det[q-p, r-p, s-p]: +1 when (p, q, r, s) is positively oriented, -1 when negative,
-// 0 when coplanar. Exact: a floating-point filter with the error bound of Shewchuk's
-// orient3d, then CGAL's exact Orientation_3 when the filter cannot decide.
-inline int orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
-  const Vec3 u = q - p, v = r - p, w = s - p;
-  const double vw_x = v.y * w.z, wv_x = v.z * w.y;
-  const double vw_y = v.z * w.x, wv_y = v.x * w.z;
-  const double vw_z = v.x * w.y, wv_z = v.y * w.x;
-  const double det = u.x * (vw_x - wv_x) + u.y * (vw_y - wv_y) + u.z * (vw_z - wv_z);
-  const double permanent = std::fabs(u.x) * (std::fabs(vw_x) + std::fabs(wv_x)) +
-                           std::fabs(u.y) * (std::fabs(vw_y) + std::fabs(wv_y)) +
-                           std::fabs(u.z) * (std::fabs(vw_z) + std::fabs(wv_z));
-  // Shewchuk's o3derrboundA = (7 + 56 eps) eps with eps = 2^-53, for det computed as above.
-  const double bound = 7.7715611723761027e-16 * permanent;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  return detail::exact_orientation(p, q, r, s);
-}
-
 // orientation(a, b, c, q) given A = a - q, B = b - q, C = c - q, computed in doubles from the
 // same points: det[b-a, c-a, q-a] = -det[A, B, C], filtered with Shewchuk's orient3d bound
 // for that form; exact on the points when the filter cannot decide. For callers that test
@@ -52,6 +33,13 @@ inline int orientation_from_differences(Vec3 A, Vec3 B, Vec3 C, Vec3 a, Vec3 b, 
   if (det > bound) return -1;
   if (-det > bound) return 1;
   return detail::exact_orientation(a, b, c, q);
+}
+
+// Sign of det[q-p, r-p, s-p]: +1 when (p, q, r, s) is positively oriented, -1 when negative,
+// 0 when coplanar. Exact: a floating-point filter with the error bound of Shewchuk's
+// orient3d, then CGAL's exact Orientation_3 when the filter cannot decide.
+inline int orientation(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
+  return orientation_from_differences(p - s, q - s, r - s, p, q, r, s);
 }
 
 // Sign of the face test "query q lies on the positive side of the oriented plane (a, b, c)",

@@ -1,0 +1,36 @@
+// Helpers shared by the tests that run the command line.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace test_support {
+
+struct Result {
+  int code;            // exit code, -1 when killed
+  std::string output;  // stdout and stderr
+};
+
+// Runs the ddmesh executable with `args` through the shell.
+inline Result run(const std::string& args) {
+  const std::string cmd = std::string(DDMESH_EXE) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A new, empty folder under the system's temporary folder.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("ddmesh_test_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace test_support
