@@ -232,3 +232,21 @@ TEST(Meshes, TheCowIsRefusedForItsSelfIntersections) {
   EXPECT_FALSE(report.acceptable());
   EXPECT_NE(report.problem.find("self-intersecting"), std::string::npos) << report.problem;
 }
+
+TEST(Meshes, AThinPartThatBreaksIsReportedWithWhereItIs) {
+  // The rotor's blades are thinner than 1% of its size: its surface does not come out closed.
+  const std::string path = sample_mesh("rotor");
+  if (path.empty()) GTEST_SKIP() << "data/rotor.off is absent: run scripts/setup.sh --data";
+  const fs::path d = temp_dir("mesh_thin");
+  std::ofstream(d / "scene.json") << R"({"name": "rotor", "spacing": 0.01, "domain_margin": 0.1,
+    "objects": [{"shape": "mesh", "path": ")" +
+                                         path + R"(", "material": 1}]})";
+  const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --quiet --out " +
+                       (d / "out").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: material 1: the initial surface is not closed near ("),
+            std::string::npos)
+      << r.output;
+  const auto run_json = nlohmann::json::parse(std::ifstream(d / "out" / "run.json"));
+  EXPECT_EQ(run_json.at("warnings").size(), 1u);
+}

@@ -324,6 +324,20 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
 
   FrameMetrics m0 = sim.measure();
   m0.identity_drift = sim.identity_drift();
+  // An object too thin for the spacing comes out broken: say where, never silently.
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& [material, st] : m0.materials)
+    if (!st.closed) {
+      char where[160];
+      std::snprintf(where, sizeof where, "(%.4g, %.4g, %.4g), an edge of %lld faces", st.defect.x,
+                    st.defect.y, st.defect.z, (long long)st.defect_faces);
+      const std::string w = "material " + std::to_string(material) +
+                            ": the initial surface is not closed near " + where +
+                            "; a part may be too thin for spacing " + std::to_string(scene.spacing);
+      std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
+      warnings.push_back(w);
+    }
+  run["warnings"] = warnings;
   finish_frame(m0);
   for (int k = 0; k < frames; ++k) finish_frame(sim.step());
 

@@ -104,7 +104,11 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
         parent[find_root(parent, edges[j][2])] = find_root(parent, edges[i][2]);
         ++j;
       }
-      closed = closed && j - i == 2;
+      if (j - i != 2 && closed) {
+        closed = false;  // the first edge not shared by exactly two faces: where to look
+        st.defect = 0.5 * (positions[s.vertices[edges[i][0]]] + positions[s.vertices[edges[i][1]]]);
+        st.defect_faces = int64_t(j - i);
+      }
       ++unique_edges;
       i = j;
     }

@@ -41,6 +41,8 @@ struct MaterialStats {
   int64_t components = 0;            // connected pieces of its surface (faces sharing edges)
   int64_t euler_characteristic = 0;  // V - E + F of its surface
   bool closed = false;               // every edge of its surface shared by exactly two faces
+  Vec3 defect;                       // when not closed: the middle of an edge that is not,
+  int64_t defect_faces = 0;          // and how many of the surface's faces share it
   int64_t faces = 0, vertices = 0;
 };
 
