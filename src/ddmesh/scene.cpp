@@ -67,15 +67,22 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (shape == "mesh") {
-    obj.only_keys({"shape", "material", "color", "transform", "path", "fit"});
+    obj.only_keys(
+        {"shape", "material", "color", "transform", "path", "fit", "allow_self_intersections"});
     std::string path = obj.string("path", "");
     if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
     if (!base_dir.empty() && std::filesystem::path(path).is_relative())
       path = (std::filesystem::path(base_dir) / path).string();
     std::optional<double> fit;
     if (obj.has("fit")) fit = obj.positive("fit");
+    bool allow = false;
+    if (obj.has("allow_self_intersections")) {
+      if (!obj.at("allow_self_intersections").is_boolean())
+        obj.fail("allow_self_intersections", "must be true or false");
+      allow = obj.at("allow_self_intersections").get<bool>();
+    }
     try {
-      out.solid = make_mesh_solid(path, fit, transform);
+      out.solid = make_mesh_solid(path, fit, transform, allow);
     } catch (const InputError& e) {
       throw InputError(obj.where() + ": " + e.what());
     }

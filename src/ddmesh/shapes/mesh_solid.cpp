@@ -92,7 +92,7 @@ std::string diagnose_off(const std::string& path) {
 }
 
 // Reads the file as a polygon soup and checks it, building the mesh when it is acceptable.
-MeshReport read_and_check(const std::string& path, Mesh* out) {
+MeshReport read_and_check(const std::string& path, Mesh* out, bool allow_self_intersections) {
   MeshReport r;
   auto fail = [&](const std::string& why) {
     r.problem = path + ": " + why;
@@ -191,7 +191,7 @@ MeshReport read_and_check(const std::string& path, Mesh* out) {
     const K::Vector_3 n2 = PMP::compute_face_normal(mesh.face(mesh.opposite(h)), mesh);
     r.sharp_edges += n1 * n2 < cos_sharp;
   }
-  if (r.self_intersections)
+  if (r.self_intersections && !allow_self_intersections)
     return fail("self-intersecting: faces " + std::to_string(size_t(pairs[0].first)) + " and " +
                 std::to_string(size_t(pairs[0].second)) + " intersect (" +
                 std::to_string(pairs.size()) + " pairs in all)");
@@ -275,12 +275,12 @@ class MeshSolid final : public Solid {
 
 }  // namespace
 
-MeshReport check_mesh(const std::string& path) { return read_and_check(path, nullptr); }
+MeshReport check_mesh(const std::string& path) { return read_and_check(path, nullptr, false); }
 
 std::unique_ptr<Solid> make_mesh_solid(const std::string& path, std::optional<double> fit,
-                                       Transform t) {
+                                       Transform t, bool allow_self_intersections) {
   Mesh mesh;
-  MeshReport report = read_and_check(path, &mesh);
+  MeshReport report = read_and_check(path, &mesh, allow_self_intersections);
   if (!report.acceptable()) throw InputError(report.problem);
   if (fit) {
     const Vec3 center = 0.5 * (report.lo + report.hi), size = report.hi - report.lo;

@@ -32,10 +32,12 @@ constexpr double kSharpAngleDeg = 40;
 MeshReport check_mesh(const std::string& path);
 
 // The solid bounded by the mesh in `path`, which check_mesh must accept (else InputError
-// with its problem). With `fit`, the mesh is first centered and scaled uniformly so that its
-// bounding box's largest side is `fit`. Inside tests use CGAL's Side_of_triangle_mesh
-// over an AABB tree, distances the same tree; sharp edges are sampled as features.
+// with its problem), or, with allow_self_intersections, accept but for intersecting faces
+// (inside tests near them follow the parity of ray crossings). With `fit`, the mesh is first
+// centered and scaled uniformly so that its bounding box's largest side is `fit`. Inside tests use
+// CGAL's Side_of_triangle_mesh over an AABB tree, distances the same tree; sharp edges are sampled
+// as features.
 std::unique_ptr<Solid> make_mesh_solid(const std::string& path, std::optional<double> fit,
-                                       Transform t);
+                                       Transform t, bool allow_self_intersections = false);
 
 }  // namespace ddmesh
