@@ -37,6 +37,7 @@ add_library(ddmesh_lib
   src/ddmesh/io/atomic_file.cpp
   src/ddmesh/io/json_reader.cpp
   src/ddmesh/io/ply.cpp
+  src/ddmesh/io/vtu.cpp
   src/ddmesh/locate/brute_force.cpp
   src/ddmesh/locate/cgal_hierarchy.cpp
   src/ddmesh/locate/compact_grid.cpp

@@ -1,5 +1,6 @@
 // ddmesh command line: run a scene, list the built-in scenes.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -64,6 +65,12 @@ int main(int argc, char** argv) {
                    "the grids' density rho (default 1 for grid, 2 for grid+)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
+  std::vector<std::string> formats{"ply"};
+  run_cmd->add_option("--format", formats, "files per frame: ply, vtu (default ply)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"ply", "vtu"}));
+  run_cmd->add_option("--every", run.every, "write every k-th frame (and the last)")
+      ->check(CLI::Range(1, 1000000));
 
   app.add_subcommand("scenes", "list the built-in scenes");
   std::string mesh_path;
@@ -114,6 +121,8 @@ int main(int argc, char** argv) {
     if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);
+    run.ply = std::find(formats.begin(), formats.end(), "ply") != formats.end();
+    run.vtu = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
     const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
     const std::string dir = ddmesh::run_simulation(scene, scene_arg, run);
     if (!run.quiet)

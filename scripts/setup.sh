@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what ddmesh needs to build and test, with apt. Idempotent; quick when all is there.
-#   --data  also CGAL's sample meshes (Debian's libcgal-demo), a few extracted into data/
+#   --data  also what the tests read with: CGAL's sample meshes (Debian's libcgal-demo, a few
+#           extracted into data/) and VTK's Python reader (python3-vtk9)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
@@ -11,7 +12,7 @@ packages=(
 data=0
 for arg in "$@"; do
   case "$arg" in
-    --data) data=1; packages+=(libcgal-demo) ;;
+    --data) data=1; packages+=(libcgal-demo python3-vtk9) ;;
     *) echo "setup.sh: unknown option $arg (known: --data)" >&2; exit 2 ;;
   esac
 done

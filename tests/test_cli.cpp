@@ -197,3 +197,75 @@ TEST(Cli, BenchRelabelComparesEveryLocatorWithCgal) {
     for (const char* t : {"1", "2"})
       EXPECT_EQ(seen.count(std::string(name) + "/" + t), 1u) << name << " " << t;
 }
+
+namespace {
+
+// Runs a short run writing PLY and VTU every second frame; returns its folder.
+fs::path vtu_run() {
+  const fs::path d = temp_dir("vtu");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  const Result r = run("run " + (d / "scene.json").string() + " --frames 3 --every 2 --format " +
+                       "ply,vtu --quiet --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  return d / "out";
+}
+
+std::vector<nlohmann::json> metrics_of(const fs::path& out) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream in(out / "metrics.jsonl");
+  for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
+  return rows;
+}
+
+}  // namespace
+
+TEST(Cli, VtuFramesAndTheirCollection) {
+  const fs::path out = vtu_run();
+  const auto rows = metrics_of(out);
+  ASSERT_EQ(rows.size(), 4u);
+  for (int f : {0, 2, 3}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.vtu", f);
+    std::ifstream in(out / "frames" / name, std::ios::binary);
+    ASSERT_TRUE(in) << name;
+    std::string head(2000, '\0');
+    in.read(head.data(), head.size());
+    const std::string expect = "<Piece NumberOfPoints=\"" + rows[f]["vertices"].dump() +
+                               "\" NumberOfCells=\"" + rows[f]["cells"].dump() + "\">";
+    EXPECT_NE(head.find(expect), std::string::npos) << name;
+  }
+  EXPECT_FALSE(fs::exists(out / "frames" / "frame_00001.vtu"));
+  EXPECT_FALSE(fs::exists(out / "frames" / "frame_00001.ply"));
+  std::ifstream pvd(out / "series.pvd");
+  std::stringstream text;
+  text << pvd.rdbuf();
+  for (const char* f :
+       {"frames/frame_00000.vtu", "frames/frame_00002.vtu", "frames/frame_00003.vtu"})
+    EXPECT_NE(text.str().find(f), std::string::npos) << f;
+}
+
+TEST(Cli, VtuFramesLoadInVtksOwnReader) {
+  if (std::system("/usr/bin/python3 -c 'import vtk' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-vtk9 is not installed (scripts/setup.sh --data installs it)";
+  const fs::path out = vtu_run();
+  const auto rows = metrics_of(out);
+  const fs::path script = out / "read.py";
+  std::ofstream(script)
+      << "import sys, vtk\n"
+         "r = vtk.vtkXMLUnstructuredGridReader()\n"
+         "r.SetFileName(sys.argv[1]); r.Update(); g = r.GetOutput()\n"
+         "m = g.GetCellData().GetArray('material')\n"
+         "print(g.GetNumberOfPoints(), g.GetNumberOfCells(), int(m.GetRange()[1]),\n"
+         "      g.GetPointData().GetArray('id').GetNumberOfTuples(), g.GetCellType(0))\n";
+  const Result r = test_support::run_command("/usr/bin/python3 " + script.string() + " " +
+                                             (out / "frames" / "frame_00002.vtu").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream in(r.output);
+  long points, cells, max_material, ids, type;
+  in >> points >> cells >> max_material >> ids >> type;
+  EXPECT_EQ(points, rows[2]["vertices"].get<long>());
+  EXPECT_EQ(cells, rows[2]["cells"].get<long>());
+  EXPECT_EQ(max_material, 2);
+  EXPECT_EQ(ids, points);
+  EXPECT_EQ(type, 10);  // VTK_TETRA
+}

@@ -14,15 +14,20 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-// Runs the ddmesh executable with `args` through the shell.
-inline Result run(const std::string& args) {
-  const std::string cmd = std::string(DDMESH_EXE) + " " + args + " 2>&1";
+// Runs a shell command, capturing stdout and stderr.
+inline Result run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// Runs the ddmesh executable with `args`.
+inline Result run(const std::string& args) {
+  return run_command(std::string(DDMESH_EXE) + " " + args);
 }
 
 // A new, empty folder under the system's temporary folder.

@@ -13,6 +13,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/ply.hpp"
+#include "ddmesh/io/vtu.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 
@@ -125,6 +126,7 @@ Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
       locator_(std::move(locator)),
       threads_(threads) {
   for (uint64_t id : frame_.points.ids) next_id_ = std::max(next_id_, id + 1);
+  previous_ = frame_.points.positions;
 }
 
 FrameMetrics Simulation::measure() {
@@ -193,6 +195,7 @@ FrameMetrics Simulation::step() {
 
   frame_.points = std::move(moved.points);
   frame_.mesh = std::move(tet.mesh);
+  previous_ = std::move(moved.previous);
   ++index_;
   FrameMetrics m = measure();
   m.timings.motion = t.motion;
@@ -251,6 +254,7 @@ void prepare_output_folder(const fs::path& dir) {
                        ": folder is not empty and holds no ddmesh run; choose another --out");
     fs::remove(dir / "metrics.jsonl", ec);
     fs::remove(dir / "run.json", ec);
+    fs::remove(dir / "series.pvd", ec);
     fs::remove_all(dir / "frames", ec);
   }
   fs::create_directories(dir / "frames", ec);
@@ -263,9 +267,9 @@ void prepare_output_folder(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-std::string frame_file(int frame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05d.ply", frame);
+std::string frame_file(int frame, const char* extension) {
+  char name[40];
+  std::snprintf(name, sizeof name, "frame_%05d.%s", frame, extension);
   return name;
 }
 
@@ -273,6 +277,7 @@ std::string frame_file(int frame) {
 
 std::string run_simulation(const Scene& scene, const std::string& origin, RunOptions options) {
   if (options.threads < 1) throw InputError("--threads must be at least 1");
+  if (options.every < 1) throw InputError("--every must be at least 1");
   omp_set_num_threads(options.threads);
   const int frames = options.frames >= 0 ? options.frames : scene.frames;
   const fs::path dir =
@@ -298,16 +303,31 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
                           {"threads", options.threads},
                           {"locator", options.locator},
                           {"grid_density", options.grid_density},
+                          {"every", options.every},
+                          {"formats", nlohmann::json::array()},
                           {"out", dir.string()}}},
                         {"status", "running"}};
+  if (options.ply) run["settings"]["formats"].push_back("ply");
+  if (options.vtu) run["settings"]["formats"].push_back("vtu");
   write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
 
   StepTimings sum;
+  std::vector<std::pair<int, std::string>> series;
   auto finish_frame = [&](FrameMetrics m) {
     Stopwatch clock;
-    write_ply((dir / "frames" / frame_file(m.frame)).string(),
-              surface_mesh(scene, sim.frame(), sim.surfaces()),
-              "ddmesh " + scene.name + " frame " + std::to_string(m.frame));
+    if (m.frame % options.every == 0 || m.frame == frames) {
+      if (options.ply)
+        write_ply((dir / "frames" / frame_file(m.frame, "ply")).string(),
+                  surface_mesh(scene, sim.frame(), sim.surfaces()),
+                  "ddmesh " + scene.name + " frame " + std::to_string(m.frame));
+      if (options.vtu) {
+        const std::string name = frame_file(m.frame, "vtu");
+        write_file_atomic((dir / "frames" / name).string(),
+                          encode_vtu(sim.frame(), sim.previous_positions()));
+        series.emplace_back(m.frame, "frames/" + name);
+        write_file_atomic((dir / "series.pvd").string(), encode_pvd(series));
+      }
+    }
     m.timings.output = clock.lap();
     append_line((dir / "metrics.jsonl").string(), m.to_json().dump());
     sum.motion += m.timings.motion;

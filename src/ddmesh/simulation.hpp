@@ -47,6 +47,8 @@ class Simulation {
   const Frame& frame() const { return frame_; }
   int index() const { return index_; }
   const std::vector<MaterialSurface>& surfaces() const { return surfaces_; }
+  // #V where each point of the current frame was in the previous one (frame 0: itself).
+  const std::vector<Vec3>& previous_positions() const { return previous_; }
 
   // Metrics of the current frame (surface and stats), timing the surface step.
   FrameMetrics measure();
@@ -63,6 +65,7 @@ class Simulation {
   int index_ = 0;
   uint64_t next_id_ = 0;
   std::vector<MaterialSurface> surfaces_;
+  std::vector<Vec3> previous_;
 };
 
 struct RunOptions {
@@ -72,11 +75,13 @@ struct RunOptions {
   std::string locator = "walk";
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
+  bool ply = true, vtu = false;  // which files to write per frame (--format)
+  int every = 1;                 // write every k-th frame's files (frame 0 and the last always)
 };
 
-// The whole run: frame 0 and `frames` steps, writing DIR/frames/frame_NNNNN.ply,
-// DIR/metrics.jsonl and DIR/run.json. Everything that can be checked is checked before the
-// output folder is touched. Returns the output folder.
+// The whole run: frame 0 and `frames` steps, writing DIR/frames/frame_NNNNN.ply (and .vtu
+// with DIR/series.pvd), DIR/metrics.jsonl (every frame) and DIR/run.json. Everything that can be
+// checked is checked before the output folder is touched. Returns the output folder.
 std::string run_simulation(const Scene& scene, const std::string& origin, RunOptions options);
 
 }  // namespace ddmesh
