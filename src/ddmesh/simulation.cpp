@@ -52,22 +52,18 @@ void keep_only(PointSet& p, const std::vector<uint32_t>& kept) {
   keep_only(p.flags, kept);
 }
 
-void check_moved(const MovedPoints& m, size_t& fresh) {
+void check_moved(const MovedPoints& m) {
   const size_t n = m.points.positions.size();
   if (m.points.ids.size() != n || m.points.object.size() != n || m.points.flags.size() != n ||
       m.previous.size() != n)
     throw std::logic_error("motion returned arrays of different lengths");
   std::vector<uint64_t> ids;
   ids.reserve(n);
-  fresh = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!is_finite(m.points.positions[i]) || !is_finite(m.previous[i]))
       throw std::runtime_error("motion moved point " + std::to_string(i) +
                                " to a non-finite position");
-    if (m.points.ids[i] == kNewId)
-      ++fresh;
-    else
-      ids.push_back(m.points.ids[i]);
+    if (m.points.ids[i] != kNewId) ids.push_back(m.points.ids[i]);
   }
   std::sort(ids.begin(), ids.end());
   if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
@@ -165,8 +161,7 @@ FrameMetrics Simulation::step() {
   Stopwatch clock;
   StepTimings t;
   MovedPoints moved = motion_->advance(frame_, index_ + 1);
-  size_t fresh = 0;
-  check_moved(moved, fresh);
+  check_moved(moved);
   for (uint64_t& id : moved.points.ids)
     if (id == kNewId) id = next_id_++;
   t.motion = clock.lap();

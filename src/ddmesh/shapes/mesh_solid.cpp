@@ -225,7 +225,6 @@ class MeshSolid final : public Solid {
         sharp_.push_back({vec(mesh_.point(mesh_.source(h))), vec(mesh_.point(mesh_.target(h)))});
     }
   }
-  std::string shape() const override { return "mesh"; }
   bool smooth() const override { return sharp_.empty(); }
 
   std::vector<Vec3> feature_points(double spacing) const override {

@@ -29,7 +29,6 @@ Vec3 normalized(Vec3 v) { return v / norm(v); }
 class Sphere final : public Solid {
  public:
   Sphere(double r, Transform t) : Solid(t), r_(r) {}
-  std::string shape() const override { return "sphere"; }
 
  protected:
   double local_signed_distance(Vec3 p) const override { return norm(p) - r_; }
@@ -51,7 +50,6 @@ class Sphere final : public Solid {
 class Box final : public Solid {
  public:
   Box(Vec3 size, Transform t) : Solid(t), e_(0.5 * size) {}
-  std::string shape() const override { return "box"; }
   bool smooth() const override { return false; }
 
   std::vector<Vec3> feature_points(double spacing) const override {
@@ -103,7 +101,6 @@ class Box final : public Solid {
 class Torus final : public Solid {
  public:
   Torus(double R, double r, Transform t) : Solid(t), R_(R), r_(r) {}
-  std::string shape() const override { return "torus"; }
 
  protected:
   double local_signed_distance(Vec3 p) const override {
@@ -139,7 +136,6 @@ class Capsule final : public Solid {
     u_ = normalized(cross(w_, helper));
     v_ = cross(w_, u_);
   }
-  std::string shape() const override { return "capsule"; }
 
  protected:
   double local_signed_distance(Vec3 p) const override {
@@ -184,9 +180,8 @@ double smooth_min(double a, double b, double k) {
 // surface by Newton steps; area and volume are estimated numerically, once.
 class SmoothUnion final : public Solid {
  public:
-  SmoothUnion(std::string shape, std::vector<std::unique_ptr<Solid>> parts, double blend,
-              Transform t)
-      : Solid(t), shape_(std::move(shape)), parts_(std::move(parts)), blend_(blend) {
+  SmoothUnion(std::vector<std::unique_ptr<Solid>> parts, double blend, Transform t)
+      : Solid(t), parts_(std::move(parts)), blend_(blend) {
     e_ = {};
     for (const auto& p : parts_) {
       const auto [lo, hi] = p->bounding_box();
@@ -195,7 +190,6 @@ class SmoothUnion final : public Solid {
     e_ += Vec3{blend_, blend_, blend_};
     estimate_area_and_volume();
   }
-  std::string shape() const override { return shape_; }
 
  protected:
   double local_signed_distance(Vec3 p) const override {
@@ -249,7 +243,6 @@ class SmoothUnion final : public Solid {
     Rng rng(12345);
     int kept = 0;
     const int tries = 20000;
-    area_ = parts_area_;  // used by local_sample's pick below only through parts_area_
     for (int t = 0; t < tries; ++t) {
       double pick = rng.uniform(0, parts_area_);
       size_t i = 0;
@@ -263,7 +256,6 @@ class SmoothUnion final : public Solid {
     area_ = parts_area_ * kept / tries;
   }
 
-  std::string shape_;
   std::vector<std::unique_ptr<Solid>> parts_;
   double blend_;
   Vec3 e_;
@@ -310,7 +302,6 @@ class Gear final : public Solid {
     }
     region_area_ = 0.5 * twice_area - kPi * hole_ * hole_;
   }
-  std::string shape() const override { return "gear"; }
   bool smooth() const override { return false; }
 
   std::vector<Vec3> feature_points(double spacing) const override {
@@ -497,7 +488,7 @@ std::unique_ptr<Solid> make_y(double arm_length, double radius, double blend, Tr
        {Vec3{0, -arm_length, 0}, Vec3{-arm_length * std::sin(a), arm_length * std::cos(a), 0},
         Vec3{arm_length * std::sin(a), arm_length * std::cos(a), 0}})
     parts.push_back(std::make_unique<Capsule>(Vec3{}, end, radius, Transform{}));
-  return std::make_unique<SmoothUnion>("y", std::move(parts), blend, t);
+  return std::make_unique<SmoothUnion>(std::move(parts), blend, t);
 }
 
 }  // namespace ddmesh

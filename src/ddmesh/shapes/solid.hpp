@@ -33,7 +33,6 @@ class Solid {
   explicit Solid(Transform transform) : transform_(transform) {}
   virtual ~Solid() = default;
 
-  virtual std::string shape() const = 0;
   double signed_distance(Vec3 world) const {
     return transform_.scale * local_signed_distance(transform_.apply_inverse(world));
   }
