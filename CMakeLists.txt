@@ -20,6 +20,7 @@ include(CGAL_TBB_support)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
 
 # The built-in scenes, compiled in from examples/scenes/*.json.
 file(GLOB DDMESH_SCENE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/scenes/*.json)
@@ -37,6 +38,7 @@ add_library(ddmesh_lib
   src/ddmesh/io/atomic_file.cpp
   src/ddmesh/io/json_reader.cpp
   src/ddmesh/io/ply.cpp
+  src/ddmesh/io/png.cpp
   src/ddmesh/io/vtu.cpp
   src/ddmesh/locate/brute_force.cpp
   src/ddmesh/locate/cgal_hierarchy.cpp
@@ -59,7 +61,7 @@ target_include_directories(ddmesh_lib PUBLIC src)
 target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}")
 target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
 target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX
-                                        nlohmann_json::nlohmann_json)
+                                        nlohmann_json::nlohmann_json PNG::PNG)
 
 add_executable(ddmesh apps/ddmesh.cpp bench/side_by_side.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib CLI11::CLI11)

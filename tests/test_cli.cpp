@@ -269,3 +269,27 @@ TEST(Cli, VtuFramesLoadInVtksOwnReader) {
   EXPECT_EQ(ids, points);
   EXPECT_EQ(type, 10);  // VTK_TETRA
 }
+
+TEST(Cli, PngFramesArePictures) {
+  const fs::path d = temp_dir("png");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --format png --quiet " +
+                       "--out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"frame_00000.png", "frame_00001.png"}) {
+    std::ifstream in(d / "out" / "png" / f, std::ios::binary);
+    std::string head(24, '\0');
+    in.read(head.data(), head.size());
+    ASSERT_TRUE(in) << f;
+    EXPECT_EQ(head.substr(1, 3), "PNG") << f;
+    EXPECT_EQ(head.substr(12, 4), "IHDR") << f;
+    // Width and height, big-endian, at bytes 16 and 20.
+    auto be = [&](int at) {
+      return (uint32_t(uint8_t(head[at])) << 24) | (uint32_t(uint8_t(head[at + 1])) << 16) |
+             (uint32_t(uint8_t(head[at + 2])) << 8) | uint32_t(uint8_t(head[at + 3]));
+    };
+    EXPECT_EQ(be(16), 960u);
+    EXPECT_EQ(be(20), 720u);
+  }
+  EXPECT_FALSE(fs::exists(d / "out" / "frames" / "frame_00000.ply"));  // only what was asked
+}

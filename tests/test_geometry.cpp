@@ -48,3 +48,27 @@ TEST(Geometry, CircumcenterIsEquidistant) {
   const double r = norm(t[0] - c);
   for (int i = 1; i < 4; ++i) EXPECT_NEAR(norm(t[i] - c), r, 1e-12);
 }
+
+#include "ddmesh/io/png.hpp"
+
+TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
+  ColoredTriangleMesh m;
+  m.vertices = {{-1, 0, -1}, {1, 0, -1}, {0, 0, 1}};
+  m.colors = {{{200, 0, 0}}, {{200, 0, 0}}, {{200, 0, 0}}};
+  m.faces = {{0, 1, 2}};
+  m.materials = {1};
+  const Camera cam = Camera::framing({Vec3{-1, -1, -1}, Vec3{1, 1, 1}}, 200, 150);
+  const auto rgb = render(m, cam);
+  ASSERT_EQ(rgb.size(), size_t(3 * 200 * 150));
+  // The triangle's centroid, projected, is red; a picture corner is the background.
+  const Vec3 c = (m.vertices[0] + m.vertices[1] + m.vertices[2]) / 3.0 - cam.center;
+  const int x = int((dot(c, cam.right) / cam.half_width * 0.5 + 0.5) * 200);
+  const int y = int((0.5 - dot(c, cam.up) / cam.half_height * 0.5) * 150);
+  const uint8_t* px = &rgb[(size_t(y) * 200 + x) * 3];
+  EXPECT_GT(px[0], 60);
+  EXPECT_EQ(px[1], 0);
+  EXPECT_EQ(rgb[0], rgb[1]);  // gray background
+  EXPECT_GT(rgb[0], 200);
+  const std::string png = encode_png(rgb, 200, 150);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}

@@ -13,6 +13,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/ply.hpp"
+#include "ddmesh/io/png.hpp"
 #include "ddmesh/io/vtu.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/shapes/sampling.hpp"
@@ -250,6 +251,7 @@ void prepare_output_folder(const fs::path& dir) {
     fs::remove(dir / "metrics.jsonl", ec);
     fs::remove(dir / "run.json", ec);
     fs::remove(dir / "series.pvd", ec);
+    fs::remove_all(dir / "png", ec);
     fs::remove_all(dir / "frames", ec);
   }
   fs::create_directories(dir / "frames", ec);
@@ -304,17 +306,23 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
                         {"status", "running"}};
   if (options.ply) run["settings"]["formats"].push_back("ply");
   if (options.vtu) run["settings"]["formats"].push_back("vtu");
+  if (options.png) run["settings"]["formats"].push_back("png");
   write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
 
   StepTimings sum;
   std::vector<std::pair<int, std::string>> series;
+  const Camera camera = Camera::framing(scene.domain_box(), 960, 720);
+  if (options.png) fs::create_directories(dir / "png");
   auto finish_frame = [&](FrameMetrics m) {
     Stopwatch clock;
     if (m.frame % options.every == 0 || m.frame == frames) {
+      const ColoredTriangleMesh surfaces = surface_mesh(scene, sim.frame(), sim.surfaces());
       if (options.ply)
-        write_ply((dir / "frames" / frame_file(m.frame, "ply")).string(),
-                  surface_mesh(scene, sim.frame(), sim.surfaces()),
+        write_ply((dir / "frames" / frame_file(m.frame, "ply")).string(), surfaces,
                   "ddmesh " + scene.name + " frame " + std::to_string(m.frame));
+      if (options.png)
+        write_file_atomic((dir / "png" / frame_file(m.frame, "png")).string(),
+                          encode_png(render(surfaces, camera), camera.width, camera.height));
       if (options.vtu) {
         const std::string name = frame_file(m.frame, "vtu");
         write_file_atomic((dir / "frames" / name).string(),

@@ -75,8 +75,8 @@ struct RunOptions {
   std::string locator = "walk";
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
-  bool ply = true, vtu = false;  // which files to write per frame (--format)
-  int every = 1;                 // write every k-th frame's files (frame 0 and the last always)
+  bool ply = true, vtu = false, png = false;  // which files to write per frame (--format)
+  int every = 1;  // write every k-th frame's files (frame 0 and the last always)
 };
 
 // The whole run: frame 0 and `frames` steps, writing DIR/frames/frame_NNNNN.ply (and .vtu

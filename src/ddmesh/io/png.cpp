@@ -1,0 +1,114 @@
+#include "ddmesh/io/png.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ddmesh {
+
+namespace {
+
+Vec3 unit(Vec3 v) { return v / norm(v); }
+
+}  // namespace
+
+Camera Camera::framing(const std::array<Vec3, 2>& box, int width, int height) {
+  Camera c;
+  c.width = width;
+  c.height = height;
+  c.center = 0.5 * (box[0] + box[1]);
+  c.forward = unit(Vec3{-0.55, 0.8, -0.45});
+  c.right = unit(cross(c.forward, Vec3{0, 0, 1}));
+  c.up = cross(c.right, c.forward);
+  // The box's corners, projected, set the extent; then match the picture's aspect ratio.
+  double w = 0, h = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 p{k & 1 ? box[1].x : box[0].x, k & 2 ? box[1].y : box[0].y,
+                 k & 4 ? box[1].z : box[0].z};
+    w = std::max(w, std::fabs(dot(p - c.center, c.right)));
+    h = std::max(h, std::fabs(dot(p - c.center, c.up)));
+  }
+  const double aspect = double(width) / height;
+  c.half_width = 1.05 * std::max(w, h * aspect);
+  c.half_height = c.half_width / aspect;
+  return c;
+}
+
+std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& cam) {
+  const int W = cam.width, H = cam.height;
+  std::vector<uint8_t> rgb(size_t(3) * W * H, 235);
+  std::vector<double> depth(size_t(W) * H, std::numeric_limits<double>::infinity());
+  // Screen coordinates (x right, y down, in pixels) and depth along forward.
+  auto project = [&](Vec3 p, double& x, double& y, double& z) {
+    const Vec3 d = p - cam.center;
+    x = (dot(d, cam.right) / cam.half_width * 0.5 + 0.5) * W;
+    y = (0.5 - dot(d, cam.up) / cam.half_height * 0.5) * H;
+    z = dot(d, cam.forward);
+  };
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& t = mesh.faces[f];
+    double x[3], y[3], z[3];
+    for (int i = 0; i < 3; ++i) project(mesh.vertices[t[i]], x[i], y[i], z[i]);
+    const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+    if (std::fabs(area) < 1e-12) continue;
+    const Vec3 n =
+        cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const double light = 0.3 + 0.7 * std::fabs(dot(unit(n), cam.forward));  // a headlight
+    const int x0 = std::max(0, int(std::floor(std::min({x[0], x[1], x[2]}))));
+    const int x1 = std::min(W - 1, int(std::ceil(std::max({x[0], x[1], x[2]}))));
+    const int y0 = std::max(0, int(std::floor(std::min({y[0], y[1], y[2]}))));
+    const int y1 = std::min(H - 1, int(std::ceil(std::max({y[0], y[1], y[2]}))));
+    for (int py = y0; py <= y1; ++py)
+      for (int px = x0; px <= x1; ++px) {
+        const double sx = px + 0.5, sy = py + 0.5;
+        // Barycentric weights from the edge functions.
+        const double w0 = ((x[1] - sx) * (y[2] - sy) - (x[2] - sx) * (y[1] - sy)) / area;
+        const double w1 = ((x[2] - sx) * (y[0] - sy) - (x[0] - sx) * (y[2] - sy)) / area;
+        const double w2 = 1 - w0 - w1;
+        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+        const double d = w0 * z[0] + w1 * z[1] + w2 * z[2];
+        double& best = depth[size_t(py) * W + px];
+        if (d >= best) continue;
+        best = d;
+        for (int c = 0; c < 3; ++c) {
+          const double v =
+              w0 * mesh.colors[t[0]][c] + w1 * mesh.colors[t[1]][c] + w2 * mesh.colors[t[2]][c];
+          rgb[(size_t(py) * W + px) * 3 + c] = uint8_t(std::clamp(v * light, 0.0, 255.0));
+        }
+      }
+  }
+  return rgb;
+}
+
+std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw std::runtime_error("libpng: out of memory");
+  }
+  std::string out;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error("libpng: cannot encode the picture");
+  }
+  png_set_write_fn(
+      png, &out,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
+      },
+      nullptr);
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, const_cast<png_bytep>(rgb.data() + size_t(y) * width * 3));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,32 @@
+// ddmesh: pictures of a frame's surfaces, rendered in software and written as PNG.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ddmesh/io/ply.hpp"
+
+namespace ddmesh {
+
+// A fixed orthographic camera looking at a box from one direction, the box filling the
+// picture: the same for every frame of a run, so that frames line up.
+struct Camera {
+  Vec3 center, right, up, forward;  // forward points from the eye into the scene
+  double half_width = 1, half_height = 1;
+  int width = 960, height = 720;
+
+  // Looks at the box [lo, hi] from above, in front and to the side.
+  static Camera framing(const std::array<Vec3, 2>& box, int width, int height);
+};
+
+// The mesh's triangles rasterized with a depth buffer: per-vertex colors, lit by a light at
+// the eye (both sides of a face lit alike), on a light gray background. Returns width by
+// height RGB bytes, row by row from the top.
+std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& camera);
+
+// The RGB picture as PNG bytes (libpng).
+std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
+
+}  // namespace ddmesh
