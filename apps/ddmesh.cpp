@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
   std::vector<std::string> formats{"ply"};
-  run_cmd->add_option("--format", formats, "files per frame: ply, vtu, png (default ply)")
+  run_cmd->add_option("--format", formats, "files per frame: ply, obj, vtu, png (default ply)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"ply", "vtu", "png"}));
+      ->check(CLI::IsMember({"ply", "obj", "vtu", "png"}));
   run_cmd->add_option("--every", run.every, "write every k-th frame (and the last)")
       ->check(CLI::Range(1, 1000000));
 
@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);
     run.ply = std::find(formats.begin(), formats.end(), "ply") != formats.end();
+    run.obj = std::find(formats.begin(), formats.end(), "obj") != formats.end();
     run.vtu = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
     run.png = std::find(formats.begin(), formats.end(), "png") != formats.end();
     const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);

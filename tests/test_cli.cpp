@@ -273,8 +273,8 @@ TEST(Cli, VtuFramesLoadInVtksOwnReader) {
 TEST(Cli, PngFramesArePictures) {
   const fs::path d = temp_dir("png");
   std::ofstream(d / "scene.json") << kGoodScene;
-  const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --format png --quiet " +
-                       "--out " + (d / "out").string());
+  const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --format png,obj " +
+                       "--quiet --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"frame_00000.png", "frame_00001.png"}) {
     std::ifstream in(d / "out" / "png" / f, std::ios::binary);
@@ -292,4 +292,26 @@ TEST(Cli, PngFramesArePictures) {
     EXPECT_EQ(be(20), 720u);
   }
   EXPECT_FALSE(fs::exists(d / "out" / "frames" / "frame_00000.ply"));  // only what was asked
+  // The OBJ: as many faces as the metrics count, in one group per material, indices in range.
+  std::ifstream obj(d / "out" / "frames" / "frame_00001.obj");
+  ASSERT_TRUE(obj);
+  long vertices = 0, faces = 0, groups = 0, max_index = 0;
+  for (std::string line; std::getline(obj, line);) {
+    if (line.rfind("v ", 0) == 0) ++vertices;
+    if (line.rfind("g ", 0) == 0) ++groups;
+    if (line.rfind("f ", 0) == 0) {
+      ++faces;
+      std::istringstream in(line.substr(2));
+      for (long i; in >> i;) max_index = std::max(max_index, i);
+    }
+  }
+  std::ifstream metrics(d / "out" / "metrics.jsonl");
+  std::string line;
+  std::getline(metrics, line);
+  std::getline(metrics, line);
+  const auto m = nlohmann::json::parse(line);
+  EXPECT_EQ(faces,
+            m["materials"]["1"]["faces"].get<long>() + m["materials"]["2"]["faces"].get<long>());
+  EXPECT_EQ(groups, 2);
+  EXPECT_LE(max_index, vertices);
 }

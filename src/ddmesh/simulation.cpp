@@ -1,6 +1,7 @@
 #include "ddmesh/simulation.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -264,6 +265,27 @@ void prepare_output_folder(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
+// A progress bar with frames per second and time left on a terminal; a plain line per frame
+// otherwise (a log, a pipe).
+void report_progress(const FrameMetrics& m, int frames,
+                     std::chrono::steady_clock::time_point start) {
+  if (isatty(fileno(stdout))) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double fps = elapsed > 0 ? (m.frame + 1) / elapsed : 0;
+    const int width = 30, done = frames > 0 ? width * m.frame / frames : width;
+    std::printf("\r[%s%s] frame %d/%d  %zu cells  %.2f frames/s  %.0f s left   ",
+                std::string(size_t(done), '#').c_str(),
+                std::string(size_t(width - done), '.').c_str(), m.frame, frames, m.cells, fps,
+                fps > 0 ? (frames - m.frame) / fps : 0.0);
+    if (m.frame == frames) std::printf("\n");
+  } else {
+    std::printf("frame %d/%d  vertices %zu  cells %zu  %.3f s\n", m.frame, frames, m.vertices,
+                m.cells, m.timings.total());
+  }
+  std::fflush(stdout);
+}
+
 std::string frame_file(int frame, const char* extension) {
   char name[40];
   std::snprintf(name, sizeof name, "frame_%05d.%s", frame, extension);
@@ -305,11 +327,13 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
                           {"out", dir.string()}}},
                         {"status", "running"}};
   if (options.ply) run["settings"]["formats"].push_back("ply");
+  if (options.obj) run["settings"]["formats"].push_back("obj");
   if (options.vtu) run["settings"]["formats"].push_back("vtu");
   if (options.png) run["settings"]["formats"].push_back("png");
   write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
 
   StepTimings sum;
+  const auto progress_clock = std::chrono::steady_clock::now();
   std::vector<std::pair<int, std::string>> series;
   const Camera camera = Camera::framing(scene.domain_box(), 960, 720);
   if (options.png) fs::create_directories(dir / "png");
@@ -320,6 +344,10 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
       if (options.ply)
         write_ply((dir / "frames" / frame_file(m.frame, "ply")).string(), surfaces,
                   "ddmesh " + scene.name + " frame " + std::to_string(m.frame));
+      if (options.obj)
+        write_file_atomic(
+            (dir / "frames" / frame_file(m.frame, "obj")).string(),
+            encode_obj(surfaces, "ddmesh " + scene.name + " frame " + std::to_string(m.frame)));
       if (options.png)
         write_file_atomic((dir / "png" / frame_file(m.frame, "png")).string(),
                           encode_png(render(surfaces, camera), camera.width, camera.height));
@@ -339,10 +367,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
     sum.relabel += m.timings.relabel;
     sum.surface += m.timings.surface;
     sum.output += m.timings.output;
-    if (!options.quiet)
-      std::printf("frame %d/%d  vertices %zu  cells %zu  %.3f s\n", m.frame, frames, m.vertices,
-                  m.cells, m.timings.total());
-    std::fflush(stdout);
+    if (!options.quiet) report_progress(m, frames, progress_clock);
   };
 
   FrameMetrics m0 = sim.measure();

@@ -75,7 +75,7 @@ struct RunOptions {
   std::string locator = "walk";
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
-  bool ply = true, vtu = false, png = false;  // which files to write per frame (--format)
+  bool ply = true, obj = false, vtu = false, png = false;  // files per frame (--format)
   int every = 1;  // write every k-th frame's files (frame 0 and the last always)
 };
 

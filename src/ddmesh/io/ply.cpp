@@ -1,6 +1,7 @@
 #include "ddmesh/io/ply.hpp"
 
 #include <bit>
+#include <cstdio>
 #include <cstring>
 
 #include "ddmesh/io/atomic_file.hpp"
@@ -37,6 +38,26 @@ std::string encode_ply(const ColoredTriangleMesh& mesh, const std::string& comme
     put(out, uint8_t(3));
     for (uint32_t i : mesh.faces[f]) put(out, int32_t(i));
     put(out, int32_t(mesh.materials[f]));
+  }
+  return out;
+}
+
+std::string encode_obj(const ColoredTriangleMesh& mesh, const std::string& comment) {
+  std::string out = "# " + comment + "\n";
+  char line[160];
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vec3 p = mesh.vertices[v];
+    const auto& c = mesh.colors[v];
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g %.4g %.4g %.4g\n", p.x, p.y, p.z,
+                  c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    out += line;
+  }
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (f == 0 || mesh.materials[f] != mesh.materials[f - 1])
+      out += "g material_" + std::to_string(mesh.materials[f]) + "\n";
+    const auto& t = mesh.faces[f];
+    std::snprintf(line, sizeof line, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    out += line;
   }
   return out;
 }

@@ -25,6 +25,10 @@ struct ColoredTriangleMesh {
 // face vertex_indices (uchar count, int indices), material (int).
 std::string encode_ply(const ColoredTriangleMesh& mesh, const std::string& comment);
 
+// The mesh as Wavefront OBJ text: `v x y z r g b` (colors in [0, 1], an extension Blender,
+// MeshLab and ParaView read), one group `material_N` of faces per material.
+std::string encode_obj(const ColoredTriangleMesh& mesh, const std::string& comment);
+
 // Writes encode_ply's bytes atomically.
 void write_ply(const std::string& path, const ColoredTriangleMesh& mesh,
                const std::string& comment);
