@@ -2,10 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "../bench/side_by_side.hpp"
 #include "ddmesh/error.hpp"
+#include "ddmesh/io/atomic_file.hpp"
+#include "ddmesh/io/png.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
@@ -18,6 +22,46 @@ int list_scenes() {
     const auto scene = ddmesh::parse_scene(nlohmann::json::parse(text), name);
     std::printf("%-16s %zu object%s, spacing %g, %d frames\n", name.c_str(), scene.objects.size(),
                 scene.objects.size() == 1 ? "" : "s", scene.spacing, scene.frames);
+  }
+  return 0;
+}
+
+// DIR/contact_sheet.png from up to 12 of DIR/png/*.png, evenly chosen; DIR/movie.mp4 from
+// all of them when ffmpeg is on the PATH.
+int movie(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> frames;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "png", ec))
+    if (e.path().extension() == ".png") frames.push_back(e.path());
+  if (ec || frames.empty())
+    throw ddmesh::InputError(dir + ": no png/*.png pictures (run with --format png)");
+  std::sort(frames.begin(), frames.end());
+  const size_t shown = std::min<size_t>(12, frames.size());
+  std::vector<std::vector<uint8_t>> pictures;
+  int width = 0, height = 0;
+  for (size_t k = 0; k < shown; ++k) {
+    const size_t i = shown == 1 ? 0 : k * (frames.size() - 1) / (shown - 1);
+    int w, h;
+    pictures.push_back(ddmesh::read_png(frames[i].string(), w, h));
+    if (k > 0 && (w != width || h != height))
+      throw ddmesh::InputError(frames[i].string() + ": not the size of the other pictures");
+    width = w, height = h;
+  }
+  int sw, sh;
+  const auto sheet = ddmesh::contact_sheet(pictures, width, height, 4, 3, sw, sh);
+  const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
+  ddmesh::write_file_atomic(sheet_path, ddmesh::encode_png(sheet, sw, sh));
+  std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown, frames.size());
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    const std::string mp4 = (fs::path(dir) / "movie.mp4").string();
+    const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -pattern_type glob -i '" +
+                            (fs::path(dir) / "png").string() + "/frame_*.png' -pix_fmt yuv420p '" +
+                            mp4 + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("ffmpeg failed: " + cmd);
+    std::printf("wrote %s\n", mp4.c_str());
+  } else {
+    std::printf("ffmpeg is not installed: no movie (apt-get install ffmpeg)\n");
   }
   return 0;
 }
@@ -73,6 +117,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
 
   app.add_subcommand("scenes", "list the built-in scenes");
+  std::string movie_dir;
+  auto* movie_cmd = app.add_subcommand(
+      "movie", "a contact sheet of a run's pictures, and an MP4 when ffmpeg is installed");
+  movie_cmd->add_option("DIR", movie_dir, "a run folder written with --format png")->required();
   std::string mesh_path;
   auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
   check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
@@ -118,6 +166,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("scenes")) return list_scenes();
     if (check_cmd->parsed()) return check(mesh_path);
+    if (movie_cmd->parsed()) return movie(movie_dir);
     if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);

@@ -315,3 +315,27 @@ TEST(Cli, PngFramesArePictures) {
   EXPECT_EQ(groups, 2);
   EXPECT_LE(max_index, vertices);
 }
+
+TEST(Cli, MovieMakesAContactSheetOfTheRunsPictures) {
+  const fs::path d = temp_dir("movie");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --format png --quiet --out " +
+                (d / "out").string())
+                .code,
+            0);
+  const Result r = run("movie " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(d / "out" / "contact_sheet.png", std::ios::binary);
+  std::string head(24, '\0');
+  in.read(head.data(), head.size());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(head.substr(1, 3), "PNG");
+  // Three 960 x 720 frames shrunk by 3, four to a row: one row 1280 x 240.
+  auto be = [&](int at) {
+    return (uint32_t(uint8_t(head[at])) << 24) | (uint32_t(uint8_t(head[at + 1])) << 16) |
+           (uint32_t(uint8_t(head[at + 2])) << 8) | uint32_t(uint8_t(head[at + 3]));
+  };
+  EXPECT_EQ(be(16), 1280u);
+  EXPECT_EQ(be(20), 240u);
+  EXPECT_EQ(run("movie " + d.string()).code, 2);  // no pictures there
+}

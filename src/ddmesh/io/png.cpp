@@ -111,4 +111,43 @@ std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height) {
   return out;
 }
 
+std::vector<uint8_t> read_png(const std::string& path, int& width, int& height) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str()))
+    throw std::runtime_error(path + ": not a readable PNG: " + image.message);
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> rgb(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) {
+    png_image_free(&image);
+    throw std::runtime_error(path + ": cannot decode: " + image.message);
+  }
+  width = int(image.width);
+  height = int(image.height);
+  return rgb;
+}
+
+std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pictures, int width,
+                                   int height, int columns, int shrink, int& sheet_width,
+                                   int& sheet_height) {
+  const int w = width / shrink, h = height / shrink;
+  const int rows = (int(pictures.size()) + columns - 1) / columns;
+  sheet_width = w * columns;
+  sheet_height = h * std::max(rows, 1);
+  std::vector<uint8_t> sheet(size_t(3) * sheet_width * sheet_height, 235);
+  for (size_t k = 0; k < pictures.size(); ++k) {
+    const int ox = int(k % columns) * w, oy = int(k / columns) * h;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) {  // the mean of each shrink by shrink block
+          int sum = 0;
+          for (int dy = 0; dy < shrink; ++dy)
+            for (int dx = 0; dx < shrink; ++dx)
+              sum += pictures[k][(size_t(y * shrink + dy) * width + x * shrink + dx) * 3 + c];
+          sheet[(size_t(oy + y) * sheet_width + ox + x) * 3 + c] = uint8_t(sum / (shrink * shrink));
+        }
+  }
+  return sheet;
+}
+
 }  // namespace ddmesh

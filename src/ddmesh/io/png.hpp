@@ -29,4 +29,14 @@ std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& camer
 // The RGB picture as PNG bytes (libpng).
 std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
 
+// Decodes a PNG file into 8-bit RGB (alpha dropped, palettes and gray expanded).
+// Throws std::runtime_error naming the file when it is not a readable PNG.
+std::vector<uint8_t> read_png(const std::string& path, int& width, int& height);
+
+// A contact sheet: the pictures (all width by height) shrunk by `shrink` and tiled row by
+// row, `columns` a row, on the background gray. Returns its RGB bytes and size.
+std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pictures, int width,
+                                   int height, int columns, int shrink, int& sheet_width,
+                                   int& sheet_height);
+
 }  // namespace ddmesh
