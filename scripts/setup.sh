@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what ddmesh needs to build and test, with apt. Idempotent; quick when all is there.
 #   --data  also what the tests read with: CGAL's sample meshes (Debian's libcgal-demo, a few
-#           extracted into data/) and VTK's Python reader (python3-vtk9)
+#           extracted into data/), VTK's Python reader (python3-vtk9) and python3-matplotlib
+#           for scripts/report.py
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
@@ -12,7 +13,7 @@ packages=(
 data=0
 for arg in "$@"; do
   case "$arg" in
-    --data) data=1; packages+=(libcgal-demo python3-vtk9) ;;
+    --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib) ;;
     *) echo "setup.sh: unknown option $arg (known: --data)" >&2; exit 2 ;;
   esac
 done

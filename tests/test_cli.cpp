@@ -339,3 +339,35 @@ TEST(Cli, MovieMakesAContactSheetOfTheRunsPictures) {
   EXPECT_EQ(be(20), 240u);
   EXPECT_EQ(run("movie " + d.string()).code, 2);  // no pictures there
 }
+
+TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib is not installed (scripts/setup.sh --data installs it)";
+  const fs::path d = temp_dir("report");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --quiet --out " +
+                (d / "run").string())
+                .code,
+            0);
+  for (const char* cells : {"3000", "6000"})
+    ASSERT_EQ(run(std::string("bench relabel --scene sphere --repeat 1 --warmup 1 --threads 1 ") +
+                  "--locators cgal,walk --cells " + cells + " --json " +
+                  (d / (std::string(cells) + ".json")).string())
+                  .code,
+              0);
+  const std::string script = std::string(DDMESH_SOURCE_DIR) + "/scripts/report.py";
+  const Result r =
+      test_support::run_command("/usr/bin/python3 " + script + " --out " + (d / "report").string() +
+                                " --bench " + (d / "3000.json").string() + " " +
+                                (d / "6000.json").string() + " --run " + (d / "run").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream md(d / "report" / "report.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_NE(text.str().find("| sphere |"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("every surface closed: yes"), std::string::npos) << text.str();
+  for (const char* png : {"relabel_by_locator.png", "relabel_scaling_sphere.png", "run_run.png"})
+    EXPECT_TRUE(fs::exists(d / "report" / png)) << png;
+  EXPECT_EQ(test_support::run_command("/usr/bin/python3 " + script + " --out " + d.string()).code,
+            2);
+}

@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""The thesis' figures from ddmesh's own measurements: plots (PNG) and one report.md.
+
+  scripts/report.py --out DIR [--bench FILE ...] [--run RUNDIR ...]
+
+--bench  JSON files of `ddmesh bench relabel --json`: a speedup table next to the thesis'
+         numbers, a bar chart of relabel time per locator (its Figures 19, 26-28), and, over
+         several files of one scene at different sizes, relabel time against cells
+         (Figures 20-22).
+--run    run folders of `ddmesh run`: cells and each step's time over the frames, and every
+         material's volume over the frames.
+Uses Debian's python3-matplotlib (scripts/setup.sh --data installs it).
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+THESIS = {"relabel, serial": 2.145, "relabel, 4 cores": 3.979, "whole run, serial": 1.455,
+          "whole run, parallel": 1.779}
+
+
+def fail(message):
+    print(f"report.py: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+
+
+def bench_section(benches, out, lines):
+    lines.append("## Relabeling, every locator side by side\n")
+    lines.append("| scene | cells | locator | threads | total s | vs cgal | tests/query | labels differing |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for path, b in benches:
+        for r in b["results"]:
+            tests = r.get("inside_tests_per_query")
+            lines.append(f"| {b['scene']} | {b['cells']} | {r['locator']} | {r['threads']} | "
+                         f"{r['total_s']:.4f} | {r['speedup_vs_cgal']:.2f}x | "
+                         f"{'-' if tests is None else f'{tests:.2f}'} | "
+                         f"{r['labels_differing_from_cgal']} |")
+    lines.append("\nThe thesis' published speedups over the Delaunay hierarchy, for comparison: " +
+                 ", ".join(f"{k} {v}x" for k, v in THESIS.items()) + ".\n")
+    # Bar chart of the largest benchmark: relabel time per locator and thread count.
+    path, b = max(benches, key=lambda pb: pb[1]["cells"])
+    names = sorted({r["locator"] for r in b["results"]}, key=lambda n: [r["locator"] for r in b["results"]].index(n))
+    threads = sorted({r["threads"] for r in b["results"]})
+    fig, ax = plt.subplots(figsize=(7, 4))
+    width = 0.8 / len(threads)
+    for k, t in enumerate(threads):
+        times = [next((r["total_s"] for r in b["results"] if r["locator"] == n and r["threads"] == t), 0)
+                 for n in names]
+        ax.bar([i + k * width for i in range(len(names))], times, width, label=f"{t} thread(s)")
+    ax.set_xticks([i + width * (len(threads) - 1) / 2 for i in range(len(names))], names)
+    ax.set_ylabel("relabel: build + queries (s)")
+    ax.set_title(f"{b['scene']}, {b['cells']} cells")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "relabel_by_locator.png"), dpi=100)
+    plt.close(fig)
+    lines.append("![relabel time by locator](relabel_by_locator.png)\n")
+    # Scaling over sizes, when several benchmarks share a scene.
+    by_scene = {}
+    for path, b in benches:
+        by_scene.setdefault(b["scene"], []).append(b)
+    for scene, runs in by_scene.items():
+        if len(runs) < 2:
+            continue
+        runs.sort(key=lambda b: b["cells"])
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for n in names:
+            xs, ys = [], []
+            for b in runs:
+                r = next((r for r in b["results"] if r["locator"] == n and r["threads"] == threads[0]), None)
+                if r:
+                    xs.append(b["cells"])
+                    ys.append(r["total_s"])
+            if xs:
+                ax.loglog(xs, ys, marker="o", label=n)
+        ax.set_xlabel("cells")
+        ax.set_ylabel(f"relabel s ({threads[0]} thread)")
+        ax.set_title(f"{scene}: relabel time against detail")
+        ax.legend()
+        fig.tight_layout()
+        name = f"relabel_scaling_{scene}.png"
+        fig.savefig(os.path.join(out, name), dpi=100)
+        plt.close(fig)
+        lines.append(f"![relabel scaling, {scene}]({name})\n")
+
+
+def run_section(runs, out, lines):
+    lines.append("## Runs\n")
+    for path, rows in runs:
+        name = os.path.basename(os.path.normpath(path))
+        frames = [r["frame"] for r in rows]
+        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+        for step in ["motion", "remesh", "locator_build", "relabel", "surface", "output"]:
+            a.plot(frames, [r["timings_s"][step] for r in rows], label=step)
+        a.set_xlabel("frame")
+        a.set_ylabel("seconds")
+        a.legend(fontsize=7)
+        a.set_title(f"{name}: time per step")
+        for m in sorted({k for r in rows for k in r["materials"]}, key=int):
+            b.plot(frames, [r["materials"].get(m, {}).get("volume", 0) for r in rows], label=f"material {m}")
+        b.set_xlabel("frame")
+        b.set_ylabel("volume")
+        b.legend(fontsize=7)
+        b.set_title("volume per material")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"run_{name}.png"), dpi=100)
+        plt.close(fig)
+        closed = all(m["closed"] for r in rows for m in r["materials"].values())
+        lines.append(f"- `{name}`: {len(rows)} frames, {rows[0]['cells']} to {rows[-1]['cells']} cells, "
+                     f"every surface closed: {'yes' if closed else 'no'}\n")
+        lines.append(f"![{name}](run_{name}.png)\n")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--bench", nargs="*", default=[])
+    parser.add_argument("--run", nargs="*", default=[])
+    args = parser.parse_args()
+    if not args.bench and not args.run:
+        fail("nothing to report: give --bench files and/or --run folders")
+    benches = [(p, load_json(p)) for p in args.bench]
+    for p, b in benches:
+        if not isinstance(b, dict) or "results" not in b or "cells" not in b:
+            fail(f"{p}: not the JSON of `ddmesh bench relabel`")
+    runs = []
+    for d in args.run:
+        path = os.path.join(d, "metrics.jsonl")
+        try:
+            with open(path) as f:
+                rows = [json.loads(line) for line in f if line.strip()]
+        except (OSError, ValueError) as e:
+            fail(f"{path}: {e}")
+        if not rows:
+            fail(f"{path}: no frames")
+        runs.append((d, rows))
+    os.makedirs(args.out, exist_ok=True)
+    lines = ["# ddmesh report\n"]
+    if benches:
+        bench_section(benches, args.out, lines)
+    if runs:
+        run_section(runs, args.out, lines)
+    tmp = os.path.join(args.out, "report.md.tmp")
+    with open(tmp, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(tmp, os.path.join(args.out, "report.md"))
+    print(f"wrote {os.path.join(args.out, 'report.md')}")
+
+
+if __name__ == "__main__":
+    main()
