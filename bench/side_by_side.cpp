@@ -88,8 +88,9 @@ int bench_relabel(const BenchOptions& o) {
     names = {"cgal", "grid", "grid+", "walk", "walk-lagrange"};
     if (queries <= 30000) names.push_back("brute");
   }
-  if (std::find(names.begin(), names.end(), "cgal") == names.end())
-    names.insert(names.begin(), "cgal");
+  // cgal first: every other row is compared with it.
+  names.erase(std::remove(names.begin(), names.end(), "cgal"), names.end());
+  names.insert(names.begin(), "cgal");
 
   nlohmann::json results = nlohmann::json::array();
   std::map<int, double> floor_by_threads;
@@ -190,8 +191,8 @@ int bench_frame(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
   std::vector<std::string> names = o.locators;
   if (names.empty()) names = {"cgal", "grid", "grid+", "walk"};
-  if (std::find(names.begin(), names.end(), "cgal") == names.end())
-    names.insert(names.begin(), "cgal");
+  names.erase(std::remove(names.begin(), names.end(), "cgal"), names.end());
+  names.insert(names.begin(), "cgal");  // the pipeline every ratio is quoted against
   nlohmann::json results = nlohmann::json::array();
   std::printf("scene %s, spacing %.5g, %d frames a run, median per frame\n", scene.name.c_str(),
               scene.spacing, o.frames);

@@ -7,12 +7,16 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "ddmesh/error.hpp"
+
 namespace ddmesh {
 
 namespace {
 
+// A file that cannot be written (no folder, no permission, a full disk) is the user's to
+// fix: an InputError, exit code 2.
 [[noreturn]] void fail(const std::string& path, const char* what) {
-  throw std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+  throw InputError(path + ": " + what + ": " + std::strerror(errno));
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 namespace ddmesh {
 
 // Writes `content` to `path` through a temporary file in the same folder, checking every
-// write, then renames it into place. Throws std::runtime_error naming the file on failure,
-// leaving no temporary behind.
+// write, then renames it into place. Throws InputError naming the file on failure (a full
+// disk, a folder that went away), leaving no temporary behind.
 void write_file_atomic(const std::string& path, std::string_view content);
 
 // Appends one line (a '\n' is added) to `path`, checking the write.
