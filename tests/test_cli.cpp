@@ -371,3 +371,43 @@ TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
   EXPECT_EQ(test_support::run_command("/usr/bin/python3 " + script + " --out " + d.string()).code,
             2);
 }
+
+namespace {
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(Cli, OutputsDoNotDependOnThreadsOrLocator) {
+  const fs::path d = temp_dir("determinism");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  const std::vector<std::string> variants = {
+      "--threads 1 --locator walk", "--threads 2 --locator walk", "--threads 3 --locator grid",
+      "--threads 2 --locator cgal"};
+  for (size_t i = 0; i < variants.size(); ++i)
+    ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --format ply,vtu --quiet " +
+                  variants[i] + " --out " + (d / std::to_string(i)).string())
+                  .code,
+              0)
+        << variants[i];
+  for (const char* f :
+       {"frames/frame_00002.ply", "frames/frame_00002.vtu", "frames/frame_00001.ply"}) {
+    const std::string first = file_bytes(d / "0" / f);
+    ASSERT_FALSE(first.empty()) << f;
+    for (size_t i = 1; i < variants.size(); ++i)
+      EXPECT_TRUE(file_bytes(d / std::to_string(i) / f) == first) << f << " with " << variants[i];
+  }
+}
+
+TEST(Cli, ABuiltInSceneNameWinsOverAFolderOfThatName) {
+  const fs::path d = temp_dir("shadow");
+  fs::create_directories(d / "sphere");
+  const Result r = test_support::run_command("cd " + d.string() + " && " + DDMESH_EXE +
+                                             " run sphere --frames 1 --quiet --out o");
+  EXPECT_EQ(r.code, 0) << r.output;
+}

@@ -220,7 +220,10 @@ Scene load_scene(const std::string& file_or_name) {
   namespace fs = std::filesystem;
   std::string text, origin = file_or_name, base_dir;
   std::error_code ec;
-  if (fs::exists(file_or_name, ec)) {
+  const std::string* builtin = nullptr;
+  for (const auto& [name, json] : builtin_scenes())
+    if (name == file_or_name) builtin = &json;
+  if (fs::is_regular_file(file_or_name, ec) || (!builtin && fs::exists(file_or_name, ec))) {
     if (fs::is_directory(file_or_name, ec))
       throw InputError(file_or_name + ": is a directory, not a scene file");
     base_dir = fs::path(file_or_name).parent_path().string();
@@ -229,17 +232,12 @@ Scene load_scene(const std::string& file_or_name) {
     std::ostringstream ss;
     ss << in.rdbuf();
     text = ss.str();
+  } else if (builtin) {
+    text = *builtin;
+    origin = "built-in scene " + file_or_name;
   } else {
-    bool found = false;
-    for (const auto& [name, json] : builtin_scenes())
-      if (name == file_or_name) {
-        text = json;
-        origin = "built-in scene " + name;
-        found = true;
-      }
-    if (!found)
-      throw InputError(file_or_name +
-                       ": no such scene file or built-in scene (`ddmesh scenes` lists them)");
+    throw InputError(file_or_name +
+                     ": no such scene file or built-in scene (`ddmesh scenes` lists them)");
   }
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(origin + ": the scene file is empty");
