@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 #include <unordered_map>
@@ -250,6 +251,35 @@ TEST(InitialMesh, BoxCornersAndEdgesAreKept) {
     EXPECT_LT(nearest, 0.5 * h) << "edge point " << i;
   }
   EXPECT_LT(surface_distances(s, 500).to_solid, 0.5 * h);
+}
+
+TEST(InitialMesh, AnInteriorLatticeFillsTheObjectAndMovesWithIt) {
+  const double r = 0.6;
+  Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", r}, {"material", 1}}}), 0.06,
+                     {{"type", "rigid"}, {"translate_per_frame", {0.03, 0, 0}}});
+  s.interior_lattice = true;
+  const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  expect_closed_surface(s, 2, volume);
+  Simulation sim = simulation_of(s);
+  EXPECT_GT(sim.measure().floaters, 20u);  // interior points: every cell around them is material
+  // The object's points deep inside (the interior lattice) before the step...
+  std::map<uint64_t, Vec3> deep;
+  for (size_t v = 0; v < sim.frame().points.size(); ++v)
+    if (sim.frame().points.object[v] == 0 && norm(sim.frame().points.positions[v]) < r - 0.1)
+      deep[sim.frame().points.ids[v]] = sim.frame().points.positions[v];
+  EXPECT_GT(deep.size(), 30u);
+  const FrameMetrics m = sim.step();
+  EXPECT_TRUE(m.materials.at(1).closed);
+  EXPECT_NEAR(m.materials.at(1).volume, volume, 0.05 * volume);
+  // ...moved with the sphere.
+  const Frame& f = sim.frame();
+  size_t moved = 0;
+  for (size_t v = 0; v < f.points.size(); ++v)
+    if (const auto it = deep.find(f.points.ids[v]); it != deep.end()) {
+      EXPECT_LT(norm(f.points.positions[v] - (it->second + Vec3{0.03, 0, 0})), 1e-12);
+      ++moved;
+    }
+  EXPECT_EQ(moved, deep.size());
 }
 
 TEST(InitialMesh, SeveralMaterialsEachGetTheirSurface) {

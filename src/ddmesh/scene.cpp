@@ -169,7 +169,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
                   const std::string& base_dir) {
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
-               "frames", "seed", "objects", "motion"});
+               "interior_lattice", "frames", "seed", "objects", "motion"});
   Scene s;
   s.source = json;
   s.name = r.string("name", s.name);
@@ -183,6 +183,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   if (s.domain_margin < 0) r.fail("domain_margin", "must not be negative");
   s.lattice_spacing = r.positive("lattice_spacing", s.lattice_spacing);
   if (s.lattice_spacing < 1) r.fail("lattice_spacing", "must be at least 1 (in units of spacing)");
+  if (r.has("interior_lattice")) {
+    if (!r.at("interior_lattice").is_boolean()) r.fail("interior_lattice", "must be true or false");
+    s.interior_lattice = r.at("interior_lattice").get<bool>();
+  }
   s.frames = int(r.integer("frames", s.frames, 1, 1000000));
   s.seed = uint64_t(r.integer("seed", int64_t(s.seed), 0, INT64_MAX));
   const auto& objects = r.at("objects");

@@ -25,6 +25,7 @@ struct Scene {
   double domain_margin = 0.5;                 // air around the objects' bounding box (scene units)
   std::optional<std::array<Vec3, 2>> domain;  // explicit domain box, instead of the margin
   double lattice_spacing = 3;                 // air lattice spacing, in units of h
+  bool interior_lattice = false;              // the lattice also fills the objects' insides
   int frames = 30;                            // frames after the initial one
   uint64_t seed = 1;
   std::vector<SceneObject> objects;

@@ -91,14 +91,22 @@ PointSet sample_scene(const Scene& scene) {
       for (int64_t i = 0; i <= n[0]; ++i) {
         Vec3 p{lo.x + (hi.x - lo.x) * i / n[0], lo.y + (hi.y - lo.y) * j / n[1],
                lo.z + (hi.z - lo.z) * k / n[2]};
-        bool keep = true;
-        for (const auto& obj : scene.objects)
-          keep = keep && obj.solid->signed_distance(p) > lattice_clearance(scene);
-        if (!keep) continue;
+        // Air: clear of every object. Interior (if asked): deep inside one, and its point.
+        bool air = true;
+        int32_t inside = -1;
+        for (size_t o = 0; o < scene.objects.size(); ++o) {
+          const double d = scene.objects[o].solid->signed_distance(p);
+          air = air && d > lattice_clearance(scene);
+          if (d < -lattice_clearance(scene) && inside < 0) inside = int32_t(o);
+        }
+        if (!air && !(scene.interior_lattice && inside >= 0)) continue;
         const bool boundary = i == 0 || j == 0 || k == 0 || i == n[0] || j == n[1] || k == n[2];
         if (!boundary)  // keep the domain's faces flat so that its hull stays a box
           p += 1e-3 * s * Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-        points.push_back(p, points.size(), -1, kLatticePoint);
+        if (air)
+          points.push_back(p, points.size(), -1, kLatticePoint);
+        else
+          points.push_back(p, points.size(), inside, 0);  // moves with its object
       }
   return points;
 }
