@@ -13,6 +13,27 @@ WalkLocator::WalkLocator(Start start, double density) : start_(start), density_(
     throw InputError("the walk's grid density must be a positive number");
 }
 
+namespace {
+
+// One step of a visibility walk: a face of the cell (corners t, neighbors nb) whose plane has
+// q strictly (after symbolic perturbation) on its outer side, or -1 when q is inside. The
+// face toward `from`, just crossed, is skipped: q is on this side of it.
+inline int exit_face(const std::array<Vec3, 4>& t, const std::array<int32_t, 4>& nb, int32_t from,
+                     Vec3 q) {
+  const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
+  for (int i = 0; i < 4; ++i) {
+    if (nb[i] == from && from >= 0) continue;
+    const auto& f = kOutwardFace[i];
+    int side =
+        orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]], t[f[1]], q);
+    if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
+    if (side < 0) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
 WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3 q, int32_t cell,
                            LocateCounters& counters) {
   int32_t from = -1;
@@ -22,17 +43,7 @@ WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3
     ++counters.inside_tests;
     const auto& v = mesh.cells[cell];
     const auto& nb = mesh.neighbors[cell];
-    const std::array<Vec3, 4> t = {P[v[0]], P[v[1]], P[v[2]], P[v[3]]};
-    const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
-    int exit = -1;
-    for (int i = 0; i < 4 && exit < 0; ++i) {
-      if (nb[i] == from && from >= 0) continue;  // the face just crossed: q is on this side
-      const auto& f = kOutwardFace[i];
-      int side =
-          orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]], t[f[1]], q);
-      if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
-      if (side < 0) exit = i;
-    }
+    const int exit = exit_face({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, nb, from, q);
     if (exit < 0) return {cell, cell};
     if (nb[exit] < 0) return {-1, cell};  // beyond a hull face: outside the convex hull
     from = cell;
@@ -166,17 +177,8 @@ std::vector<int32_t> WalkLocator::locate_all(const std::vector<Vec3>& queries,
             continue;
           }
           ++local.inside_tests;
-          const std::array<Vec3, 4> t = {P[lane.v[0]], P[lane.v[1]], P[lane.v[2]], P[lane.v[3]]};
-          const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
-          int exit = -1;
-          for (int i = 0; i < 4 && exit < 0; ++i) {
-            if (lane.nb[i] == lane.from && lane.from >= 0) continue;
-            const auto& f = kOutwardFace[i];
-            int side = orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]],
-                                                    t[f[1]], q);
-            if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
-            if (side < 0) exit = i;
-          }
+          const int exit = exit_face({P[lane.v[0]], P[lane.v[1]], P[lane.v[2]], P[lane.v[3]]},
+                                     lane.nb, lane.from, q);
           if (exit < 0 || lane.nb[exit] < 0) {
             cells[lane.query] = exit < 0 ? lane.cell : -1;
             take(lane);
