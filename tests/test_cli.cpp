@@ -270,27 +270,31 @@ TEST(Cli, VtuFramesLoadInVtksOwnReader) {
   EXPECT_EQ(type, 10);  // VTK_TETRA
 }
 
+namespace {
+
+// Width and height of a PNG file from its IHDR chunk; {0, 0} when it is not a PNG.
+std::pair<uint32_t, uint32_t> png_size(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(24, '\0');
+  in.read(head.data(), head.size());
+  if (!in || head.substr(1, 3) != "PNG" || head.substr(12, 4) != "IHDR") return {0, 0};
+  auto be = [&](int at) {  // big-endian
+    return (uint32_t(uint8_t(head[at])) << 24) | (uint32_t(uint8_t(head[at + 1])) << 16) |
+           (uint32_t(uint8_t(head[at + 2])) << 8) | uint32_t(uint8_t(head[at + 3]));
+  };
+  return {be(16), be(20)};
+}
+
+}  // namespace
+
 TEST(Cli, PngFramesArePictures) {
   const fs::path d = temp_dir("png");
   std::ofstream(d / "scene.json") << kGoodScene;
   const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --format png,obj " +
                        "--quiet --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"frame_00000.png", "frame_00001.png"}) {
-    std::ifstream in(d / "out" / "png" / f, std::ios::binary);
-    std::string head(24, '\0');
-    in.read(head.data(), head.size());
-    ASSERT_TRUE(in) << f;
-    EXPECT_EQ(head.substr(1, 3), "PNG") << f;
-    EXPECT_EQ(head.substr(12, 4), "IHDR") << f;
-    // Width and height, big-endian, at bytes 16 and 20.
-    auto be = [&](int at) {
-      return (uint32_t(uint8_t(head[at])) << 24) | (uint32_t(uint8_t(head[at + 1])) << 16) |
-             (uint32_t(uint8_t(head[at + 2])) << 8) | uint32_t(uint8_t(head[at + 3]));
-    };
-    EXPECT_EQ(be(16), 960u);
-    EXPECT_EQ(be(20), 720u);
-  }
+  for (const char* f : {"frame_00000.png", "frame_00001.png"})
+    EXPECT_EQ(png_size(d / "out" / "png" / f), std::make_pair(960u, 720u)) << f;
   EXPECT_FALSE(fs::exists(d / "out" / "frames" / "frame_00000.ply"));  // only what was asked
   // The OBJ: as many faces as the metrics count, in one group per material, indices in range.
   std::ifstream obj(d / "out" / "frames" / "frame_00001.obj");
@@ -325,18 +329,8 @@ TEST(Cli, MovieMakesAContactSheetOfTheRunsPictures) {
             0);
   const Result r = run("movie " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(d / "out" / "contact_sheet.png", std::ios::binary);
-  std::string head(24, '\0');
-  in.read(head.data(), head.size());
-  ASSERT_TRUE(in);
-  EXPECT_EQ(head.substr(1, 3), "PNG");
   // Three 960 x 720 frames shrunk by 3, four to a row: one row 1280 x 240.
-  auto be = [&](int at) {
-    return (uint32_t(uint8_t(head[at])) << 24) | (uint32_t(uint8_t(head[at + 1])) << 16) |
-           (uint32_t(uint8_t(head[at + 2])) << 8) | uint32_t(uint8_t(head[at + 3]));
-  };
-  EXPECT_EQ(be(16), 1280u);
-  EXPECT_EQ(be(20), 240u);
+  EXPECT_EQ(png_size(d / "out" / "contact_sheet.png"), std::make_pair(1280u, 240u));
   EXPECT_EQ(run("movie " + d.string()).code, 2);  // no pictures there
 }
 
