@@ -46,9 +46,12 @@ add_library(ddmesh_lib
   src/ddmesh/locate/fast_grid.cpp
   src/ddmesh/locate/locator.cpp
   src/ddmesh/locate/walk.cpp
+  src/ddmesh/motion/collision.cpp
   src/ddmesh/motion/motion.cpp
   src/ddmesh/motion/rigid.cpp
+  src/ddmesh/motion/weathering.cpp
   src/ddmesh/relabel.cpp
+  src/ddmesh/resample.cpp
   src/ddmesh/scene.cpp
   src/ddmesh/shapes/mesh_solid.cpp
   src/ddmesh/shapes/sampling.cpp
@@ -65,6 +68,11 @@ target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL CGAL::TBB_support OpenMP::Ope
 
 add_executable(ddmesh apps/ddmesh.cpp bench/side_by_side.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib CLI11::CLI11)
+
+# A program that brings its own motion (examples/user_motion.cpp).
+add_executable(user_motion examples/user_motion.cpp)
+set_target_properties(user_motion PROPERTIES RUNTIME_OUTPUT_DIRECTORY examples)
+target_link_libraries(user_motion PRIVATE ddmesh_lib)
 
 if(DDMESH_TESTS)
   enable_testing()

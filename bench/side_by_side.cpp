@@ -62,7 +62,8 @@ int bench_relabel(const BenchOptions& o) {
                   make_locator("cgal"), 2);
   for (int k = 0; k < o.warmup; ++k) warm.step();
   const Frame& old = warm.frame();
-  const MovedPoints moved = make_motion(scene, o.scene)->advance(old, warm.index() + 1);
+  const MovedPoints moved =
+      make_motion(scene, o.scene)->advance({old, warm.surfaces(), warm.index() + 1});
 
   // The new frame, triangulated both ways: the hierarchy is what the cgal pipeline pays for.
   std::vector<double> compact_s, hierarchy_s;
@@ -240,7 +241,8 @@ int bench_frame(const BenchOptions& o) {
 int bench_remesh(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
   const Frame old = initial_frame(scene, 2);
-  const MovedPoints moved = make_motion(scene, o.scene)->advance(old, 1);
+  const MovedPoints moved =
+      make_motion(scene, o.scene)->advance({old, material_surfaces(old.mesh), 1});
   const auto& P = moved.points.positions;
   std::vector<double> serial;
   size_t cells = 0;

@@ -255,14 +255,20 @@ TEST(Cli, VtuFramesLoadInVtksOwnReader) {
          "r = vtk.vtkXMLUnstructuredGridReader()\n"
          "r.SetFileName(sys.argv[1]); r.Update(); g = r.GetOutput()\n"
          "m = g.GetCellData().GetArray('material')\n"
+         "pd = g.GetPointData()\n"
          "print(g.GetNumberOfPoints(), g.GetNumberOfCells(), int(m.GetRange()[1]),\n"
-         "      g.GetPointData().GetArray('id').GetNumberOfTuples(), g.GetCellType(0))\n";
+         "      pd.GetArray('id').GetNumberOfTuples(), g.GetCellType(0),\n"
+         "      pd.GetArray('shared').GetNumberOfTuples(), "
+         "pd.GetArray('durability').GetRange()[0])\n";
   const Result r = test_support::run_command("/usr/bin/python3 " + script.string() + " " +
                                              (out / "frames" / "frame_00002.vtu").string());
   ASSERT_EQ(r.code, 0) << r.output;
   std::istringstream in(r.output);
-  long points, cells, max_material, ids, type;
-  in >> points >> cells >> max_material >> ids >> type;
+  long points, cells, max_material, ids, type, shared;
+  double min_durability;
+  in >> points >> cells >> max_material >> ids >> type >> shared >> min_durability;
+  EXPECT_EQ(shared, points);
+  EXPECT_EQ(min_durability, 1.0);  // the default, this scene not weathering
   EXPECT_EQ(points, rows[2]["vertices"].get<long>());
   EXPECT_EQ(cells, rows[2]["cells"].get<long>());
   EXPECT_EQ(max_material, 2);
@@ -404,4 +410,49 @@ TEST(Cli, ABuiltInSceneNameWinsOverAFolderOfThatName) {
   const Result r = test_support::run_command("cd " + d.string() + " && " + DDMESH_EXE +
                                              " run sphere --frames 1 --quiet --out o");
   EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST(Cli, TheExampleUserMotionRuns) {
+  const fs::path out = temp_dir("user_motion") / "run";
+  const Result r =
+      test_support::run_command(std::string(DDMESH_USER_MOTION_EXE) + " " + out.string() + " 6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto rows = metrics_of(out);
+  ASSERT_EQ(rows.size(), 7u);
+  const auto& first = rows.front()["materials"]["1"];
+  const auto& last = rows.back()["materials"]["1"];
+  EXPECT_TRUE(last["closed"].get<bool>());
+  // A twist keeps the volume; the bar's surface does move.
+  EXPECT_NEAR(last["volume"].get<double>(), first["volume"].get<double>(),
+              0.02 * first["volume"].get<double>());
+  EXPECT_NE(last["area"].get<double>(), first["area"].get<double>());
+}
+
+TEST(Cli, CollisionMarksSharedPointsMagentaInThePly) {
+  const fs::path dir = temp_dir("collision");
+  write(dir / "scene.json", R"({
+    "name": "collide", "spacing": 0.1, "frames": 12, "domain_margin": 0.4,
+    "objects": [{"shape": "sphere", "radius": 0.5, "material": 1, "color": [1, 0.5, 0],
+                 "transform": {"translate": [-0.6, 0, 0]}},
+                {"shape": "sphere", "radius": 0.5, "material": 2, "color": [0, 0.5, 1],
+                 "transform": {"translate": [0.6, 0, 0]}}],
+    "motion": {"type": "collision", "resolve": "second",
+               "velocities": [[0.03, 0, 0], [-0.03, 0, 0]]}})");
+  const Result r = run("run " + (dir / "scene.json").string() + " --out " + (dir / "out").string() +
+                       " --format ply,vtu --every 12");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto rows = metrics_of(dir / "out");
+  ASSERT_GT(rows.back()["shared"].get<long>(), 0);
+  // Binary PLY: after the header, vertices as 3 floats and 3 color bytes.
+  std::ifstream in(dir / "out" / "frames" / "frame_00012.ply", std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const size_t body = text.find("end_header\n") + 11;
+  std::string format;
+  const long vertices = ply_header(dir / "out" / "frames" / "frame_00012.ply", &format)["vertex"];
+  long magenta = 0;
+  for (long v = 0; v < vertices; ++v) {
+    const char* rgb = text.data() + body + v * 15 + 12;
+    magenta += uint8_t(rgb[0]) == 255 && uint8_t(rgb[1]) == 0 && uint8_t(rgb[2]) == 255;
+  }
+  EXPECT_GT(magenta, 0);
 }

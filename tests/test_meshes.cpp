@@ -233,8 +233,9 @@ TEST(Meshes, TheCowIsRefusedForItsSelfIntersections) {
   EXPECT_NE(report.problem.find("self-intersecting"), std::string::npos) << report.problem;
 }
 
-TEST(Meshes, AThinPartThatBreaksIsReportedWithWhereItIs) {
-  // The rotor's blades are thinner than 1% of its size: its surface does not come out closed.
+TEST(Meshes, AThinPartThatBreaksIsReported) {
+  // The rotor's blades are thinner than 1% of its size: its surface comes out closed (the
+  // surface repair sees to that) but with holes through the blades.
   const std::string path = sample_mesh("rotor");
   if (path.empty()) GTEST_SKIP() << "data/rotor.off is absent: run scripts/setup.sh --data";
   const fs::path d = temp_dir("mesh_thin");
@@ -244,7 +245,7 @@ TEST(Meshes, AThinPartThatBreaksIsReportedWithWhereItIs) {
   const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --quiet --out " +
                        (d / "out").string());
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("warning: material 1: the initial surface is not closed near ("),
+  EXPECT_NE(r.output.find("warning: material 1: the initial surface has Euler characteristic"),
             std::string::npos)
       << r.output;
   const auto run_json = nlohmann::json::parse(std::ifstream(d / "out" / "run.json"));

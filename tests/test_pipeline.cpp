@@ -366,9 +366,9 @@ namespace {
 class ChurnMotion final : public Motion {
  public:
   explicit ChurnMotion(Vec3 shift) : shift_(shift) {}
-  MovedPoints advance(const Frame& frame, int) override {
+  MovedPoints advance(const MotionInput& input) override {
     MovedPoints out;
-    const PointSet& in = frame.points;
+    const PointSet& in = input.frame.points;
     auto add = [&](Vec3 previous, Vec3 d, uint64_t id, size_t v) {
       out.points.push_back(previous + d, id, in.object[v], in.flags[v]);
       out.previous.push_back(previous);

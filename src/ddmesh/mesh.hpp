@@ -16,22 +16,26 @@ constexpr Label kAir = 0;
 
 // Per-vertex flags carried with a point from frame to frame (Lagrangian attributes).
 enum VertexFlag : uint8_t {
-  kLatticePoint = 1,  // a point of the air lattice, not of an object's surface
+  kLatticePoint = 1,     // a point of the air lattice, not of an object's surface
+  kShared = 2,           // came to lie inside another object's material (collision); for good
+  kInteriorLattice = 4,  // a point of the optional interior lattice, moving with its object
 };
 
 // The points of a frame. All arrays have #V entries.
 struct PointSet {
-  std::vector<Vec3> positions;  // #V positions
-  std::vector<uint64_t> ids;    // #V stable ids, unique within a frame, kept across frames
-  std::vector<int32_t> object;  // #V index of the scene object that made the point, -1 if none
-  std::vector<uint8_t> flags;   // #V VertexFlag bits
+  std::vector<Vec3> positions;    // #V positions
+  std::vector<uint64_t> ids;      // #V stable ids, unique within a frame, kept across frames
+  std::vector<int32_t> object;    // #V index of the scene object that made the point, -1 if none
+  std::vector<uint8_t> flags;     // #V VertexFlag bits
+  std::vector<float> durability;  // #V how slowly the point weathers (1: the default)
 
   size_t size() const { return positions.size(); }
-  void push_back(Vec3 p, uint64_t id, int32_t obj, uint8_t fl) {
+  void push_back(Vec3 p, uint64_t id, int32_t obj, uint8_t fl, float dur = 1.0f) {
     positions.push_back(p);
     ids.push_back(id);
     object.push_back(obj);
     flags.push_back(fl);
+    durability.push_back(dur);
   }
 };
 

@@ -35,31 +35,33 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   const std::string shape = obj.string("shape", "");
   const Transform transform = parse_transform(obj);
   if (shape == "sphere") {
-    obj.only_keys({"shape", "material", "color", "transform", "radius"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "radius"});
     out.solid = make_sphere(obj.positive("radius"), transform);
   } else if (shape == "box") {
-    obj.only_keys({"shape", "material", "color", "transform", "size"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "size"});
     const Vec3 size = obj.vec3("size", {1, 1, 1});
     if (!(size.x > 0 && size.y > 0 && size.z > 0)) obj.fail("size", "must be positive");
     out.solid = make_box(size, transform);
   } else if (shape == "torus") {
-    obj.only_keys({"shape", "material", "color", "transform", "major_radius", "minor_radius"});
+    obj.only_keys(
+        {"shape", "material", "color", "transform", "durability", "major_radius", "minor_radius"});
     const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
     if (!(r < R)) obj.fail("minor_radius", "must be smaller than major_radius");
     out.solid = make_torus(R, r, transform);
   } else if (shape == "capsule") {
-    obj.only_keys({"shape", "material", "color", "transform", "length", "radius"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "length", "radius"});
     out.solid = make_capsule(obj.positive("length"), obj.positive("radius"), transform);
   } else if (shape == "y") {
-    obj.only_keys({"shape", "material", "color", "transform", "arm_length", "radius", "blend"});
+    obj.only_keys(
+        {"shape", "material", "color", "transform", "durability", "arm_length", "radius", "blend"});
     const double arm = obj.positive("arm_length", 1.0), r = obj.positive("radius", 0.25);
     const double blend = obj.positive("blend", 0.4 * r);
     if (!(r < arm)) obj.fail("radius", "must be smaller than arm_length");
     if (!(blend < r)) obj.fail("blend", "must be smaller than radius");
     out.solid = make_y(arm, r, blend, transform);
   } else if (shape == "gear") {
-    obj.only_keys({"shape", "material", "color", "transform", "teeth", "root_radius", "tip_radius",
-                   "hole_radius", "thickness"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "teeth", "root_radius",
+                   "tip_radius", "hole_radius", "thickness"});
     const int teeth = int(obj.integer("teeth", 12, 3, 1000));
     const double root = obj.positive("root_radius", 0.8), tip = obj.positive("tip_radius", 1.0);
     const double hole = obj.positive("hole_radius", 0.25), thick = obj.positive("thickness", 0.3);
@@ -67,8 +69,8 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (shape == "mesh") {
-    obj.only_keys(
-        {"shape", "material", "color", "transform", "path", "fit", "allow_self_intersections"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "path", "fit",
+                   "allow_self_intersections"});
     std::string path = obj.string("path", "");
     if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
     if (!base_dir.empty() && std::filesystem::path(path).is_relative())
@@ -93,6 +95,7 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
              "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y, gear, mesh)");
   }
   out.material = Label(obj.integer("material", 1, 1 << 20));
+  out.durability = obj.positive("durability", 1.0);
   out.color = palette(out.material);
   if (obj.has("color")) {
     const Vec3 c = obj.vec3("color", {});
@@ -169,7 +172,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
                   const std::string& base_dir) {
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
-               "interior_lattice", "frames", "seed", "objects", "motion"});
+               "interior_lattice", "frames", "seed", "objects", "motion", "resample"});
   Scene s;
   s.source = json;
   s.name = r.string("name", s.name);
@@ -214,6 +217,20 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
     const double cells = r.positive("target_cells");
     if (cells < 100 || cells > 2e9) r.fail("target_cells", "must be in [100, 2e9]");
     s.spacing = spacing_for_target_cells(s, cells);
+  }
+  if (r.has("resample")) {
+    const auto& v = r.at("resample");
+    if (v.is_boolean()) {
+      s.resample.surface = v.get<bool>();
+    } else {
+      const JsonReader q = r.child("resample");
+      q.only_keys({"split_above", "merge_below", "floater_distance"});
+      s.resample.split_above = q.positive("split_above", s.resample.split_above);
+      s.resample.merge_below = q.positive("merge_below", s.resample.merge_below);
+      s.resample.floater_distance = q.positive("floater_distance", s.resample.floater_distance);
+      if (!(2 * s.resample.merge_below < s.resample.split_above))
+        q.fail("merge_below", "must be less than half of split_above (or points would churn)");
+    }
   }
   s.motion = json.contains("motion") ? json.at("motion") : nlohmann::json{{"type", "rigid"}};
   check_size(s, origin);

@@ -17,6 +17,16 @@ struct SceneObject {
   std::unique_ptr<Solid> solid;
   Label material = 1;
   std::array<double, 3> color{0.8, 0.8, 0.8};  // RGB in [0, 1]
+  double durability = 1;                       // how slowly it weathers (motion/weathering.hpp)
+};
+
+// How the frame loop keeps the surface sampled (resample.hpp); the scene's "resample".
+struct ResampleSettings {
+  bool surface = true;            // split, merge and drop surface points (the lattice is kept in
+                                  // any case)
+  double split_above = 2.0;       // split surface edges longer than this (units of h)
+  double merge_below = 0.6;       // drop a surface point this close to another (units of h)
+  double floater_distance = 2.0;  // drop object points this far from every surface (units of h)
 };
 
 struct Scene {
@@ -29,6 +39,7 @@ struct Scene {
   int frames = 30;                            // frames after the initial one
   uint64_t seed = 1;
   std::vector<SceneObject> objects;
+  ResampleSettings resample;
   nlohmann::json motion;  // validated by make_motion (motion/motion.hpp)
   nlohmann::json source;  // the scene as read
 

@@ -52,12 +52,13 @@ void keep_only(PointSet& p, const std::vector<uint32_t>& kept) {
   keep_only(p.ids, kept);
   keep_only(p.object, kept);
   keep_only(p.flags, kept);
+  keep_only(p.durability, kept);
 }
 
 void check_moved(const MovedPoints& m) {
   const size_t n = m.points.positions.size();
   if (m.points.ids.size() != n || m.points.object.size() != n || m.points.flags.size() != n ||
-      m.previous.size() != n)
+      m.points.durability.size() != n || m.previous.size() != n)
     throw std::logic_error("motion returned arrays of different lengths");
   std::vector<uint64_t> ids;
   ids.reserve(n);
@@ -76,12 +77,15 @@ void check_moved(const MovedPoints& m) {
 
 nlohmann::json FrameMetrics::to_json() const {
   nlohmann::json mats = nlohmann::json::object();
-  for (const auto& [m, s] : materials)
-    mats[std::to_string(m)] = {
+  for (const auto& [m, s] : materials) {
+    auto& j = mats[std::to_string(m)] = {
         {"volume", s.volume},         {"area", s.area},
         {"components", s.components}, {"euler_characteristic", s.euler_characteristic},
         {"closed", s.closed},         {"faces", s.faces},
         {"vertices", s.vertices}};
+    if (!s.closed && s.faces > 0)  // where to look: an edge not shared by two faces
+      j["defect"] = {{"at", {s.defect.x, s.defect.y, s.defect.z}}, {"faces", s.defect_faces}};
+  }
   nlohmann::json j = {
       {"frame", frame},
       {"vertices", vertices},
@@ -91,6 +95,7 @@ nlohmann::json FrameMetrics::to_json() const {
         {"remesh", timings.remesh},
         {"locator_build", timings.locator_build},
         {"relabel", timings.relabel},
+        {"repair", timings.repair},
         {"surface", timings.surface},
         {"output", timings.output},
         {"total", timings.total()}}},
@@ -100,8 +105,16 @@ nlohmann::json FrameMetrics::to_json() const {
       {"walk_steps", walk_steps},
       {"outside_queries", outside_queries},
       {"merged_points", merged_points},
+      {"resample",
+       {{"inserted", resample.inserted},
+        {"merged", resample.merged},
+        {"floaters_removed", resample.floaters_removed},
+        {"lattice_removed", resample.lattice_removed},
+        {"lattice_restored", resample.lattice_restored}}},
+      {"repaired_cells", repaired_cells},
       {"border_vertices", border_vertices},
       {"floaters", floaters},
+      {"shared", shared},
       {"materials", mats}};
   if (identity_drift >= 0) j["identity_drift"] = identity_drift;
   return j;
@@ -114,15 +127,20 @@ Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
   if (t.kept.size() < f.points.size()) keep_only(f.points, t.kept);
   f.mesh = std::move(t.mesh);
   f.mesh.labels = label_from_solids(f.points.positions, f.mesh, scene.objects, threads);
+  repair_nonmanifold_edges(f.points.positions, f.mesh);
   return f;
 }
 
 Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
-                       std::unique_ptr<PointLocator> locator, int threads)
+                       std::unique_ptr<PointLocator> locator, int threads,
+                       std::optional<Resampler> resampler)
     : frame_(std::move(initial)),
       motion_(std::move(motion)),
       locator_(std::move(locator)),
-      threads_(threads) {
+      threads_(threads),
+      resampler_(std::move(resampler)) {
+  motion_->initialize(frame_.points);
+  surfaces_ = material_surfaces(frame_.mesh);
   for (uint64_t id : frame_.points.ids) next_id_ = std::max(next_id_, id + 1);
   previous_ = frame_.points.positions;
 }
@@ -139,6 +157,7 @@ FrameMetrics Simulation::measure() {
     m.border_vertices += c == VertexClass::kBorder;
     m.floaters += c == VertexClass::kFloater;
   }
+  for (uint8_t f : frame_.points.flags) m.shared += (f & kShared) != 0;
   m.timings.surface = clock.lap();
   return m;
 }
@@ -162,8 +181,13 @@ double Simulation::identity_drift() {
 FrameMetrics Simulation::step() {
   Stopwatch clock;
   StepTimings t;
-  MovedPoints moved = motion_->advance(frame_, index_ + 1);
+  locator_->build(frame_.points.positions, frame_.mesh);
+  t.locator_build = clock.lap();
+
+  MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1});
   check_moved(moved);
+  ResampleStats resampled;
+  if (resampler_) resampled = resampler_->apply(frame_, surfaces_, *locator_, moved);
   for (uint64_t& id : moved.points.ids)
     if (id == kNewId) id = next_id_++;
   t.motion = clock.lap();
@@ -177,9 +201,6 @@ FrameMetrics Simulation::step() {
   }
   t.remesh = clock.lap();
 
-  locator_->build(frame_.points.positions, frame_.mesh);
-  t.locator_build = clock.lap();
-
   RelabelStats stats;
   const auto queries =
       reverse_advected_circumcenters(moved.points.positions, moved.previous, tet.mesh, threads_);
@@ -189,6 +210,8 @@ FrameMetrics Simulation::step() {
           : std::vector<int32_t>{};
   tet.mesh.labels = relabel(*locator_, frame_.mesh.labels, queries, near, threads_, &stats);
   t.relabel = clock.lap();
+  const size_t repaired = repair_nonmanifold_edges(moved.points.positions, tet.mesh);
+  t.repair = clock.lap();
 
   frame_.points = std::move(moved.points);
   frame_.mesh = std::move(tet.mesh);
@@ -204,6 +227,9 @@ FrameMetrics Simulation::step() {
   m.walk_steps = stats.walk_steps;
   m.outside_queries = stats.outside;
   m.merged_points = merged;
+  m.resample = resampled;
+  m.repaired_cells = repaired;
+  m.timings.repair = t.repair;
   return m;
 }
 
@@ -218,7 +244,8 @@ std::array<uint8_t, 3> to_rgb8(const std::array<double, 3>& c) {
 }
 
 // All materials' surfaces in one mesh; a vertex on several surfaces is repeated, colored
-// by the object that made it when that object is of the surface's material.
+// by the object that made it when that object is of the surface's material, magenta when it
+// is shared.
 ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
                                  const std::vector<MaterialSurface>& surfaces) {
   ColoredTriangleMesh out;
@@ -229,7 +256,10 @@ ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
       out.vertices.push_back(frame.points.positions[v]);
       const int32_t o = frame.points.object[v];
       const bool own = o >= 0 && scene.objects[o].material == s.material;
-      out.colors.push_back(own ? to_rgb8(scene.objects[o].color) : material_rgb);
+      if (frame.points.flags[v] & kShared)
+        out.colors.push_back({255, 0, 255});  // shared points: magenta (thesis Figure 25)
+      else
+        out.colors.push_back(own ? to_rgb8(scene.objects[o].color) : material_rgb);
     }
     for (const auto& f : s.faces) {
       out.faces.push_back({base + f[0], base + f[1], base + f[2]});
@@ -311,7 +341,8 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
   } catch (const InputError& e) {
     throw InputError(origin + ": the initial mesh: " + e.what());
   }
-  Simulation sim(std::move(first), std::move(motion), std::move(locator), options.threads);
+  Simulation sim(std::move(first), std::move(motion), std::move(locator), options.threads,
+                 Resampler(scene.resample, scene.spacing, lattice_clearance(scene)));
   prepare_output_folder(dir);
 
   nlohmann::json run = {{"ddmesh_version", DDMESH_VERSION},
@@ -365,6 +396,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
     sum.remesh += m.timings.remesh;
     sum.locator_build += m.timings.locator_build;
     sum.relabel += m.timings.relabel;
+    sum.repair += m.timings.repair;
     sum.surface += m.timings.surface;
     sum.output += m.timings.output;
     if (!options.quiet) report_progress(m, frames, progress_clock);
@@ -374,17 +406,31 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
   m0.identity_drift = sim.identity_drift();
   // An object too thin for the spacing comes out broken: say where, never silently.
   nlohmann::json warnings = nlohmann::json::array();
-  for (const auto& [material, st] : m0.materials)
+  auto warn = [&](const std::string& w) {
+    std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
+    warnings.push_back(w);
+  };
+  const std::string too_thin =
+      "; a part may be too thin for spacing " + std::to_string(scene.spacing);
+  for (const auto& [material, st] : m0.materials) {
+    const std::string name = "material " + std::to_string(material);
     if (!st.closed) {
       char where[160];
       std::snprintf(where, sizeof where, "(%.4g, %.4g, %.4g), an edge of %lld faces", st.defect.x,
                     st.defect.y, st.defect.z, (long long)st.defect_faces);
-      const std::string w = "material " + std::to_string(material) +
-                            ": the initial surface is not closed near " + where +
-                            "; a part may be too thin for spacing " + std::to_string(scene.spacing);
-      std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
-      warnings.push_back(w);
+      warn(name + ": the initial surface is not closed near " + where + too_thin);
+      continue;
     }
+    // With one object of the material, its topology is known: compare.
+    const SceneObject* only = nullptr;
+    size_t count = 0;
+    for (const auto& o : scene.objects)
+      if (o.material == material) only = (++count == 1) ? &o : nullptr;
+    if (only && st.euler_characteristic != only->solid->euler_characteristic())
+      warn(name + ": the initial surface has Euler characteristic " +
+           std::to_string(st.euler_characteristic) + " in " + std::to_string(st.components) +
+           " pieces, its object " + std::to_string(only->solid->euler_characteristic()) + too_thin);
+  }
   run["warnings"] = warnings;
   finish_frame(m0);
   for (int k = 0; k < frames; ++k) finish_frame(sim.step());
@@ -399,6 +445,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
                      {"remesh", sum.remesh},
                      {"locator_build", sum.locator_build},
                      {"relabel", sum.relabel},
+                     {"repair", sum.repair},
                      {"surface", sum.surface},
                      {"output", sum.output}}},
                    {"relabel_share_of_frame", sum.total() > 0 ? relabel_step / sum.total() : 0.0},

@@ -17,7 +17,9 @@ std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
       if (n >= 0 && mesh.labels[n] == m) continue;
       const auto& v = mesh.cells[c];
       const auto& f = kOutwardFace[i];
-      by_material[m].faces.push_back({v[f[0]], v[f[1]], v[f[2]]});
+      MaterialSurface& s = by_material[m];
+      s.faces.push_back({v[f[0]], v[f[1]], v[f[2]]});
+      s.across.push_back(n >= 0 ? mesh.labels[n] : kAir);
     }
   }
   std::vector<MaterialSurface> out;
@@ -57,6 +59,150 @@ std::vector<VertexClass> classify_vertices(const TetMesh& mesh, size_t vertex_co
     out[v] = mixed[v] ? VertexClass::kBorder
                       : (first[v] > kAir ? VertexClass::kFloater : VertexClass::kAirOnly);
   return out;
+}
+
+namespace {
+
+// Surface edges of every material with more than two faces, as (low vertex, high vertex).
+std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh) {
+  std::vector<std::array<uint32_t, 3>> edges;  // low, high, material
+  for (size_t c = 0; c < mesh.size(); ++c) {
+    const Label m = mesh.labels[c];
+    if (m == kAir) continue;
+    for (int i = 0; i < 4; ++i) {
+      const int32_t n = mesh.neighbors[c][i];
+      if (n >= 0 && mesh.labels[n] == m) continue;
+      const auto& f = kOutwardFace[i];
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = mesh.cells[c][f[k]], b = mesh.cells[c][f[(k + 1) % 3]];
+        edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<uint32_t, uint32_t>> out;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i > 2) out.emplace_back(edges[i][0], edges[i][1]);
+    i = j;
+  }
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The cells around edge (a, b) in cyclic order, starting from `first` (which has both); -1
+// stands for the outside where the ring reaches the hull (then the ring starts there).
+std::vector<int32_t> edge_ring(const TetMesh& mesh, uint32_t a, uint32_t b, int32_t first) {
+  // The two faces of cell c around the edge are opposite its two other vertices.
+  auto others = [&](int32_t c) {
+    std::array<int, 2> o{};
+    int k = 0;
+    for (int i = 0; i < 4; ++i)
+      if (mesh.cells[c][i] != a && mesh.cells[c][i] != b) o[k++] = i;
+    return o;
+  };
+  auto walk = [&](int32_t from, int side, std::vector<int32_t>& ring) {
+    int32_t prev = from, cur = mesh.neighbors[from][others(from)[side]];
+    for (size_t steps = 0; cur >= 0 && cur != from && steps < mesh.size(); ++steps) {
+      ring.push_back(cur);
+      const auto o = others(cur);
+      const int32_t next0 = mesh.neighbors[cur][o[0]], next1 = mesh.neighbors[cur][o[1]];
+      const int32_t next = next0 == prev ? next1 : next0;
+      prev = cur;
+      cur = next;
+    }
+    return cur;  // `from` when the ring closed, -1 at the hull
+  };
+  std::vector<int32_t> ring{first};
+  if (walk(first, 0, ring) >= 0) return ring;
+  std::vector<int32_t> back;  // the hull was reached: the other way round from `first`
+  walk(first, 1, back);
+  std::vector<int32_t> out{-1};
+  out.insert(out.end(), back.rbegin(), back.rend());
+  out.insert(out.end(), ring.begin(), ring.end());
+  return out;
+}
+
+// Relabels the cheapest run around one edge so that material m's cells there form fewer fans.
+// A cell is relabeled at most once (`touched`), so that two edges cannot undo each other's
+// repair forever. Returns the number of cells relabeled (0 when m has one fan or none).
+size_t mend_ring(const std::vector<Vec3>& positions, TetMesh& mesh,
+                 const std::vector<int32_t>& ring, Label m, std::vector<uint8_t>& touched) {
+  const size_t n = ring.size();
+  auto label = [&](size_t i) { return ring[i % n] < 0 ? kAir : mesh.labels[ring[i % n]]; };
+  auto volume = [&](int32_t c) {
+    // The outside, and a cell relabeled before, cannot be relabeled.
+    if (c < 0 || touched[c]) return double(INFINITY);
+    const auto& v = mesh.cells[c];
+    return std::abs(
+        signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]}));
+  };
+  size_t start = 0;  // begin at a change from not-m to m, so that runs do not wrap
+  while (start < n && !(label(start) == m && label(start + n - 1) != m)) ++start;
+  if (start == n) return 0;
+  struct Run {
+    size_t begin, length;
+    bool is_m;
+    double volume;
+  };
+  std::vector<Run> runs;
+  for (size_t i = 0; i < n; ++i) {
+    const bool is_m = label(start + i) == m;
+    if (runs.empty() || runs.back().is_m != is_m) runs.push_back({start + i, 0, is_m, 0.0});
+    runs.back().length++;
+    runs.back().volume += volume(ring[(start + i) % n]);
+  }
+  size_t fans = 0;
+  for (const Run& r : runs) fans += r.is_m;
+  if (fans < 2) return 0;
+  const Run* cheapest = &runs[0];
+  for (const Run& r : runs)
+    if (r.volume < cheapest->volume) cheapest = &r;
+  if (!std::isfinite(cheapest->volume)) return 0;
+  const Label to = cheapest->is_m ? label(cheapest->begin + n - 1) : m;
+  for (size_t i = 0; i < cheapest->length; ++i) {
+    const int32_t c = ring[(cheapest->begin + i) % n];
+    mesh.labels[c] = to;
+    touched[c] = 1;
+  }
+  return cheapest->length;
+}
+
+}  // namespace
+
+size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
+  size_t changed = 0;
+  std::vector<uint8_t> touched(mesh.size(), 0);
+  for (int round = 0; round < max_rounds; ++round) {
+    const auto edges = nonmanifold_edges(mesh);
+    if (edges.empty()) break;
+    // A cell of each edge, found in one pass over the cells.
+    std::vector<int32_t> first(edges.size(), -1);
+    for (size_t c = 0; c < mesh.size(); ++c) {
+      const auto& v = mesh.cells[c];
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          const std::pair<uint32_t, uint32_t> e{std::min(v[i], v[j]), std::max(v[i], v[j])};
+          const auto it = std::lower_bound(edges.begin(), edges.end(), e);
+          if (it != edges.end() && *it == e && first[it - edges.begin()] < 0)
+            first[it - edges.begin()] = int32_t(c);
+        }
+    }
+    size_t round_changed = 0;
+    for (size_t e = 0; e < edges.size(); ++e) {
+      const auto ring = edge_ring(mesh, edges[e].first, edges[e].second, first[e]);
+      std::vector<Label> materials;
+      for (int32_t c : ring)
+        if (c >= 0 && mesh.labels[c] != kAir) materials.push_back(mesh.labels[c]);
+      std::sort(materials.begin(), materials.end());
+      materials.erase(std::unique(materials.begin(), materials.end()), materials.end());
+      for (Label m : materials) round_changed += mend_ring(positions, mesh, ring, m, touched);
+    }
+    changed += round_changed;
+    if (!round_changed) break;
+  }
+  return changed;
 }
 
 namespace {
@@ -117,6 +263,52 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
   }
   return stats;
+}
+
+VertexCurvature vertex_curvature(const std::vector<Vec3>& positions,
+                                 const MaterialSurface& surface) {
+  const size_t n = surface.vertices.size();
+  VertexCurvature out;
+  out.normal.assign(n, Vec3{});
+  out.mean.assign(n, 0.0);
+  out.area.assign(n, 0.0);
+  std::vector<Vec3> laplacian(n, Vec3{});  // sum_j (cot a + cot b)(x_i - x_j)
+  for (const auto& f : surface.faces) {
+    const Vec3 x[3] = {positions[surface.vertices[f[0]]], positions[surface.vertices[f[1]]],
+                       positions[surface.vertices[f[2]]]};
+    const Vec3 twice_area_normal = cross(x[1] - x[0], x[2] - x[0]);
+    const double area = 0.5 * norm(twice_area_normal);
+    if (!(area > 0)) continue;  // a degenerate face adds nothing
+    double cot[3];              // cotangent of the angle at each corner
+    bool obtuse[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 a = x[(k + 1) % 3] - x[k], b = x[(k + 2) % 3] - x[k];
+      cot[k] = dot(a, b) / (2 * area);
+      obtuse[k] = dot(a, b) < 0;
+    }
+    const bool any_obtuse = obtuse[0] || obtuse[1] || obtuse[2];
+    for (int k = 0; k < 3; ++k) {
+      const int i = (k + 1) % 3, j = (k + 2) % 3;  // the edge opposite corner k
+      const Vec3 e = x[i] - x[j];
+      laplacian[f[i]] += cot[k] * e;
+      laplacian[f[j]] -= cot[k] * e;
+      out.normal[f[k]] += twice_area_normal;
+      // Mixed area: the Voronoi part of the face for a non-obtuse face, else area/2 at the
+      // obtuse corner and area/4 at the others.
+      if (!any_obtuse) {
+        const Vec3 to_i = x[i] - x[k], to_j = x[j] - x[k];
+        out.area[f[k]] += (dot(to_i, to_i) * cot[j] + dot(to_j, to_j) * cot[i]) / 8;
+      } else {
+        out.area[f[k]] += obtuse[k] ? area / 2 : area / 4;
+      }
+    }
+  }
+  for (size_t v = 0; v < n; ++v) {
+    const double len = norm(out.normal[v]);
+    if (len > 0) out.normal[v] = (1 / len) * out.normal[v];
+    if (out.area[v] > 0) out.mean[v] = dot(laplacian[v], out.normal[v]) / (4 * out.area[v]);
+  }
+  return out;
 }
 
 }  // namespace ddmesh

@@ -13,10 +13,12 @@ namespace ddmesh {
 // The surface of one material as an indexed triangle mesh.
 //   vertices  #SV frame vertex index of each surface vertex
 //   faces     #SF by 3 indices into `vertices`, oriented outwards from the material
+//   across    #SF label of the cell on the other side of each face (air for the hull)
 struct MaterialSurface {
   Label material = kAir;
   std::vector<uint32_t> vertices;
   std::vector<std::array<uint32_t, 3>> faces;
+  std::vector<Label> across;
 };
 
 // Surfaces of every non-air material present in the mesh, by increasing material id. A face
@@ -50,5 +52,34 @@ struct MaterialStats {
 std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
                                               const TetMesh& mesh,
                                               const std::vector<MaterialSurface>& surfaces);
+
+// Where relabeling leaves the cells of one material meeting around a mesh edge in two or more
+// separate fans (a surface edge shared by 4, 6, ... faces: the surface is not a manifold
+// there), relabels the cheapest run of cells around that edge, by volume: either a run of
+// other cells between two fans becomes the material, or a fan takes the label of the cell
+// before it, whichever changes less volume; no cell is relabeled twice. Repeats while edges
+// are left, at most `max_rounds` times. Returns the number of cells relabeled.
+//   positions  #V positions
+//   mesh       labeled cells with neighbors; labels are changed in place
+size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh,
+                                int max_rounds = 8);
+
+// Discrete differential geometry of a surface at its vertices (Meyer, Desbrun, Schroeder &
+// Barr 2003): the mean curvature normal K(x_i) = 1/(2 A_i) sum_j (cot a_ij + cot b_ij)(x_i - x_j)
+// over the one-ring, with A_i the vertex's mixed Voronoi area.
+//   positions  #V frame positions
+//   surface    a material surface (faces oriented outwards)
+// Returns, per surface vertex (#SV):
+//   normal     unit area-weighted outward normal
+//   mean       mean curvature H = K.n / 2, positive where the material is convex (1/r on a
+//              sphere of radius r)
+//   area       mixed area A_i
+struct VertexCurvature {
+  std::vector<Vec3> normal;
+  std::vector<double> mean;
+  std::vector<double> area;
+};
+VertexCurvature vertex_curvature(const std::vector<Vec3>& positions,
+                                 const MaterialSurface& surface);
 
 }  // namespace ddmesh

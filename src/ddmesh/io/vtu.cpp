@@ -60,9 +60,13 @@ std::string encode_vtu(const Frame& frame, const std::vector<Vec3>& previous) {
          "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
          "header_type=\"UInt64\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
       << p.size() << "\" NumberOfCells=\"" << mesh.size() << "\">\n";
+  std::vector<uint8_t> shared(p.size());
+  for (size_t v = 0; v < p.size(); ++v) shared[v] = (p.flags[v] & kShared) ? 1 : 0;
   xml << "<PointData Scalars=\"object\">\n"
       << array("UInt64", "id", 1, data.add(p.ids))
       << array("Int32", "object", 1, data.add(p.object))
+      << array("UInt8", "shared", 1, data.add(shared))
+      << array("Float32", "durability", 1, data.add(p.durability))
       << array("Float64", "previous_position", 3, data.add(before)) << "</PointData>\n";
   xml << "<CellData Scalars=\"material\">\n"
       << array("Int32", "material", 1, data.add(mesh.labels)) << "</CellData>\n";

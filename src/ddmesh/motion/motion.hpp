@@ -1,11 +1,20 @@
 // ddmesh: motions, the user-defined function of the thesis that moves a frame's points.
+//
+// A motion is one function of the current frame that returns the next frame's points. The
+// built-in ones (rigid, jitter, weathering, collision) are registered by name and chosen by
+// the scene's "motion": {"type": NAME, ...}; a program using the library registers its own
+// with register_motion() and then runs scenes that name it (examples/user_motion.cpp).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
+#include "ddmesh/io/json_reader.hpp"
 #include "ddmesh/mesh.hpp"
+#include "ddmesh/surface.hpp"
 
 namespace ddmesh {
 
@@ -13,6 +22,13 @@ struct Scene;
 
 // Id a motion gives to a point it creates; the frame loop replaces it with a fresh id.
 constexpr uint64_t kNewId = UINT64_MAX;
+
+// What a motion sees: the labeled frame index - 1 and its material surfaces.
+struct MotionInput {
+  const Frame& frame;
+  const std::vector<MaterialSurface>& surfaces;  // material_surfaces(frame.mesh)
+  int index;                                     // the frame to make
+};
 
 // What a motion returns: the next frame's points, each with where it was in the previous
 // frame (for a created point, where it was born). All arrays have #V' entries.
@@ -24,14 +40,32 @@ struct MovedPoints {
 class Motion {
  public:
   virtual ~Motion() = default;
-  // Moves the points of `frame` (the labeled frame index - 1) to those of frame `index`.
-  // It may drop points and add new ones.
-  virtual MovedPoints advance(const Frame& frame, int index) = 0;
+  // Sets the attributes the motion carries with the points of frame 0 (e.g. durability).
+  virtual void initialize(PointSet& /*points*/) {}
+  // Moves the points of input.frame to those of frame input.index. It may drop points and
+  // add new ones, and must keep every other attribute of a point it keeps.
+  virtual MovedPoints advance(const MotionInput& input) = 0;
 };
 
-// The scene's motion from its JSON ("type": "rigid" | "jitter"); throws InputError naming
-// the key when the JSON is wrong. `origin` names the scene file in messages. The motion
-// keeps a reference to the scene's objects: the scene must outlive it.
+// Makes a motion from the scene and its "motion" JSON (read with `params`, which names the
+// scene file and key in its errors). The scene outlives the motion.
+using MotionFactory =
+    std::function<std::unique_ptr<Motion>(const Scene& scene, const JsonReader& params)>;
+
+// Registers a motion type for scenes to name; a later registration of a name replaces it.
+void register_motion(const std::string& type, MotionFactory factory);
+
+// The registered type names, sorted.
+std::vector<std::string> motion_types();
+
+// The scene's motion from its JSON ("type": one of motion_types()); throws InputError naming
+// the key when the JSON is wrong. `origin` names the scene file in messages.
 std::unique_ptr<Motion> make_motion(const Scene& scene, const std::string& origin);
+
+// A point kept by a motion: the input point v with every attribute, at `position`.
+inline void keep_point(MovedPoints& out, const PointSet& in, size_t v, Vec3 position) {
+  out.points.push_back(position, in.ids[v], in.object[v], in.flags[v], in.durability[v]);
+  out.previous.push_back(in.positions[v]);
+}
 
 }  // namespace ddmesh

@@ -203,7 +203,11 @@ MeshReport read_and_check(const std::string& path, Mesh* out, bool allow_self_in
 class MeshSolid final : public Solid {
  public:
   MeshSolid(Mesh mesh, const MeshReport& report, Transform t)
-      : Solid(t), mesh_(std::move(mesh)), volume_(report.volume), area_(report.area) {
+      : Solid(t),
+        mesh_(std::move(mesh)),
+        volume_(report.volume),
+        area_(report.area),
+        euler_(2 * (int64_t(report.components) - report.genus)) {
     tree_.insert(faces(mesh_).first, faces(mesh_).second, mesh_);
     tree_.accelerate_distance_queries();
     side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(tree_);
@@ -226,6 +230,7 @@ class MeshSolid final : public Solid {
     }
   }
   bool smooth() const override { return sharp_.empty(); }
+  int64_t euler_characteristic() const override { return euler_; }
 
   std::vector<Vec3> feature_points(double spacing) const override {
     std::vector<Vec3> pts;
@@ -266,6 +271,7 @@ class MeshSolid final : public Solid {
   Tree tree_;
   std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> side_;
   double volume_, area_;
+  int64_t euler_;
   Vec3 e_;
   std::vector<Mesh::Face_index> triangles_;
   std::vector<double> cumulative_;  // running sums of the triangles' areas

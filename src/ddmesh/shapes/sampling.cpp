@@ -3,47 +3,13 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "ddmesh/disk_grid.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
 
 namespace ddmesh {
 
 namespace {
-
-// A hash grid of cell size r answering "is any accepted point closer than r to p?".
-class DiskGrid {
- public:
-  explicit DiskGrid(double r) : r_(r) {}
-
-  bool free(Vec3 p) const {
-    const auto [i, j, k] = cell(p);
-    for (int64_t a = i - 1; a <= i + 1; ++a)
-      for (int64_t b = j - 1; b <= j + 1; ++b)
-        for (int64_t c = k - 1; c <= k + 1; ++c) {
-          const auto it = cells_.find(key(a, b, c));
-          if (it == cells_.end()) continue;
-          for (const Vec3& q : it->second)
-            if (dot(p - q, p - q) < r_ * r_) return false;
-        }
-    return true;
-  }
-  void insert(Vec3 p) {
-    const auto [i, j, k] = cell(p);
-    cells_[key(i, j, k)].push_back(p);
-  }
-
- private:
-  std::array<int64_t, 3> cell(Vec3 p) const {
-    return {int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)),
-            int64_t(std::floor(p.z / r_))};
-  }
-  static uint64_t key(int64_t i, int64_t j, int64_t k) {
-    return mix64(uint64_t(i) * 73856093u ^ uint64_t(j) * 19349663u ^ uint64_t(k) * 83492791u);
-  }
-
-  double r_;
-  std::unordered_map<uint64_t, std::vector<Vec3>> cells_;
-};
 
 // Dart throwing stops after this many tries per expected sample (area / h^2).
 constexpr double kTriesPerSample = 40;
@@ -106,7 +72,7 @@ PointSet sample_scene(const Scene& scene) {
         if (air)
           points.push_back(p, points.size(), -1, kLatticePoint);
         else
-          points.push_back(p, points.size(), inside, 0);  // moves with its object
+          points.push_back(p, points.size(), inside, kInteriorLattice);  // moves with it
       }
   return points;
 }

@@ -1,0 +1,319 @@
+// Motions of the thesis' chapter 4: weathering, colliding objects, resampling, and the
+// surface repair and curvature they rely on.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <set>
+
+#include "ddmesh/delaunay.hpp"
+#include "ddmesh/error.hpp"
+#include "ddmesh/geometry.hpp"
+#include "ddmesh/random.hpp"
+#include "ddmesh/shapes/sampling.hpp"
+#include "ddmesh/simulation.hpp"
+#include "ddmesh/surface.hpp"
+
+using namespace ddmesh;
+using json = nlohmann::json;
+
+namespace {
+
+Scene scene_of(json objects, double spacing, json motion, double margin = 0.3) {
+  return parse_scene({{"name", "test"},
+                      {"spacing", spacing},
+                      {"domain_margin", margin},
+                      {"objects", objects},
+                      {"motion", motion}},
+                     "test scene");
+}
+
+Simulation simulation_of(const Scene& s) {
+  return Simulation(initial_frame(s, 2), make_motion(s, "test scene"), make_locator("walk"), 2,
+                    Resampler(s.resample, s.spacing, lattice_clearance(s)));
+}
+
+// Frame 0's metrics and those of `frames` steps.
+std::vector<FrameMetrics> run_frames(Simulation& sim, int frames) {
+  std::vector<FrameMetrics> out{sim.measure()};
+  for (int k = 0; k < frames; ++k) out.push_back(sim.step());
+  return out;
+}
+
+// pi^(1/3) (6V)^(2/3) / A: 1 for a sphere, 0.806 for a cube.
+double sphericity(const MaterialStats& s) {
+  return std::cbrt(std::numbers::pi) * std::pow(6 * s.volume, 2.0 / 3.0) / s.area;
+}
+
+// Surface points per h^2 of surface area.
+double density(const MaterialStats& s, double h) { return double(s.vertices) * h * h / s.area; }
+
+const json kCube = json::array({{{"shape", "box"}, {"size", {1, 1, 1}}, {"material", 1}}});
+
+void expect_all_closed(const std::vector<FrameMetrics>& frames) {
+  for (const FrameMetrics& m : frames)
+    for (const auto& [material, s] : m.materials)
+      EXPECT_TRUE(s.closed) << "material " << material << " frame " << m.frame << " near ("
+                            << s.defect.x << ", " << s.defect.y << ", " << s.defect.z << ")";
+}
+
+}  // namespace
+
+TEST(Curvature, MeanCurvatureOfASphereIsOneOverItsRadius) {
+  const double r = 0.6;
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", r}, {"material", 1}}}),
+                           0.05, {{"type", "jitter"}});
+  const Frame f = initial_frame(s, 2);
+  const auto surfaces = material_surfaces(f.mesh);
+  ASSERT_EQ(surfaces.size(), 1u);
+  const VertexCurvature k = vertex_curvature(f.points.positions, surfaces[0]);
+  std::vector<double> mean = k.mean;
+  std::nth_element(mean.begin(), mean.begin() + mean.size() / 2, mean.end());
+  EXPECT_NEAR(mean[mean.size() / 2], 1 / r, 0.05 / r);
+  size_t outward = 0;
+  for (size_t v = 0; v < surfaces[0].vertices.size(); ++v)
+    outward += dot(k.normal[v], f.points.positions[surfaces[0].vertices[v]]) > 0;
+  EXPECT_EQ(outward, surfaces[0].vertices.size());
+}
+
+TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
+  // Random points; around one interior edge, two cells that share no face become material.
+  std::vector<Vec3> points;
+  Rng rng(7);
+  for (int i = 0; i < 400; ++i) points.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
+  TetMesh mesh = delaunay_tetrahedralize(points).mesh;
+  mesh.labels.assign(mesh.size(), kAir);
+  bool made = false;
+  for (size_t c = 0; c < mesh.size() && !made; ++c) {
+    const uint32_t a = mesh.cells[c][0], b = mesh.cells[c][1];
+    std::vector<int32_t> around;  // cells with edge (a, b)
+    for (size_t d = 0; d < mesh.size(); ++d) {
+      const auto& v = mesh.cells[d];
+      if (std::count(v.begin(), v.end(), a) && std::count(v.begin(), v.end(), b))
+        around.push_back(int32_t(d));
+    }
+    if (around.size() < 5) continue;
+    for (int32_t d : around) {
+      const auto& n = mesh.neighbors[c];
+      if (int32_t(c) == d || std::count(n.begin(), n.end(), d)) continue;
+      mesh.labels[c] = mesh.labels[d] = 1;
+      made = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(made);
+  auto stats = material_stats(points, mesh, material_surfaces(mesh));
+  ASSERT_FALSE(stats[1].closed);
+  EXPECT_GT(repair_nonmanifold_edges(points, mesh), 0u);
+  stats = material_stats(points, mesh, material_surfaces(mesh));
+  EXPECT_TRUE(stats[1].closed);
+  EXPECT_EQ(stats[1].components, 1);
+}
+
+TEST(Weathering, NormalizeRoundsACubeIntoASphereKeepingItsVolume) {
+  const double h = 0.1;
+  const Scene s =
+      scene_of(kCube, h, {{"type", "weathering"}, {"mode", "normalize"}, {"rate", 0.3}});
+  Simulation sim = simulation_of(s);
+  const auto frames = run_frames(sim, 12);
+  expect_all_closed(frames);
+  std::vector<double> sph;
+  for (const auto& m : frames) sph.push_back(sphericity(m.materials.at(1)));
+  EXPECT_NEAR(sph[0], 0.806, 0.01);
+  for (size_t k = 1; k < sph.size(); ++k) EXPECT_GT(sph[k], sph[k - 1]) << "frame " << k;
+  EXPECT_GT(sph.back(), 0.97);
+  EXPECT_NEAR(frames.back().materials.at(1).volume, frames[0].materials.at(1).volume, 0.03);
+}
+
+TEST(Weathering, ErosionWearsTheSofterObjectFaster) {
+  // Two equal spheres, the second three times as durable.
+  const json objects = json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}},
+                                    {{"shape", "sphere"},
+                                     {"radius", 0.5},
+                                     {"material", 2},
+                                     {"durability", 3.0},
+                                     {"transform", {{"translate", {1.4, 0, 0}}}}}});
+  const Scene s =
+      scene_of(objects, 0.1, {{"type", "weathering"}, {"mode", "erode"}, {"rate", 0.3}});
+  Simulation sim = simulation_of(s);
+  const auto frames = run_frames(sim, 10);
+  expect_all_closed(frames);
+  for (size_t k = 1; k < frames.size(); ++k)
+    for (Label m : {1, 2})
+      EXPECT_LT(frames[k].materials.at(m).volume, frames[k - 1].materials.at(m).volume + 1e-9);
+  const double soft = frames[0].materials.at(1).volume - frames.back().materials.at(1).volume;
+  const double hard = frames[0].materials.at(2).volume - frames.back().materials.at(2).volume;
+  EXPECT_GT(soft, 0.05);
+  EXPECT_GT(soft, 2 * hard);
+}
+
+TEST(Weathering, NoiseDurabilityIsBornWithAPointAndCarriedWithIt) {
+  const Scene s =
+      scene_of(kCube, 0.1,
+               {{"type", "weathering"},
+                {"durability", {{"type", "noise"}, {"scale", 0.3}, {"min", 0.3}, {"max", 1.0}}}});
+  Simulation sim = simulation_of(s);
+  std::map<uint64_t, float> born;
+  const PointSet& p0 = sim.frame().points;
+  for (size_t v = 0; v < p0.size(); ++v)
+    if (p0.object[v] >= 0) {
+      EXPECT_GE(p0.durability[v], 0.3f);
+      EXPECT_LE(p0.durability[v], 1.0f);
+      born[p0.ids[v]] = p0.durability[v];
+    }
+  const auto [lo, hi] = std::minmax_element(p0.durability.begin(), p0.durability.end());
+  EXPECT_GT(*hi - *lo, 0.3f);  // the field varies over the cube
+  for (int k = 0; k < 3; ++k) sim.step();
+  const PointSet& p = sim.frame().points;
+  size_t carried = 0;
+  for (size_t v = 0; v < p.size(); ++v)
+    if (const auto it = born.find(p.ids[v]); it != born.end()) {
+      EXPECT_EQ(p.durability[v], it->second);
+      ++carried;
+    }
+  EXPECT_GT(carried, born.size() / 2);
+}
+
+TEST(Resampling, PointCountsFollowTheSurfaceAreaOver50Frames) {
+  const double h = 0.1;
+  const Scene s =
+      scene_of(kCube, h, {{"type", "weathering"}, {"mode", "normalize"}, {"rate", 0.3}});
+  Simulation sim = simulation_of(s);
+  const auto frames = run_frames(sim, 50);
+  expect_all_closed(frames);
+  const double d0 = density(frames[0].materials.at(1), h);
+  size_t inserted = 0, merged = 0;
+  for (const auto& m : frames) {
+    const double d = density(m.materials.at(1), h);
+    EXPECT_GT(d, 0.8 * d0) << "frame " << m.frame;
+    EXPECT_LT(d, 1.25 * d0) << "frame " << m.frame;
+    inserted += m.resample.inserted;
+    merged += m.resample.merged;
+  }
+  EXPECT_GT(merged, 0u);  // the cube's area shrinks by a fifth: points must go
+}
+
+TEST(Resampling, ALongSurfaceEdgeGetsItsMidpointWithAPreviousPosition) {
+  // A sphere stretched to twice its size in one frame: its surface edges double.
+  class Grow final : public Motion {
+   public:
+    MovedPoints advance(const MotionInput& in) override {
+      MovedPoints out;
+      const PointSet& p = in.frame.points;
+      for (size_t v = 0; v < p.size(); ++v)
+        keep_point(out, p, v, p.object[v] >= 0 ? 1.5 * p.positions[v] : p.positions[v]);
+      return out;
+    }
+  };
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
+                           0.1, {{"type", "jitter"}}, 0.6);
+  Simulation sim(initial_frame(s, 2), std::make_unique<Grow>(), make_locator("walk"), 2,
+                 Resampler(s.resample, s.spacing, lattice_clearance(s)));
+  const size_t before = sim.frame().points.size();
+  const FrameMetrics m = sim.step();
+  EXPECT_GT(m.resample.inserted, 100u);
+  EXPECT_GT(m.resample.lattice_removed, 0u);  // the lattice points the sphere grew into
+  const auto& p = sim.frame().points;
+  EXPECT_GT(p.size(), before);
+  const auto& prev = sim.previous_positions();
+  for (size_t v = 0; v < p.size(); ++v)
+    if (p.object[v] >= 0) EXPECT_NEAR(norm(p.positions[v]), 1.5 * norm(prev[v]), 1e-9);
+  EXPECT_TRUE(m.materials.at(1).closed);
+}
+
+TEST(Collision, TwoSpheresOfOneMaterialMergeAndSplit) {
+  const Scene s = load_scene("two_spheres_collision");
+  Simulation sim = simulation_of(s);
+  std::set<uint64_t> shared;
+  std::vector<int64_t> components;
+  for (int k = 0; k <= s.frames; ++k) {
+    const FrameMetrics m = k ? sim.step() : sim.measure();
+    ASSERT_EQ(m.materials.count(1), 1u);
+    EXPECT_TRUE(m.materials.at(1).closed) << "frame " << k;
+    components.push_back(m.materials.at(1).components);
+    const PointSet& p = sim.frame().points;
+    for (size_t v = 0; v < p.size(); ++v) {
+      if (shared.count(p.ids[v])) EXPECT_TRUE(p.flags[v] & kShared) << "id " << p.ids[v];
+      if (p.flags[v] & kShared) shared.insert(p.ids[v]);
+    }
+  }
+  EXPECT_GT(shared.size(), 50u);
+  // Apart, then one piece for a while, then apart again.
+  EXPECT_EQ(components.front(), 2);
+  for (size_t k = components.size() - 10; k < components.size(); ++k) EXPECT_EQ(components[k], 2);
+  size_t longest_merged = 0;
+  for (size_t k = 0, run = 0; k < components.size(); ++k) {
+    run = components[k] == 1 ? run + 1 : 0;
+    longest_merged = std::max(longest_merged, run);
+  }
+  EXPECT_GE(longest_merged, 15u);
+}
+
+TEST(Collision, TwoMaterialsStayClosedWhileTheyOverlap) {
+  const json objects = json::array({{{"shape", "sphere"},
+                                     {"radius", 0.5},
+                                     {"material", 1},
+                                     {"transform", {{"translate", {-0.7, 0, 0}}}}},
+                                    {{"shape", "sphere"},
+                                     {"radius", 0.5},
+                                     {"material", 2},
+                                     {"transform", {{"translate", {0.7, 0.1, 0}}}}}});
+  const Scene s = scene_of(
+      objects, 0.1,
+      {{"type", "collision"}, {"resolve", "first"}, {"velocities", {{0.03, 0, 0}, {-0.03, 0, 0}}}});
+  Simulation sim = simulation_of(s);
+  const auto frames = run_frames(sim, 25);
+  expect_all_closed(frames);
+  EXPECT_GT(frames.back().shared, 0u);
+  for (const auto& m : frames) EXPECT_EQ(m.materials.size(), 2u) << "frame " << m.frame;
+}
+
+TEST(Motion, ScenesNameRegisteredMotions) {
+  const auto types = motion_types();
+  for (const char* t : {"rigid", "jitter", "weathering", "collision"})
+    EXPECT_TRUE(std::count(types.begin(), types.end(), t)) << t;
+  class Still final : public Motion {
+   public:
+    MovedPoints advance(const MotionInput& in) override {
+      MovedPoints out;
+      for (size_t v = 0; v < in.frame.points.size(); ++v)
+        keep_point(out, in.frame.points, v, in.frame.points.positions[v]);
+      return out;
+    }
+  };
+  register_motion("still", [](const Scene&, const JsonReader& r) {
+    r.only_keys({"type"});
+    return std::make_unique<Still>();
+  });
+  const Scene s = scene_of(kCube, 0.15, {{"type", "still"}});
+  Simulation sim(initial_frame(s, 2), make_motion(s, "test scene"), make_locator("walk"), 2);
+  const Frame before = sim.frame();
+  sim.step();
+  EXPECT_EQ(sim.frame().mesh.labels, before.mesh.labels);
+}
+
+TEST(Motion, BadMotionParametersAreInputErrors) {
+  auto refused = [](json motion, const std::string& fragment) {
+    try {
+      const Scene s = scene_of(kCube, 0.15, motion);
+      make_motion(s, "test scene");
+      ADD_FAILURE() << "accepted " << motion.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  refused({{"type", "weathering"}, {"mode", "melt"}}, "unknown mode 'melt'");
+  refused({{"type", "weathering"}, {"rate", 0.9}}, "rate: must be in (0, 0.5]");
+  refused({{"type", "weathering"}, {"durability", {{"type", "noise"}, {"min", 2}, {"max", 1}}}},
+          "must not be less than min");
+  refused({{"type", "weathering"}, {"durability", {{"type", "marble"}}}}, "unknown durability");
+  refused({{"type", "collision"}, {"velocities", {{0.01, 0, 0}, {0, 0, 0}}}}, "one [x, y, z]");
+  refused({{"type", "collision"}, {"velocities", {{1.0, 0, 0}}}}, "more than half a spacing");
+  refused({{"type", "collision"}, {"velocities", {{0.01, 0, 0}}}, {"resolve", "second"}},
+          "resolve: names object 1");
+  refused({{"type", "collision"}, {"velocities", {"fast"}}}, "must be [x, y, z]");
+  refused({{"type", "melt"}}, "unknown motion 'melt' (known: collision, jitter, rigid,");
+}
