@@ -26,9 +26,9 @@ int list_scenes() {
   return 0;
 }
 
-// DIR/contact_sheet.png from up to 12 of DIR/png/*.png, evenly chosen; DIR/movie.mp4 from
-// all of them when ffmpeg is on the PATH.
-int movie(const std::string& dir) {
+// DIR/contact_sheet.png from the pictures of `chosen` frames, or up to 12 of DIR/png/*.png
+// evenly chosen; DIR/movie.mp4 from all of them when ffmpeg is on the PATH.
+int movie(const std::string& dir, const std::vector<int>& chosen) {
   namespace fs = std::filesystem;
   std::vector<fs::path> frames;
   std::error_code ec;
@@ -37,22 +37,32 @@ int movie(const std::string& dir) {
   if (ec || frames.empty())
     throw ddmesh::InputError(dir + ": no png/*.png pictures (run with --format png)");
   std::sort(frames.begin(), frames.end());
-  const size_t shown = std::min<size_t>(12, frames.size());
+  std::vector<fs::path> shown;
+  for (int f : chosen) {
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%05d.png", f);
+    shown.push_back(fs::path(dir) / "png" / name);
+    if (!fs::exists(shown.back(), ec))
+      throw ddmesh::InputError(shown.back().string() +
+                               ": no picture of that frame (see --every of the run)");
+  }
+  const size_t count = std::min<size_t>(12, frames.size());
+  for (size_t k = 0; chosen.empty() && k < count; ++k)
+    shown.push_back(frames[count == 1 ? 0 : k * (frames.size() - 1) / (count - 1)]);
   std::vector<std::vector<uint8_t>> pictures;
   int width = 0, height = 0;
-  for (size_t k = 0; k < shown; ++k) {
-    const size_t i = shown == 1 ? 0 : k * (frames.size() - 1) / (shown - 1);
+  for (size_t k = 0; k < shown.size(); ++k) {
     int w, h;
-    pictures.push_back(ddmesh::read_png(frames[i].string(), w, h));
+    pictures.push_back(ddmesh::read_png(shown[k].string(), w, h));
     if (k > 0 && (w != width || h != height))
-      throw ddmesh::InputError(frames[i].string() + ": not the size of the other pictures");
+      throw ddmesh::InputError(shown[k].string() + ": not the size of the other pictures");
     width = w, height = h;
   }
   int sw, sh;
   const auto sheet = ddmesh::contact_sheet(pictures, width, height, 4, 3, sw, sh);
   const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
   ddmesh::write_file_atomic(sheet_path, ddmesh::encode_png(sheet, sw, sh));
-  std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown, frames.size());
+  std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown.size(), frames.size());
   if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
     const std::string mp4 = (fs::path(dir) / "movie.mp4").string();
     const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -pattern_type glob -i '" +
@@ -121,6 +131,10 @@ int main(int argc, char** argv) {
   auto* movie_cmd = app.add_subcommand(
       "movie", "a contact sheet of a run's pictures, and an MP4 when ffmpeg is installed");
   movie_cmd->add_option("DIR", movie_dir, "a run folder written with --format png")->required();
+  std::vector<int> movie_frames;
+  movie_cmd
+      ->add_option("--frames", movie_frames, "the frames on the contact sheet (default: 12 evenly)")
+      ->delimiter(',');
   std::string mesh_path;
   auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
   check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
@@ -166,7 +180,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("scenes")) return list_scenes();
     if (check_cmd->parsed()) return check(mesh_path);
-    if (movie_cmd->parsed()) return movie(movie_dir);
+    if (movie_cmd->parsed()) return movie(movie_dir, movie_frames);
     if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);

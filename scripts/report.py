@@ -13,6 +13,7 @@ Uses Debian's python3-matplotlib (scripts/setup.sh --data installs it).
 """
 import argparse
 import json
+import math
 import os
 import sys
 
@@ -98,31 +99,63 @@ def bench_section(benches, out, lines):
         lines.append(f"![relabel scaling, {scene}]({name})\n")
 
 
+def sphericity(m):
+    """pi^(1/3) (6V)^(2/3) / A: 1 for a sphere, 0.806 for a cube."""
+    return math.pi ** (1 / 3) * (6 * max(m["volume"], 0)) ** (2 / 3) / m["area"] if m.get("area") else None
+
+
 def run_section(runs, out, lines):
     lines.append("## Runs\n")
     for path, rows in runs:
         name = os.path.basename(os.path.normpath(path))
         frames = [r["frame"] for r in rows]
-        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
-        for step in ["motion", "remesh", "locator_build", "relabel", "surface", "output"]:
-            a.plot(frames, [r["timings_s"][step] for r in rows], label=step)
+        materials = sorted({k for r in rows for k in r["materials"]}, key=int)
+        def per_material(ax, value, ylabel, title):
+            for m in materials:
+                ax.plot(frames, [value(r["materials"][m]) if m in r["materials"] else None for r in rows],
+                        label=f"material {m}")
+            ax.set_xlabel("frame")
+            ax.set_ylabel(ylabel)
+            ax.legend(fontsize=7)
+            ax.set_title(title)
+        fig, ((a, b, c), (d, e, f)) = plt.subplots(2, 3, figsize=(14, 7))
+        for step in ["motion", "remesh", "locator_build", "relabel", "repair", "surface", "output"]:
+            a.plot(frames, [r["timings_s"].get(step, 0) for r in rows], label=step)
         a.set_xlabel("frame")
         a.set_ylabel("seconds")
         a.legend(fontsize=7)
         a.set_title(f"{name}: time per step")
-        for m in sorted({k for r in rows for k in r["materials"]}, key=int):
-            b.plot(frames, [r["materials"].get(m, {}).get("volume", 0) for r in rows], label=f"material {m}")
-        b.set_xlabel("frame")
-        b.set_ylabel("volume")
-        b.legend(fontsize=7)
-        b.set_title("volume per material")
+        per_material(b, lambda m: m["volume"], "volume", "volume per material")
+        per_material(c, sphericity, "sphericity", "sphericity pi^(1/3) (6V)^(2/3) / A")
+        d.plot(frames, [r["vertices"] for r in rows], label="all points")
+        for m in materials:
+            d.plot(frames, [r["materials"][m]["vertices"] if m in r["materials"] else None for r in rows],
+                   label=f"surface points, material {m}")
+        d.set_xlabel("frame")
+        d.set_ylabel("points")
+        d.legend(fontsize=7)
+        d.set_title("point counts")
+        per_material(e, lambda m: m["vertices"] / m["area"] if m.get("area") else None,
+                     "surface points per unit area", "surface sampling density")
+        per_material(f, lambda m: m["components"], "components", "surface pieces")
         fig.tight_layout()
-        fig.savefig(os.path.join(out, f"run_{name}.png"), dpi=100)
+        fig.savefig(os.path.join(out, f"run_{name}.png"), dpi=90)
         plt.close(fig)
         closed = all(m["closed"] for r in rows for m in r["materials"].values())
         lines.append(f"- `{name}`: {len(rows)} frames, {rows[0]['cells']} to {rows[-1]['cells']} cells, "
-                     f"every surface closed: {'yes' if closed else 'no'}\n")
-        lines.append(f"![{name}](run_{name}.png)\n")
+                     f"every surface closed: {'yes' if closed else 'no'}")
+        for m in materials:
+            seq = [r["materials"][m]["components"] if m in r["materials"] else 0 for r in rows]
+            changes = [(rows[k]["frame"], seq[k - 1], seq[k]) for k in range(1, len(seq)) if seq[k] != seq[k - 1]]
+            first, last = rows[0]["materials"].get(m), rows[-1]["materials"].get(m)
+            text = f"  - material {m}: volume {first['volume']:.4g} -> {last['volume']:.4g}" if first and last else f"  - material {m}"
+            if first and last and sphericity(first) and sphericity(last):
+                text += f", sphericity {sphericity(first):.3f} -> {sphericity(last):.3f}"
+            text += f", components changed {len(changes)} times"
+            if changes:
+                text += " (first: " + ", ".join(f"frame {fr}: {a} -> {b}" for fr, a, b in changes[:4]) + ")"
+            lines.append(text)
+        lines.append(f"\n![{name}](run_{name}.png)\n")
 
 
 def main():

@@ -338,6 +338,13 @@ TEST(Cli, MovieMakesAContactSheetOfTheRunsPictures) {
   // Three 960 x 720 frames shrunk by 3, four to a row: one row 1280 x 240.
   EXPECT_EQ(png_size(d / "out" / "contact_sheet.png"), std::make_pair(1280u, 240u));
   EXPECT_EQ(run("movie " + d.string()).code, 2);  // no pictures there
+  // Chosen frames: five of them make a second row.
+  ASSERT_EQ(run("movie " + (d / "out").string() + " --frames 0,1,2,2,0").code, 0);
+  EXPECT_EQ(png_size(d / "out" / "contact_sheet.png"), std::make_pair(1280u, 480u));
+  const Result missing = run("movie " + (d / "out").string() + " --frames 0,7");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("frame_00007.png: no picture of that frame"), std::string::npos)
+      << missing.output;
 }
 
 TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
