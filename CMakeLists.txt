@@ -74,6 +74,21 @@ add_executable(user_motion examples/user_motion.cpp)
 set_target_properties(user_motion PROPERTIES RUNTIME_OUTPUT_DIRECTORY examples)
 target_link_libraries(user_motion PRIVATE ddmesh_lib)
 
+# ddmesh versus OpenVDB's mean-curvature flow on the weathering cube, built when Debian's
+# libopenvdb-dev is installed (scripts/setup.sh --bench).
+# (Debian's FindOpenVDB.cmake insists on boost_iostreams' CMake files: found by hand instead.)
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_library(OPENVDB_LIBRARY openvdb)
+if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
+  add_executable(ddmesh_vs_openvdb bench/vs_openvdb.cpp)
+  target_include_directories(ddmesh_vs_openvdb PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(ddmesh_vs_openvdb PRIVATE ddmesh_lib ${OPENVDB_LIBRARY} TBB::tbb
+                                                  CLI11::CLI11)
+  message(STATUS "OpenVDB found: building ddmesh_vs_openvdb")
+else()
+  message(STATUS "OpenVDB not found: no ddmesh_vs_openvdb (scripts/setup.sh --bench installs it)")
+endif()
+
 if(DDMESH_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -3,6 +3,8 @@
 #   --data  also what the tests read with: CGAL's sample meshes (Debian's libcgal-demo, a few
 #           extracted into data/), VTK's Python reader (python3-vtk9) and python3-matplotlib
 #           for scripts/report.py
+#   --bench also what the comparison benchmarks need: OpenVDB (libopenvdb-dev), for
+#           ddmesh_vs_openvdb
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
@@ -14,7 +16,8 @@ data=0
 for arg in "$@"; do
   case "$arg" in
     --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib) ;;
-    *) echo "setup.sh: unknown option $arg (known: --data)" >&2; exit 2 ;;
+    --bench) packages+=(libopenvdb-dev) ;;
+    *) echo "setup.sh: unknown option $arg (known: --data, --bench)" >&2; exit 2 ;;
   esac
 done
 missing=()

@@ -12,5 +12,10 @@ target_compile_definitions(ddmesh_tests PRIVATE
   DDMESH_USER_MOTION_EXE="$<TARGET_FILE:user_motion>"
   DDMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ddmesh_tests ddmesh user_motion)
+if(TARGET ddmesh_vs_openvdb)
+  target_compile_definitions(ddmesh_tests PRIVATE
+    DDMESH_VS_OPENVDB_EXE="$<TARGET_FILE:ddmesh_vs_openvdb>")
+  add_dependencies(ddmesh_tests ddmesh_vs_openvdb)
+endif()
 include(GoogleTest)
 gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

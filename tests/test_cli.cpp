@@ -463,3 +463,28 @@ TEST(Cli, CollisionMarksSharedPointsMagentaInThePly) {
   }
   EXPECT_GT(magenta, 0);
 }
+
+TEST(Cli, WeatheringVersusOpenVdbReachesTheTargetBothWays) {
+#ifndef DDMESH_VS_OPENVDB_EXE
+  GTEST_SKIP() << "built without OpenVDB (scripts/setup.sh --bench installs libopenvdb-dev)";
+#else
+  const fs::path d = temp_dir("vs_openvdb");
+  const Result r = test_support::run_command(std::string(DDMESH_VS_OPENVDB_EXE) +
+                                             " --h 0.08 --threads 2 --target 0.93 --json " +
+                                             (d / "vdb.json").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(std::ifstream(d / "vdb.json"));
+  std::map<std::string, nlohmann::json> by_method;
+  for (const auto& x : j["results"]) by_method[x["method"]] = x;
+  ASSERT_EQ(by_method.size(), 3u) << r.output;
+  for (const auto& [method, x] : by_method) {
+    EXPECT_TRUE(x["reached"].get<bool>()) << method;
+    EXPECT_GE(x["steps"].get<int>(), 1) << method;
+    EXPECT_TRUE(x["all_closed"].get<bool>()) << method;
+  }
+  // Mean-curvature flow shrinks the cube; normalize keeps its volume, erode loses some.
+  EXPECT_LT(by_method["openvdb"]["final_volume"].get<double>(), 0.95);
+  EXPECT_NEAR(by_method["ddmesh-normalize"]["final_volume"].get<double>(), 1.0, 0.03);
+  EXPECT_LT(by_method["ddmesh-erode"]["final_volume"].get<double>(), 0.98);
+#endif
+}
