@@ -26,6 +26,30 @@ double DurabilityField::at(Vec3 p) const {
   return noise_min + (noise_max - noise_min) * value;
 }
 
+namespace {
+
+// `passes` times, each vertex's value becomes the mean of the values at the corners of its
+// faces, weighted by the corners' areas (its own value counts once per face, a neighbor's
+// once per face they share): a low-pass filter over about `passes` rings.
+void smooth_over_rings(const MaterialSurface& s, const std::vector<double>& area,
+                       std::vector<double>& value, int passes) {
+  std::vector<double> sum(value.size()), weight(value.size());
+  for (int pass = 0; pass < passes; ++pass) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(weight.begin(), weight.end(), 0.0);
+    for (const auto& f : s.faces)
+      for (uint32_t a : f)
+        for (uint32_t b : f) {
+          sum[a] += area[b] * value[b];
+          weight[a] += area[b];
+        }
+    for (size_t v = 0; v < value.size(); ++v)
+      if (weight[v] > 0) value[v] = sum[v] / weight[v];
+  }
+}
+
+}  // namespace
+
 void WeatheringMotion::initialize(PointSet& points) {
   for (size_t v = 0; v < points.size(); ++v) {
     const int32_t o = points.object[v];
@@ -51,7 +75,8 @@ MovedPoints WeatheringMotion::advance(const MotionInput& input) {
     for (size_t f = 0; f < s.faces.size(); ++f)
       if (s.across[f] == kAir)
         for (uint32_t v : s.faces[f]) touches_air[v] = 1;
-    const VertexCurvature k = vertex_curvature(P, s);
+    VertexCurvature k = vertex_curvature(P, s);
+    smooth_over_rings(s, k.area, k.mean, p_.smoothing);
     double mean = 0, area = 0;  // area-weighted mean H over the vertices that move
     for (size_t v = 0; v < s.vertices.size(); ++v)
       if (touches_air[v]) {
@@ -83,7 +108,7 @@ MovedPoints WeatheringMotion::advance(const MotionInput& input) {
 }
 
 std::unique_ptr<Motion> make_weathering_motion(const Scene& scene, const JsonReader& r) {
-  r.only_keys({"type", "mode", "rate", "durability"});
+  r.only_keys({"type", "mode", "rate", "smoothing", "durability"});
   WeatheringParams p;
   const std::string mode = r.string("mode", "normalize");
   if (mode == "erode")
@@ -92,6 +117,7 @@ std::unique_ptr<Motion> make_weathering_motion(const Scene& scene, const JsonRea
     r.fail("mode", "unknown mode '" + mode + "' (known: erode, normalize)");
   p.rate = r.positive("rate", p.rate);
   if (p.rate > 0.5) r.fail("rate", "must be in (0, 0.5] (units of spacing a frame)");
+  p.smoothing = int(r.integer("smoothing", p.smoothing, 0, 20));
   p.spacing = scene.spacing;
   if (r.has("durability")) {
     const JsonReader d = r.child("durability");

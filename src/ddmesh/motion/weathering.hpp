@@ -27,13 +27,16 @@ struct DurabilityField {
 struct WeatheringParams {
   WeatheringMode mode = WeatheringMode::kNormalize;
   double rate = 0.2;  // move of the point with the largest |drive| a frame, in units of h
+  int smoothing = 2;  // passes of averaging H over each vertex's one-ring
   double spacing = 0.05;
   DurabilityField durability;
   std::vector<double> object_durability;  // per scene object
 };
 
 // Per frame: on each material's surface, the mean curvature H of every vertex that touches
-// air (vertex_curvature, Meyer et al. 2003); drive = the mode's term over the vertex's
+// air (vertex_curvature, Meyer et al. 2003), averaged `smoothing` times over one-rings (the
+// raw H of a sampled surface has outliers ~1/h, a few slivers or a corner, 3 to 6 times its
+// 99th percentile, which would set everyone else's pace); drive = the mode's term over the vertex's
 // durability; each such vertex moves by -rate h drive / max|drive| along its outward normal
 // (max over the whole frame), so that no point moves more than rate h (at most h / 2). A
 // vertex on several surfaces moves by the mean of their moves. Other points stay.
