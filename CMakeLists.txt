@@ -33,6 +33,7 @@ add_custom_command(
   COMMENT "Embedding the built-in scenes")
 
 add_library(ddmesh_lib
+  src/ddmesh/checkpoint.cpp
   src/ddmesh/delaunay.cpp
   src/ddmesh/geometry.cpp
   src/ddmesh/io/atomic_file.cpp

@@ -125,6 +125,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ply", "obj", "vtu", "png"}));
   run_cmd->add_option("--every", run.every, "write every k-th frame (and the last)")
       ->check(CLI::Range(1, 1000000));
+  run_cmd
+      ->add_option("--checkpoint-every", run.checkpoint_every,
+                   "frames between checkpoints, 0 for none (default: the scene's, 10)")
+      ->check(CLI::Range(0, 1000000));
+  run_cmd->add_flag("--force", run.force, "overwrite a folder that holds a previous run");
+  run_cmd->add_flag("--resume", run.resume, "go on from the folder's last checkpoint");
 
   app.add_subcommand("scenes", "list the built-in scenes");
   std::string movie_dir;
@@ -189,11 +195,11 @@ int main(int argc, char** argv) {
     run.vtu = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
     run.png = std::find(formats.begin(), formats.end(), "png") != formats.end();
     const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
-    const std::string dir = ddmesh::run_simulation(scene, scene_arg, run);
-    if (!run.quiet)
-      std::printf("wrote %s/frames/, %s/metrics.jsonl, %s/run.json\n", dir.c_str(), dir.c_str(),
-                  dir.c_str());
-    return 0;
+    const ddmesh::RunResult result = ddmesh::run_simulation(scene, scene_arg, run);
+    const char* dir = result.dir.c_str();
+    if (!run.quiet && result.exit_code == 0)
+      std::printf("wrote %s/frames/, %s/metrics.jsonl, %s/run.json\n", dir, dir, dir);
+    return result.exit_code;
   } catch (const ddmesh::InputError& e) {
     std::fprintf(stderr, "ddmesh: error: %s\n", e.what());
     return 2;

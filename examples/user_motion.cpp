@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
     options.frames = argc > 2 ? std::stoi(argv[2]) : -1;
     options.threads = 2;
     options.quiet = true;
-    std::printf("wrote %s\n", ddmesh::run_simulation(scene, "user_motion", options).c_str());
+    options.force = true;
+    std::printf("wrote %s\n", ddmesh::run_simulation(scene, "user_motion", options).dir.c_str());
   } catch (const ddmesh::InputError& e) {
     std::fprintf(stderr, "user_motion: %s\n", e.what());
     return 2;

@@ -4,5 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
-build/ddmesh run demo --out out/demo --threads "$(nproc)" "$@"
+build/ddmesh run demo --out out/demo --force --threads "$(nproc)" "$@"
 echo "Open out/demo/frames/frame_*.ply in Blender or MeshLab; metrics in out/demo/metrics.jsonl."

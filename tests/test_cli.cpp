@@ -488,3 +488,107 @@ TEST(Cli, WeatheringVersusOpenVdbReachesTheTargetBothWays) {
   EXPECT_LT(by_method["ddmesh-erode"]["final_volume"].get<double>(), 0.98);
 #endif
 }
+
+namespace {
+
+// A weathering scene whose frames take a while (tens of milliseconds), for the resume tests.
+const char* kLongScene = R"({
+  "name": "long", "spacing": 0.05, "domain_margin": 0.3, "frames": 14, "seed": 5,
+  "objects": [{"shape": "box", "size": [1, 1, 1], "material": 1},
+              {"shape": "sphere", "radius": 0.3, "material": 2,
+               "transform": {"translate": [1.0, 0, 0]}}],
+  "motion": {"type": "weathering", "mode": "normalize", "rate": 0.3,
+             "durability": {"type": "noise", "scale": 0.4}}
+})";
+
+// Every PLY and VTU frame of `a` is in `b`, byte for byte, and the other way round.
+void expect_same_frames(const fs::path& a, const fs::path& b) {
+  size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(a / "frames")) {
+    const fs::path other = b / "frames" / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_TRUE(file_bytes(e.path()) == file_bytes(other)) << e.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, size_t(std::distance(fs::directory_iterator(b / "frames"), {})));
+  EXPECT_EQ(compared, 2u * 15u);  // frames 0..14, PLY and VTU
+}
+
+}  // namespace
+
+TEST(Cli, AFolderHoldingARunIsRefusedUnlessForced) {
+  const fs::path d = temp_dir("force");
+  write(d / "scene.json", kGoodScene);
+  const std::string args =
+      "run " + (d / "scene.json").string() + " --quiet --out " + (d / "out").string();
+  ASSERT_EQ(run(args).code, 0);
+  const Result again = run(args);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.output.find("holds a previous ddmesh run; --force overwrites it"),
+            std::string::npos)
+      << again.output;
+  EXPECT_EQ(run(args + " --force").code, 0);
+  EXPECT_EQ(run(args + " --force --resume").code, 2);
+}
+
+TEST(Cli, AKilledRunResumesToTheSameFrames) {
+  const fs::path d = temp_dir("resume");
+  write(d / "scene.json", kLongScene);
+  const std::string base = std::string(DDMESH_EXE) + " run " + (d / "scene.json").string() +
+                           " --quiet --format ply,vtu --checkpoint-every 3 --out ";
+  ASSERT_EQ(test_support::run_command(base + (d / "whole").string()).code, 0);
+  // SIGKILL once frame 7 is in the metrics: no chance to clean up.
+  const fs::path killed = d / "killed";
+  const Result k = test_support::run_command(
+      "sh -c '" + base + killed.string() + " & pid=$!; while [ \"$(wc -l < " +
+      (killed / "metrics.jsonl").string() +
+      " 2>/dev/null || echo 0)\" -lt 8 ]; do sleep 0.01; done; kill -9 $pid; wait $pid; "
+      "echo status $?'");
+  ASSERT_NE(k.output.find("status 137"), std::string::npos) << k.output;
+  ASSERT_EQ(nlohmann::json::parse(std::ifstream(killed / "run.json"))["status"], "running");
+  const Result resumed = test_support::run_command(base + killed.string() + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  expect_same_frames(d / "whole", killed);
+  EXPECT_EQ(metrics_of(killed).size(), 15u);
+  // SIGTERM: the current frame is finished, a checkpoint written, exit 143.
+  const fs::path stopped = d / "stopped";
+  const Result t = test_support::run_command(
+      "sh -c '" + base + stopped.string() + " & pid=$!; while [ \"$(wc -l < " +
+      (stopped / "metrics.jsonl").string() +
+      " 2>/dev/null || echo 0)\" -lt 5 ]; do sleep 0.01; done; kill -TERM $pid; wait $pid; "
+      "echo status $?'");
+  ASSERT_NE(t.output.find("status 143"), std::string::npos) << t.output;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(stopped / "run.json"))["status"], "interrupted");
+  ASSERT_EQ(test_support::run_command(base + stopped.string() + " --resume").code, 0);
+  expect_same_frames(d / "whole", stopped);
+}
+
+TEST(Cli, ACorruptOrForeignCheckpointIsRefused) {
+  const fs::path d = temp_dir("bad_checkpoint");
+  write(d / "scene.json", kGoodScene);
+  const std::string args =
+      "run " + (d / "scene.json").string() + " --quiet --out " + (d / "out").string();
+  ASSERT_EQ(run(args + " --checkpoint-every 1").code, 0);
+  const fs::path ck = d / "out" / "checkpoint.ddmc";
+  const std::string good = file_bytes(ck);
+  std::string bad = good;
+  bad[bad.size() / 2] ^= 0x5a;
+  write(ck, bad);
+  Result r = run(args + " --resume");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("checksum mismatch"), std::string::npos) << r.output;
+  write(ck, "not a checkpoint at all");
+  r = run(args + " --resume");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not a ddmesh checkpoint"), std::string::npos) << r.output;
+  write(ck, good);
+  write(d / "other.json", with("\"seed\": 3", "\"seed\": 4"));
+  r = run("run " + (d / "other.json").string() + " --quiet --resume --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("was written by a run of another scene"), std::string::npos) << r.output;
+  fs::remove(ck);
+  r = run(args + " --resume");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("no checkpoint to resume from"), std::string::npos) << r.output;
+  EXPECT_EQ(run(args + " --resume --out " + (d / "nothing").string()).code, 2);
+}

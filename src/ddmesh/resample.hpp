@@ -43,6 +43,13 @@ class Resampler {
   ResampleStats apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
                       const PointLocator& locator, MovedPoints& moved);
 
+  // Frame 0's air lattice, as recorded (for checkpoints), and putting it back on resume.
+  const std::vector<Vec3>& lattice_home() const { return lattice_home_; }
+  void restore_lattice_home(std::vector<Vec3> home) {
+    lattice_home_ = std::move(home);
+    recorded_ = true;
+  }
+
  private:
   void resample_surface(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
                         MovedPoints& moved, ResampleStats& stats) const;

@@ -172,7 +172,8 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
                   const std::string& base_dir) {
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
-               "interior_lattice", "frames", "seed", "objects", "motion", "resample"});
+               "interior_lattice", "frames", "seed", "objects", "motion", "resample",
+               "checkpoint_every"});
   Scene s;
   s.source = json;
   s.name = r.string("name", s.name);
@@ -191,6 +192,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
     s.interior_lattice = r.at("interior_lattice").get<bool>();
   }
   s.frames = int(r.integer("frames", s.frames, 1, 1000000));
+  s.checkpoint_every = int(r.integer("checkpoint_every", s.checkpoint_every, 0, 1000000));
   s.seed = uint64_t(r.integer("seed", int64_t(s.seed), 0, INT64_MAX));
   const auto& objects = r.at("objects");
   if (!objects.is_array() || objects.empty())

@@ -37,6 +37,7 @@ struct Scene {
   double lattice_spacing = 3;                 // air lattice spacing, in units of h
   bool interior_lattice = false;              // the lattice also fills the objects' insides
   int frames = 30;                            // frames after the initial one
+  int checkpoint_every = 10;                  // frames between checkpoints of a run, 0: none
   uint64_t seed = 1;
   std::vector<SceneObject> objects;
   ResampleSettings resample;

@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include "ddmesh/delaunay.hpp"
@@ -134,15 +137,56 @@ Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
 Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
                        std::unique_ptr<PointLocator> locator, int threads,
                        std::optional<Resampler> resampler)
+    : Simulation(std::move(initial), std::move(motion), std::move(locator), threads,
+                 std::move(resampler), true) {}
+
+Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
+                       std::unique_ptr<PointLocator> locator, int threads,
+                       std::optional<Resampler> resampler, bool initialize)
     : frame_(std::move(initial)),
       motion_(std::move(motion)),
       locator_(std::move(locator)),
       threads_(threads),
       resampler_(std::move(resampler)) {
-  motion_->initialize(frame_.points);
+  if (initialize) motion_->initialize(frame_.points);
   surfaces_ = material_surfaces(frame_.mesh);
   for (uint64_t id : frame_.points.ids) next_id_ = std::max(next_id_, id + 1);
   previous_ = frame_.points.positions;
+}
+
+Simulation Simulation::resume(Checkpoint c, std::unique_ptr<Motion> motion,
+                              std::unique_ptr<PointLocator> locator, int threads,
+                              std::optional<Resampler> resampler, const std::string& origin) {
+  Tetrahedralization t =
+      delaunay_tetrahedralize(c.points.positions, locator->needs_triangulation());
+  if (t.kept.size() != c.points.size() || t.mesh.size() != c.labels.size() ||
+      cells_hash(t.mesh) != c.cells_hash)
+    throw InputError(origin + ": the checkpoint's cells cannot be rebuilt as they were");
+  Frame f;
+  f.points = std::move(c.points);
+  f.mesh = std::move(t.mesh);
+  f.mesh.labels = std::move(c.labels);
+  if (resampler) resampler->restore_lattice_home(std::move(c.lattice_home));
+  Simulation sim(std::move(f), std::move(motion), std::move(locator), threads, std::move(resampler),
+                 false);
+  sim.index_ = c.frame;
+  sim.next_id_ = c.next_id;
+  sim.previous_ = std::move(c.previous);
+  return sim;
+}
+
+Checkpoint Simulation::checkpoint(uint64_t scene_hash, std::vector<double> totals) const {
+  Checkpoint c;
+  c.scene_hash = scene_hash;
+  c.frame = index_;
+  c.next_id = next_id_;
+  c.points = frame_.points;
+  c.previous = previous_;
+  c.labels = frame_.mesh.labels;
+  c.cells_hash = cells_hash(frame_.mesh);
+  if (resampler_) c.lattice_home = resampler_->lattice_home();
+  c.totals = std::move(totals);
+  return c;
 }
 
 FrameMetrics Simulation::measure() {
@@ -237,6 +281,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr const char* kCheckpointFile = "checkpoint.ddmc";
+
 std::array<uint8_t, 3> to_rgb8(const std::array<double, 3>& c) {
   std::array<uint8_t, 3> out;
   for (int i = 0; i < 3; ++i) out[i] = uint8_t(std::clamp(c[i], 0.0, 1.0) * 255.0 + 0.5);
@@ -269,9 +315,9 @@ ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
   return out;
 }
 
-// Makes `dir` ready for a run: created, or emptied of a previous ddmesh run's files.
-// Refuses a folder that holds anything else.
-void prepare_output_folder(const fs::path& dir) {
+// Makes `dir` ready for a run: created, or (with `force`) emptied of a previous ddmesh run's
+// files. Refuses a folder that holds anything else.
+void prepare_output_folder(const fs::path& dir, bool force) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError(dir.string() + ": exists and is not a folder");
@@ -279,9 +325,11 @@ void prepare_output_folder(const fs::path& dir) {
     if (!empty && !fs::exists(dir / "run.json", ec))
       throw InputError(dir.string() +
                        ": folder is not empty and holds no ddmesh run; choose another --out");
-    fs::remove(dir / "metrics.jsonl", ec);
-    fs::remove(dir / "run.json", ec);
-    fs::remove(dir / "series.pvd", ec);
+    if (!empty && !force)
+      throw InputError(dir.string() +
+                       ": holds a previous ddmesh run; --force overwrites it, --resume goes on");
+    for (const char* file : {"metrics.jsonl", "run.json", "series.pvd", kCheckpointFile})
+      fs::remove(dir / file, ec);
     fs::remove_all(dir / "png", ec);
     fs::remove_all(dir / "frames", ec);
   }
@@ -293,6 +341,31 @@ void prepare_output_folder(const fs::path& dir) {
   if (!f) throw InputError(dir.string() + ": output folder is not writable");
   std::fclose(f);
   fs::remove(probe, ec);
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none has.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+
+std::vector<double> totals_of(const StepTimings& t) {
+  return {t.motion, t.remesh, t.locator_build, t.relabel, t.repair, t.surface, t.output};
+}
+
+StepTimings timings_of(const std::vector<double>& v) {
+  StepTimings t;
+  if (v.size() == 7) {
+    t.motion = v[0], t.remesh = v[1], t.locator_build = v[2], t.relabel = v[3];
+    t.repair = v[4], t.surface = v[5], t.output = v[6];
+  }
+  return t;
 }
 
 // A progress bar with frames per second and time left on a terminal; a plain line per frame
@@ -324,54 +397,103 @@ std::string frame_file(int frame, const char* extension) {
 
 }  // namespace
 
-std::string run_simulation(const Scene& scene, const std::string& origin, RunOptions options) {
+RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options) {
   if (options.threads < 1) throw InputError("--threads must be at least 1");
   if (options.every < 1) throw InputError("--every must be at least 1");
+  if (options.force && options.resume) throw InputError("--force and --resume: choose one");
   omp_set_num_threads(options.threads);
   const int frames = options.frames >= 0 ? options.frames : scene.frames;
+  const int checkpoint_every =
+      options.checkpoint_every >= 0 ? options.checkpoint_every : scene.checkpoint_every;
   const fs::path dir =
       options.out_dir.empty() ? fs::path("out") / scene.name : fs::path(options.out_dir);
+  const fs::path checkpoint_path = dir / kCheckpointFile;
+  const uint64_t fingerprint = scene_fingerprint(scene.source.dump());
   auto motion = make_motion(scene, origin);
   auto locator = make_locator(options.locator, options.grid_density);
+  Resampler resampler(scene.resample, scene.spacing, lattice_clearance(scene));
 
   Stopwatch total_clock;
-  Frame first;
-  try {
-    first = initial_frame(scene, options.threads, locator->needs_triangulation());
-  } catch (const InputError& e) {
-    throw InputError(origin + ": the initial mesh: " + e.what());
+  std::optional<Simulation> sim;
+  nlohmann::json run;
+  StepTimings sum;
+  if (options.resume) {
+    std::error_code ec;
+    if (!fs::exists(dir / "run.json", ec))
+      throw InputError(dir.string() + ": holds no ddmesh run to resume");
+    if (!fs::exists(checkpoint_path, ec))
+      throw InputError(checkpoint_path.string() +
+                       ": no checkpoint to resume from; run again with --force");
+    Checkpoint c = decode_checkpoint(read_file(checkpoint_path), checkpoint_path.string());
+    if (c.scene_hash != scene_fingerprint(scene.source.dump()))
+      throw InputError(checkpoint_path.string() + ": was written by a run of another scene");
+    if (c.frame > frames)
+      throw InputError(checkpoint_path.string() + ": is of frame " + std::to_string(c.frame) +
+                       ", after this run's last frame " + std::to_string(frames));
+    try {
+      run = nlohmann::json::parse(read_file(dir / "run.json"));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError((dir / "run.json").string() + ": not valid JSON: " + e.what());
+    }
+    sum = timings_of(c.totals);
+    sim.emplace(Simulation::resume(std::move(c), std::move(motion), std::move(locator),
+                                   options.threads, std::move(resampler),
+                                   checkpoint_path.string()));
+    // The metrics of the frames after the checkpoint are measured again.
+    std::string kept;
+    std::istringstream lines(read_file(dir / "metrics.jsonl"));
+    for (std::string line; std::getline(lines, line);) {
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (!j.is_discarded() && j.contains("frame") && j["frame"].get<int>() <= sim->index())
+        kept += line + "\n";
+    }
+    write_file_atomic((dir / "metrics.jsonl").string(), kept);
+    run["status"] = "running";
+    run["settings"]["frames"] = frames;
+    run["resumed_from_frame"] = sim->index();
+  } else {
+    Frame first;
+    try {
+      first = initial_frame(scene, options.threads, locator->needs_triangulation());
+    } catch (const InputError& e) {
+      throw InputError(origin + ": the initial mesh: " + e.what());
+    }
+    sim.emplace(std::move(first), std::move(motion), std::move(locator), options.threads,
+                std::move(resampler));
+    prepare_output_folder(dir, options.force);
+    run = {{"ddmesh_version", DDMESH_VERSION},
+           {"scene", scene.source},
+           {"scene_origin", origin},
+           {"settings",
+            {{"frames", frames},
+             {"threads", options.threads},
+             {"locator", options.locator},
+             {"grid_density", options.grid_density},
+             {"every", options.every},
+             {"checkpoint_every", checkpoint_every},
+             {"formats", nlohmann::json::array()},
+             {"out", dir.string()}}},
+           {"status", "running"}};
+    if (options.ply) run["settings"]["formats"].push_back("ply");
+    if (options.obj) run["settings"]["formats"].push_back("obj");
+    if (options.vtu) run["settings"]["formats"].push_back("vtu");
+    if (options.png) run["settings"]["formats"].push_back("png");
   }
-  Simulation sim(std::move(first), std::move(motion), std::move(locator), options.threads,
-                 Resampler(scene.resample, scene.spacing, lattice_clearance(scene)));
-  prepare_output_folder(dir);
-
-  nlohmann::json run = {{"ddmesh_version", DDMESH_VERSION},
-                        {"scene", scene.source},
-                        {"scene_origin", origin},
-                        {"settings",
-                         {{"frames", frames},
-                          {"threads", options.threads},
-                          {"locator", options.locator},
-                          {"grid_density", options.grid_density},
-                          {"every", options.every},
-                          {"formats", nlohmann::json::array()},
-                          {"out", dir.string()}}},
-                        {"status", "running"}};
-  if (options.ply) run["settings"]["formats"].push_back("ply");
-  if (options.obj) run["settings"]["formats"].push_back("obj");
-  if (options.vtu) run["settings"]["formats"].push_back("vtu");
-  if (options.png) run["settings"]["formats"].push_back("png");
   write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
 
-  StepTimings sum;
   const auto progress_clock = std::chrono::steady_clock::now();
   std::vector<std::pair<int, std::string>> series;
+  for (int f = 0; options.resume && f <= sim->index(); ++f) {  // the VTU frames already written
+    std::error_code ec;
+    if (fs::exists(dir / "frames" / frame_file(f, "vtu"), ec))
+      series.emplace_back(f, "frames/" + frame_file(f, "vtu"));
+  }
   const Camera camera = Camera::framing(scene.domain_box(), 960, 720);
   if (options.png) fs::create_directories(dir / "png");
   auto finish_frame = [&](FrameMetrics m) {
     Stopwatch clock;
     if (m.frame % options.every == 0 || m.frame == frames) {
-      const ColoredTriangleMesh surfaces = surface_mesh(scene, sim.frame(), sim.surfaces());
+      const ColoredTriangleMesh surfaces = surface_mesh(scene, sim->frame(), sim->surfaces());
       if (options.ply)
         write_ply((dir / "frames" / frame_file(m.frame, "ply")).string(), surfaces,
                   "ddmesh " + scene.name + " frame " + std::to_string(m.frame));
@@ -385,7 +507,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
       if (options.vtu) {
         const std::string name = frame_file(m.frame, "vtu");
         write_file_atomic((dir / "frames" / name).string(),
-                          encode_vtu(sim.frame(), sim.previous_positions()));
+                          encode_vtu(sim->frame(), sim->previous_positions()));
         series.emplace_back(m.frame, "frames/" + name);
         write_file_atomic((dir / "series.pvd").string(), encode_pvd(series));
       }
@@ -402,38 +524,61 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
     if (!options.quiet) report_progress(m, frames, progress_clock);
   };
 
-  FrameMetrics m0 = sim.measure();
-  m0.identity_drift = sim.identity_drift();
-  // An object too thin for the spacing comes out broken: say where, never silently.
-  nlohmann::json warnings = nlohmann::json::array();
-  auto warn = [&](const std::string& w) {
-    std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
-    warnings.push_back(w);
+  auto write_checkpoint = [&] {
+    write_file_atomic(checkpoint_path.string(),
+                      encode_checkpoint(sim->checkpoint(fingerprint, totals_of(sum))));
   };
-  const std::string too_thin =
-      "; a part may be too thin for spacing " + std::to_string(scene.spacing);
-  for (const auto& [material, st] : m0.materials) {
-    const std::string name = "material " + std::to_string(material);
-    if (!st.closed) {
-      char where[160];
-      std::snprintf(where, sizeof where, "(%.4g, %.4g, %.4g), an edge of %lld faces", st.defect.x,
-                    st.defect.y, st.defect.z, (long long)st.defect_faces);
-      warn(name + ": the initial surface is not closed near " + where + too_thin);
-      continue;
+  if (!options.resume) {
+    FrameMetrics m0 = sim->measure();
+    m0.identity_drift = sim->identity_drift();
+    // An object too thin for the spacing comes out broken: say where, never silently.
+    nlohmann::json warnings = nlohmann::json::array();
+    auto warn = [&](const std::string& w) {
+      std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
+      warnings.push_back(w);
+    };
+    const std::string too_thin =
+        "; a part may be too thin for spacing " + std::to_string(scene.spacing);
+    for (const auto& [material, st] : m0.materials) {
+      const std::string name = "material " + std::to_string(material);
+      if (!st.closed) {
+        char where[160];
+        std::snprintf(where, sizeof where, "(%.4g, %.4g, %.4g), an edge of %lld faces", st.defect.x,
+                      st.defect.y, st.defect.z, (long long)st.defect_faces);
+        warn(name + ": the initial surface is not closed near " + where + too_thin);
+        continue;
+      }
+      // With one object of the material, its topology is known: compare.
+      const SceneObject* only = nullptr;
+      size_t count = 0;
+      for (const auto& o : scene.objects)
+        if (o.material == material) only = (++count == 1) ? &o : nullptr;
+      if (only && st.euler_characteristic != only->solid->euler_characteristic())
+        warn(name + ": the initial surface has Euler characteristic " +
+             std::to_string(st.euler_characteristic) + " in " + std::to_string(st.components) +
+             " pieces, its object " + std::to_string(only->solid->euler_characteristic()) +
+             too_thin);
     }
-    // With one object of the material, its topology is known: compare.
-    const SceneObject* only = nullptr;
-    size_t count = 0;
-    for (const auto& o : scene.objects)
-      if (o.material == material) only = (++count == 1) ? &o : nullptr;
-    if (only && st.euler_characteristic != only->solid->euler_characteristic())
-      warn(name + ": the initial surface has Euler characteristic " +
-           std::to_string(st.euler_characteristic) + " in " + std::to_string(st.components) +
-           " pieces, its object " + std::to_string(only->solid->euler_characteristic()) + too_thin);
+    run["warnings"] = warnings;
+    finish_frame(m0);
+    if (checkpoint_every > 0) write_checkpoint();
   }
-  run["warnings"] = warnings;
-  finish_frame(m0);
-  for (int k = 0; k < frames; ++k) finish_frame(sim.step());
+  g_stop_signal = 0;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  while (sim->index() < frames) {
+    finish_frame(sim->step());
+    if (g_stop_signal) {  // asked to stop: this frame is written; keep it and say so
+      write_checkpoint();
+      run["status"] = "interrupted";
+      write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
+      std::fprintf(stderr, "ddmesh: stopped after frame %d; --resume goes on\n", sim->index());
+      return {dir.string(), 128 + int(g_stop_signal)};
+    }
+    if (checkpoint_every > 0 && sim->index() % checkpoint_every == 0) write_checkpoint();
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
 
   const double steps = sum.motion + sum.remesh + sum.locator_build + sum.relabel;
   const double relabel_step = sum.locator_build + sum.relabel;  // the thesis' relabel step
@@ -451,7 +596,7 @@ std::string run_simulation(const Scene& scene, const std::string& origin, RunOpt
                    {"relabel_share_of_frame", sum.total() > 0 ? relabel_step / sum.total() : 0.0},
                    {"relabel_share_of_steps", steps > 0 ? relabel_step / steps : 0.0}};
   write_file_atomic((dir / "run.json").string(), run.dump(2) + "\n");
-  return dir.string();
+  return {dir.string(), 0};
 }
 
 }  // namespace ddmesh

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "ddmesh/checkpoint.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/motion/motion.hpp"
@@ -53,6 +54,15 @@ class Simulation {
   Simulation(Frame initial, std::unique_ptr<Motion> motion, std::unique_ptr<PointLocator> locator,
              int threads, std::optional<Resampler> resampler = std::nullopt);
 
+  // Goes on from a checkpoint (the motion is not initialized again: the points carry their
+  // attributes). Throws InputError, naming `origin`, when the checkpoint's cells cannot be
+  // rebuilt as they were.
+  static Simulation resume(Checkpoint c, std::unique_ptr<Motion> motion,
+                           std::unique_ptr<PointLocator> locator, int threads,
+                           std::optional<Resampler> resampler, const std::string& origin);
+  // The state of the current frame, for resume().
+  Checkpoint checkpoint(uint64_t scene_hash, std::vector<double> totals) const;
+
   const Frame& frame() const { return frame_; }
   int index() const { return index_; }
   const std::vector<MaterialSurface>& surfaces() const { return surfaces_; }
@@ -67,6 +77,9 @@ class Simulation {
   FrameMetrics step();
 
  private:
+  Simulation(Frame initial, std::unique_ptr<Motion> motion, std::unique_ptr<PointLocator> locator,
+             int threads, std::optional<Resampler> resampler, bool initialize);
+
   Frame frame_;
   std::unique_ptr<Motion> motion_;
   std::unique_ptr<PointLocator> locator_;
@@ -78,6 +91,13 @@ class Simulation {
   std::vector<Vec3> previous_;
 };
 
+// How a run ended: its output folder, and the exit code (0, or 130 / 143 when SIGINT /
+// SIGTERM stopped it after finishing a frame and writing a checkpoint).
+struct RunResult {
+  std::string dir;
+  int exit_code = 0;
+};
+
 struct RunOptions {
   int frames = -1;      // -1: the scene's
   std::string out_dir;  // empty: out/<scene name>
@@ -86,13 +106,19 @@ struct RunOptions {
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
   bool ply = true, obj = false, vtu = false, png = false;  // files per frame (--format)
-  int every = 1;  // write every k-th frame's files (frame 0 and the last always)
+  int every = 1;              // write every k-th frame's files (frame 0 and the last always)
+  int checkpoint_every = -1;  // frames between checkpoints, 0 for none; -1: the scene's
+  bool force = false;         // overwrite a folder that holds a previous run
+  bool resume = false;        // go on from the folder's checkpoint
 };
 
 // The whole run: frame 0 and `frames` steps (resampled as the scene says), writing
-// DIR/frames/frame_NNNNN.ply (and .vtu with DIR/series.pvd), DIR/metrics.jsonl (every frame) and
-// DIR/run.json. Everything that can be checked is checked before the output folder is touched.
-// Returns the output folder.
-std::string run_simulation(const Scene& scene, const std::string& origin, RunOptions options);
+// DIR/frames/frame_NNNNN.ply (and .vtu with DIR/series.pvd), DIR/metrics.jsonl (every frame),
+// DIR/run.json and, every checkpoint_every frames, DIR/checkpoint.ddmc. Everything that can
+// be checked is checked before the output folder is touched. A folder holding a previous run
+// is refused unless `force` (overwrite) or `resume` (go on from its checkpoint: the frames
+// come out byte for byte as an uninterrupted run's). SIGINT and SIGTERM end the run after
+// the current frame, with a checkpoint.
+RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options);
 
 }  // namespace ddmesh
