@@ -13,6 +13,13 @@ if(CCACHE)
 endif()
 
 option(DDMESH_TESTS "Build the tests" ON)
+# Sanitizers for every target, e.g. -DDDMESH_SANITIZE=address,undefined (scripts/sanitize.sh).
+set(DDMESH_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list, empty for none")
+if(DDMESH_SANITIZE)
+  add_compile_options(-fsanitize=${DDMESH_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${DDMESH_SANITIZE})
+endif()
 
 find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
@@ -88,6 +95,16 @@ if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
   message(STATUS "OpenVDB found: building ddmesh_vs_openvdb")
 else()
   message(STATUS "OpenVDB not found: no ddmesh_vs_openvdb (scripts/setup.sh --bench installs it)")
+endif()
+
+# libFuzzer targets (scripts/fuzz.sh): configure with clang++ and -DDDMESH_FUZZ=ON.
+option(DDMESH_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(DDMESH_FUZZ)
+  foreach(target fuzz_scene fuzz_mesh)
+    add_executable(${target} fuzz/${target}.cpp)
+    target_link_libraries(${target} PRIVATE ddmesh_lib)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 if(DDMESH_TESTS)

@@ -1,6 +1,7 @@
 #include "side_by_side.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -231,9 +232,20 @@ int bench_frame(const BenchOptions& o) {
       results.push_back(r);
     }
   }
+  // Peak memory of the whole process (the high-water mark over every run above; run one
+  // locator with --locators to see its own), per cell of a frame.
+  size_t max_cells = 0;
+  for (const auto& r : results) max_cells = std::max(max_cells, r["cells"].get<size_t>());
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double peak = double(usage.ru_maxrss) * 1024.0;  // ru_maxrss is in KiB on Linux
+  std::printf("peak RSS %.0f MiB: %.0f bytes per cell (old and new frame together)\n",
+              peak / (1 << 20), max_cells ? peak / double(max_cells) : 0.0);
   write_json(o.json, {{"scene", scene.name},
                       {"spacing", scene.spacing},
                       {"frames", o.frames},
+                      {"peak_rss_bytes", peak},
+                      {"peak_bytes_per_cell", max_cells ? peak / double(max_cells) : 0.0},
                       {"results", results}});
   return 0;
 }

@@ -5,6 +5,7 @@
 #           for scripts/report.py
 #   --bench also what the comparison benchmarks need: OpenVDB (libopenvdb-dev), for
 #           ddmesh_vs_openvdb
+#   --fuzz  clang and its OpenMP, for the libFuzzer targets (scripts/fuzz.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
@@ -17,7 +18,8 @@ for arg in "$@"; do
   case "$arg" in
     --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib) ;;
     --bench) packages+=(libopenvdb-dev) ;;
-    *) echo "setup.sh: unknown option $arg (known: --data, --bench)" >&2; exit 2 ;;
+    --fuzz) packages+=(clang libomp-dev) ;;
+    *) echo "setup.sh: unknown option $arg (known: --data, --bench, --fuzz)" >&2; exit 2 ;;
   esac
 done
 missing=()

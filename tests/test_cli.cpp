@@ -592,3 +592,26 @@ TEST(Cli, ACorruptOrForeignCheckpointIsRefused) {
   EXPECT_NE(r.output.find("no checkpoint to resume from"), std::string::npos) << r.output;
   EXPECT_EQ(run(args + " --resume --out " + (d / "nothing").string()).code, 2);
 }
+
+TEST(Cli, EveryBadInputInTheCorpusIsRefusedCleanly) {
+  const fs::path corpus = fs::path(DDMESH_SOURCE_DIR) / "tests" / "bad_inputs";
+  std::ifstream list(corpus / "expected.tsv");
+  ASSERT_TRUE(list) << corpus / "expected.tsv";
+  std::set<std::string> listed;
+  for (std::string line; std::getline(list, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string file = line.substr(0, tab), fragment = line.substr(tab + 1);
+    listed.insert(file);
+    const fs::path out = temp_dir("bad_input") / "out";
+    const Result r = run("run " + (corpus / file).string() + " --quiet --out " + out.string());
+    EXPECT_EQ(r.code, 2) << file << ": " << r.output;
+    EXPECT_NE(r.output.find(fragment), std::string::npos) << file << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << file << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << file;
+  }
+  for (const auto& e : fs::directory_iterator(corpus))  // every scene there is listed
+    if (e.path().extension() == ".json")
+      EXPECT_TRUE(listed.count(e.path().filename().string())) << e.path();
+}
