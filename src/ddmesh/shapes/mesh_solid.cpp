@@ -37,58 +37,174 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
-// Why an OFF file that CGAL could not read is bad, naming the vertex or face: a missing
-// header, a truncated file, a non-finite coordinate, an index out of range. Empty when no
-// such reason is found.
+// What is wrong with an OFF file, or "" when nothing is: ddmesh reads ASCII OFF ("OFF" header,
+// then V F E, V lines of x y z, F lines of n i_1 .. i_n; anything after those on a line, such
+// as colors, is ignored; # comments). Checked before CGAL reads the file: CGAL 5.5's OFF
+// reader converts face indices such as -1 or 1e30 to unsigned integers and multiplies the
+// header's counts in int (undefined behavior, found by fuzz/fuzz_mesh.cpp), and reserves
+// memory for whatever counts the header claims.
 std::string diagnose_off(const std::string& path) {
-  std::ifstream in(path);
-  std::string word;
-  auto next = [&](std::string& w) {  // next token, skipping # comments
-    while (in >> w) {
-      if (w[0] != '#') return true;
-      std::getline(in, w);
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  std::string line;
+  long number = 0;
+  auto next_line = [&](std::vector<std::string>& tokens) {  // the next line with tokens
+    while (std::getline(in, line)) {
+      ++number;
+      line = line.substr(0, line.find('#'));
+      std::istringstream words(line);
+      tokens.clear();
+      for (std::string w; words >> w;) tokens.push_back(w);
+      if (!tokens.empty()) return true;
     }
     return false;
   };
-  if (!next(word)) return "the file is empty";
-  if (word != "OFF") return "no OFF header";
+  auto count = [](const std::string& w, long& out) {  // a non-negative decimal integer
+    if (w.empty() || w.size() > 12 || w.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    out = std::stol(w);
+    return true;
+  };
+  const std::string at_line = "line ";
+  std::vector<std::string> t;
+  if (!next_line(t)) return "the file is empty";
+  if (t[0] != "OFF")
+    return "no OFF header (ddmesh reads ASCII OFF; COFF, NOFF, 4OFF and binary OFF are not read)";
+  t.erase(t.begin());
+  if (t.empty() && !next_line(t)) return "truncated in the header";
   long nv = -1, nf = -1, ne = -1;
-  std::string a, b, c;
-  if (!next(a) || !next(b) || !next(c)) return "truncated in the header";
-  try {
-    nv = std::stol(a), nf = std::stol(b), ne = std::stol(c);
-  } catch (const std::exception&) {
-    return "the header's counts are not integers";
-  }
-  (void)ne;
-  if (nv < 0 || nf < 0) return "negative counts in the header";
-  for (long v = 0; v < nv; ++v)
+  if (t.size() < 3 || !count(t[0], nv) || !count(t[1], nf) || !count(t[2], ne))
+    return at_line + std::to_string(number) +
+           ": the header's counts are not three non-negative integers";
+  // Each vertex takes at least 6 bytes ("0 0 0\n"), each face 8 ("3 0 1 2\n").
+  if (ec || double(nv) * 6 + double(nf) * 8 > double(bytes))
+    return "the header claims " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+           " faces, more than the file's " + std::to_string(bytes) + " bytes can hold";
+  for (long v = 0; v < nv; ++v) {
+    if (!next_line(t))
+      return "truncated: the file ends in vertex " + std::to_string(v) + " of " +
+             std::to_string(nv);
+    if (t.size() < 3)
+      return at_line + std::to_string(number) + ": vertex " + std::to_string(v) +
+             " has fewer than 3 coordinates";
     for (int k = 0; k < 3; ++k) {
-      if (!next(word))
-        return "truncated: the file ends in vertex " + std::to_string(v) + " of " +
-               std::to_string(nv);
       char* end = nullptr;
-      const double x = std::strtod(word.c_str(), &end);
+      const double x = std::strtod(t[k].c_str(), &end);
       if (*end != 0 || !std::isfinite(x))
         return "vertex " + std::to_string(v) + " has a non-finite or unreadable coordinate '" +
-               word + "'";
+               t[k] + "'";
     }
+  }
   for (long f = 0; f < nf; ++f) {
-    if (!next(word))
+    if (!next_line(t))
       return "truncated: the file ends before face " + std::to_string(f) + " of " +
              std::to_string(nf);
-    const long n = std::atol(word.c_str());
-    std::string rest;
-    for (long k = 0; k < n; ++k) {
-      if (!next(word)) return "truncated: the file ends in face " + std::to_string(f);
-      const long i = std::atol(word.c_str());
-      if (i < 0 || i >= nv)
-        return "face " + std::to_string(f) + " refers to vertex " + word +
+    long n = 0;
+    if (!count(t[0], n) || n < 3 || n > 1000 || long(t.size()) < n + 1)
+      return at_line + std::to_string(number) + ": face " + std::to_string(f) +
+             " does not start with a vertex count of 3 to 1000 followed by as many indices";
+    for (long k = 1; k <= n; ++k) {
+      long i = -1;
+      if (!count(t[k], i) || i >= nv)
+        return "face " + std::to_string(f) + " refers to vertex " + t[k] +
                ", which does not exist (" + std::to_string(nv) + " vertices)";
     }
-    std::getline(in, rest);  // face colors, if any
   }
   return "";
+}
+
+// What is wrong with a PLY file's header for CGAL 5.5's reader, or "" when nothing is. That
+// reader trusts the header: a property before any element, or x, y, z declared as integers,
+// make it write through an empty vector or call through a null pointer (both found by
+// fuzz/fuzz_mesh.cpp). So only the layouts it reads safely pass: a `vertex` element with
+// float or double x, y, z (and optional normals, uchar colors), a `face` element with a list
+// of int or uint `vertex_indices` (or `vertex_index`) counted by a uchar or an int, and, on
+// either, other scalar properties (which it skips).
+std::string diagnose_ply_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  std::string line, element;
+  bool format = false;
+  bool has_x = false, has_y = false, has_z = false, has_faces = false;
+  auto is_real = [](const std::string& t) {
+    return t == "float" || t == "float32" || t == "double" || t == "float64";
+  };
+  auto is_int = [](const std::string& t) {
+    return t == "int" || t == "int32" || t == "uint" || t == "uint32";
+  };
+  auto is_scalar = [&](const std::string& t) {
+    return is_real(t) || is_int(t) || t == "char" || t == "int8" || t == "uchar" || t == "uint8" ||
+           t == "short" || t == "int16" || t == "ushort" || t == "uint16";
+  };
+  for (int number = 1; std::getline(in, line) && number < 100000; ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    const std::string at = "PLY header line " + std::to_string(number) + ": ";
+    if (number == 1) {
+      if (keyword != "ply" || words >> keyword) return at + "the file does not start with 'ply'";
+      continue;
+    }
+    if (keyword == "format") {
+      std::string kind, version;
+      words >> kind >> version;
+      if ((kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian") ||
+          version != "1.0")
+        return at + "unknown format '" + kind + " " + version + "'";
+      format = true;
+      continue;
+    }
+    if (keyword != "comment" && keyword != "obj_info" && !format)
+      return at + "'" + keyword + "' before the format line";
+    if (keyword == "end_header") {
+      if (!(has_x && has_y && has_z)) return at + "no float x, y and z on the vertices";
+      if (!has_faces) return at + "no face element with a vertex_indices list";
+      return "";
+    }
+    if (keyword == "element") {
+      std::string n;
+      words >> element >> n;
+      if (element != "vertex" && element != "face")
+        return at + "element '" + element + "' (ddmesh reads vertex and face)";
+      // Every record takes at least a byte: a larger count is a lie CGAL would allocate for.
+      if (n.empty() || n.size() > 18 || n.find_first_not_of("0123456789") != std::string::npos ||
+          ec || std::stoull(n) > bytes)
+        return at + "element " + element + " has the count '" + n +
+               "', not an integer the file's " + std::to_string(bytes) + " bytes can hold";
+    } else if (keyword == "property") {
+      if (element.empty()) return at + "a property before any element";
+      std::string type, name;
+      words >> type;
+      if (type == "list") {
+        std::string count, index;
+        words >> count >> index >> name;
+        if (element != "face" || (name != "vertex_indices" && name != "vertex_index") ||
+            !(count == "uchar" || count == "uint8" || is_int(count)) || !is_int(index))
+          return at + "list property '" + name + "' (ddmesh reads a face's vertex_indices, " +
+                 "counted by uchar or int, of int or uint)";
+        has_faces = true;
+        continue;
+      }
+      words >> name;
+      if (!is_scalar(type)) return at + "property '" + name + "' of unknown type '" + type + "'";
+      const bool coordinate = name == "x" || name == "y" || name == "z";
+      const bool normal = name == "nx" || name == "ny" || name == "nz";
+      const bool color = name == "red" || name == "green" || name == "blue" || name == "alpha";
+      if (element == "vertex" && (coordinate || normal) && !is_real(type))
+        return at + "vertex property '" + name + "' must be float or double, not " + type;
+      if (color && type != "uchar" && type != "uint8")
+        return at + "color property '" + name + "' must be uchar, not " + type;
+      if (element == "vertex") {
+        has_x = has_x || name == "x";
+        has_y = has_y || name == "y";
+        has_z = has_z || name == "z";
+      }
+    }
+  }
+  return "";  // no header end: CGAL refuses the file itself
 }
 
 // Reads the file as a polygon soup and checks it, building the mesh when it is acceptable.
@@ -103,17 +219,20 @@ MeshReport read_and_check(const std::string& path, Mesh* out, bool allow_self_in
   std::vector<K::Point_3> points;
   std::vector<std::vector<std::size_t>> polygons;
   bool read = false;
+  const std::string extension = std::filesystem::path(path).extension().string();
+  if (extension == ".ply" || extension == ".PLY")
+    if (const std::string why = diagnose_ply_header(path); !why.empty()) return fail(why);
+  if (extension == ".off" || extension == ".OFF")
+    if (const std::string why = diagnose_off(path); !why.empty()) return fail(why);
   try {
     read = CGAL::IO::read_polygon_soup(path, points, polygons);
   } catch (const std::exception& e) {
     return fail(std::string("cannot be read: ") + e.what());
   }
   if (!read) {
-    const std::string ext = std::filesystem::path(path).extension().string();
-    const std::string why = ext == ".off" || ext == ".OFF" ? diagnose_off(path) : "";
-    return fail(!why.empty() ? why
-                             : "cannot be read as OFF, OBJ, STL or PLY (unknown extension, or "
-                               "a malformed or truncated file)");
+    return fail(
+        "cannot be read as OFF, OBJ, STL or PLY (unknown extension, or a malformed or "
+        "truncated file)");
   }
   if (points.empty() || polygons.empty()) return fail("the mesh is empty");
   for (size_t v = 0; v < points.size(); ++v)
