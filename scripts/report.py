@@ -7,8 +7,10 @@
          numbers, a bar chart of relabel time per locator (its Figures 19, 26-28), and, over
          several files of one scene at different sizes, relabel time against cells
          (Figures 20-22).
---run    run folders of `ddmesh run`: cells and each step's time over the frames, and every
-         material's volume over the frames.
+--run    run folders of `ddmesh run`: each step's time, volume, sphericity, point counts,
+         sampling density and surface pieces over the frames; and, for runs of one scene with
+         different --locator or --threads, the whole run's time per locator and thread count
+         against cgal's (the thesis' Figures 19 and 26-28).
 Uses Debian's python3-matplotlib (scripts/setup.sh --data installs it).
 """
 import argparse
@@ -158,6 +160,56 @@ def run_section(runs, out, lines):
         lines.append(f"\n![{name}](run_{name}.png)\n")
 
 
+def whole_runs_section(runs, out, lines):
+    """Total time of whole runs of one scene, per locator and thread count, against cgal."""
+    by_scene = {}
+    for path, rows in runs:
+        try:
+            with open(os.path.join(path, "run.json")) as f:
+                info = json.load(f)
+        except (OSError, ValueError):
+            continue
+        if info.get("status") != "complete":
+            continue
+        s = info["settings"]
+        steps = sum(r["timings_s"]["total"] - r["timings_s"].get("output", 0) for r in rows)
+        relabel = sum(r["timings_s"]["locator_build"] + r["timings_s"]["relabel"] for r in rows)
+        by_scene.setdefault(info["scene"].get("name", "scene"), []).append(
+            (s["locator"], s["threads"], steps, relabel, len(rows)))
+    scenes = {k: v for k, v in by_scene.items() if len({(l, t) for l, t, *_ in v}) > 1}
+    if not scenes:
+        return
+    lines.append("## Whole runs, per locator\n")
+    lines.append("Seconds of every frame's steps but output (motion and resampling, remesh, locator "
+                 "build, relabel, repair, surface), summed over the run.\n")
+    lines.append("| scene | frames | locator | threads | run s | relabel step s | run vs cgal | relabel vs cgal |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for scene, entries in scenes.items():
+        base = {t: (run, rel) for l, t, run, rel, _ in entries if l == "cgal"}
+        for l, t, run, rel, n in sorted(entries, key=lambda e: (e[1], e[0] != "cgal", e[0])):
+            vs = f"{base[t][0] / run:.2f}x" if t in base else "-"
+            vr = f"{base[t][1] / rel:.2f}x" if t in base and rel > 0 else "-"
+            lines.append(f"| {scene} | {n - 1} | {l} | {t} | {run:.2f} | {rel:.2f} | {vs} | {vr} |")
+        fig, ax = plt.subplots(figsize=(7, 4))
+        locators = sorted({l for l, *_ in entries}, key=lambda l: (l != "cgal", l))
+        threads = sorted({t for _, t, *_ in entries})
+        width = 0.8 / len(threads)
+        for k, t in enumerate(threads):
+            ax.bar([i + k * width for i in range(len(locators))],
+                   [next((run for l, tt, run, *_ in entries if l == name and tt == t), 0) for name in locators],
+                   width, label=f"{t} thread(s)")
+        ax.set_xticks([i + width * (len(threads) - 1) / 2 for i in range(len(locators))], locators)
+        ax.set_ylabel("whole run, s")
+        ax.set_title(f"{scene}: total run time")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"whole_run_{scene}.png"), dpi=90)
+        plt.close(fig)
+        lines.append(f"\n![{scene}: total run time](whole_run_{scene}.png)\n")
+    lines.append("The thesis' published whole-run speedups over the Delaunay hierarchy: "
+                 f"{THESIS['whole run, serial']}x serial, {THESIS['whole run, parallel']}x parallel.\n")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", required=True)
@@ -186,6 +238,7 @@ def main():
     if benches:
         bench_section(benches, args.out, lines)
     if runs:
+        whole_runs_section(runs, args.out, lines)
         run_section(runs, args.out, lines)
     tmp = os.path.join(args.out, "report.md.tmp")
     with open(tmp, "w") as f:

@@ -356,6 +356,10 @@ TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
                 (d / "run").string())
                 .code,
             0);
+  ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --quiet --locator cgal --out " +
+                (d / "run_cgal").string())
+                .code,
+            0);
   for (const char* cells : {"3000", "6000"})
     ASSERT_EQ(run(std::string("bench relabel --scene sphere --repeat 1 --warmup 1 --threads 1 ") +
                   "--locators cgal,walk --cells " + cells + " --json " +
@@ -363,17 +367,20 @@ TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
                   .code,
               0);
   const std::string script = std::string(DDMESH_SOURCE_DIR) + "/scripts/report.py";
-  const Result r =
-      test_support::run_command("/usr/bin/python3 " + script + " --out " + (d / "report").string() +
-                                " --bench " + (d / "3000.json").string() + " " +
-                                (d / "6000.json").string() + " --run " + (d / "run").string());
+  const Result r = test_support::run_command(
+      "/usr/bin/python3 " + script + " --out " + (d / "report").string() + " --bench " +
+      (d / "3000.json").string() + " " + (d / "6000.json").string() + " --run " +
+      (d / "run").string() + " " + (d / "run_cgal").string());
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream md(d / "report" / "report.md");
   std::stringstream text;
   text << md.rdbuf();
   EXPECT_NE(text.str().find("| sphere |"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("every surface closed: yes"), std::string::npos) << text.str();
-  for (const char* png : {"relabel_by_locator.png", "relabel_scaling_sphere.png", "run_run.png"})
+  // The two runs of one scene, walk and cgal: a whole-run row against cgal.
+  EXPECT_NE(text.str().find("| small | 2 | walk | 1 |"), std::string::npos) << text.str();
+  for (const char* png : {"relabel_by_locator.png", "relabel_scaling_sphere.png", "run_run.png",
+                          "whole_run_small.png"})
     EXPECT_TRUE(fs::exists(d / "report" / png)) << png;
   EXPECT_EQ(test_support::run_command("/usr/bin/python3 " + script + " --out " + d.string()).code,
             2);
