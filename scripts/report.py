@@ -182,9 +182,9 @@ def whole_runs_section(runs, out, lines):
     lines.append("## Whole runs, per locator\n")
     lines.append("Seconds of every frame's steps but output (motion and resampling, remesh, locator "
                  "build, relabel, repair, surface), summed over the run.\n")
-    lines.append("| scene | frames | locator | threads | run s | relabel step s | run vs cgal | relabel vs cgal |")
-    lines.append("|---|---|---|---|---|---|---|---|")
     for scene, entries in scenes.items():
+        lines.append("| scene | frames | locator | threads | run s | relabel step s | run vs cgal | relabel vs cgal |")
+        lines.append("|---|---|---|---|---|---|---|---|")
         base = {t: (run, rel) for l, t, run, rel, _ in entries if l == "cgal"}
         for l, t, run, rel, n in sorted(entries, key=lambda e: (e[1], e[0] != "cgal", e[0])):
             vs = f"{base[t][0] / run:.2f}x" if t in base else "-"
