@@ -7,8 +7,12 @@
 
 namespace ddmesh {
 
-std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
-  std::map<Label, MaterialSurface> by_material;
+namespace {
+
+// Calls face(m, corners, across) for every surface face of every material cell: its material,
+// its three vertices oriented outwards, and the label across it (air for the hull).
+template <typename Face>
+void for_each_surface_face(const TetMesh& mesh, Face face) {
   for (size_t c = 0; c < mesh.size(); ++c) {
     const Label m = mesh.labels[c];
     if (m == kAir) continue;
@@ -17,11 +21,20 @@ std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
       if (n >= 0 && mesh.labels[n] == m) continue;
       const auto& v = mesh.cells[c];
       const auto& f = kOutwardFace[i];
-      MaterialSurface& s = by_material[m];
-      s.faces.push_back({v[f[0]], v[f[1]], v[f[2]]});
-      s.across.push_back(n >= 0 ? mesh.labels[n] : kAir);
+      face(m, std::array<uint32_t, 3>{v[f[0]], v[f[1]], v[f[2]]}, n >= 0 ? mesh.labels[n] : kAir);
     }
   }
+}
+
+}  // namespace
+
+std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
+  std::map<Label, MaterialSurface> by_material;
+  for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& corners, Label across) {
+    MaterialSurface& s = by_material[m];
+    s.faces.push_back(corners);
+    s.across.push_back(across);
+  });
   std::vector<MaterialSurface> out;
   for (auto& [m, s] : by_material) {
     s.material = m;
@@ -66,19 +79,12 @@ namespace {
 // Surface edges of every material with more than two faces, as (low vertex, high vertex).
 std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh) {
   std::vector<std::array<uint32_t, 3>> edges;  // low, high, material
-  for (size_t c = 0; c < mesh.size(); ++c) {
-    const Label m = mesh.labels[c];
-    if (m == kAir) continue;
-    for (int i = 0; i < 4; ++i) {
-      const int32_t n = mesh.neighbors[c][i];
-      if (n >= 0 && mesh.labels[n] == m) continue;
-      const auto& f = kOutwardFace[i];
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t a = mesh.cells[c][f[k]], b = mesh.cells[c][f[(k + 1) % 3]];
-        edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
-      }
+  for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& corners, Label) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = corners[k], b = corners[(k + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
     }
-  }
+  });
   std::sort(edges.begin(), edges.end());
   std::vector<std::pair<uint32_t, uint32_t>> out;
   for (size_t i = 0; i < edges.size();) {
