@@ -508,6 +508,16 @@ const char* kLongScene = R"({
              "durability": {"type": "noise", "scale": 0.4}}
 })";
 
+// Starts `command` (a run writing into `dir`), sends it SIG`signal` once `lines` frames are in
+// its metrics, and prints "status N" with its exit status.
+Result signal_run(const std::string& command, const fs::path& dir, int lines,
+                  const std::string& signal) {
+  return test_support::run_command(
+      "sh -c '" + command + " & pid=$!; while [ \"$(wc -l < " + (dir / "metrics.jsonl").string() +
+      " 2>/dev/null || echo 0)\" -lt " + std::to_string(lines) + " ]; do sleep 0.01; done; kill -" +
+      signal + " $pid; wait $pid; echo status $?'");
+}
+
 // Every PLY and VTU frame of `a` is in `b`, byte for byte, and the other way round.
 void expect_same_frames(const fs::path& a, const fs::path& b) {
   size_t compared = 0;
@@ -546,11 +556,7 @@ TEST(Cli, AKilledRunResumesToTheSameFrames) {
   ASSERT_EQ(test_support::run_command(base + (d / "whole").string()).code, 0);
   // SIGKILL once frame 7 is in the metrics: no chance to clean up.
   const fs::path killed = d / "killed";
-  const Result k = test_support::run_command(
-      "sh -c '" + base + killed.string() + " & pid=$!; while [ \"$(wc -l < " +
-      (killed / "metrics.jsonl").string() +
-      " 2>/dev/null || echo 0)\" -lt 8 ]; do sleep 0.01; done; kill -9 $pid; wait $pid; "
-      "echo status $?'");
+  const Result k = signal_run(base + killed.string(), killed, 8, "KILL");
   ASSERT_NE(k.output.find("status 137"), std::string::npos) << k.output;
   ASSERT_EQ(nlohmann::json::parse(std::ifstream(killed / "run.json"))["status"], "running");
   const Result resumed = test_support::run_command(base + killed.string() + " --resume");
@@ -559,11 +565,7 @@ TEST(Cli, AKilledRunResumesToTheSameFrames) {
   EXPECT_EQ(metrics_of(killed).size(), 15u);
   // SIGTERM: the current frame is finished, a checkpoint written, exit 143.
   const fs::path stopped = d / "stopped";
-  const Result t = test_support::run_command(
-      "sh -c '" + base + stopped.string() + " & pid=$!; while [ \"$(wc -l < " +
-      (stopped / "metrics.jsonl").string() +
-      " 2>/dev/null || echo 0)\" -lt 5 ]; do sleep 0.01; done; kill -TERM $pid; wait $pid; "
-      "echo status $?'");
+  const Result t = signal_run(base + stopped.string(), stopped, 5, "TERM");
   ASSERT_NE(t.output.find("status 143"), std::string::npos) << t.output;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(stopped / "run.json"))["status"], "interrupted");
   ASSERT_EQ(test_support::run_command(base + stopped.string() + " --resume").code, 0);

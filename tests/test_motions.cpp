@@ -53,6 +53,11 @@ double density(const MaterialStats& s, double h) { return double(s.vertices) * h
 
 const json kCube = json::array({{{"shape", "box"}, {"size", {1, 1, 1}}, {"material", 1}}});
 
+// A unit cube weathering in normalize mode at rate 0.3, spacing h.
+Scene normalize_cube(double h) {
+  return scene_of(kCube, h, {{"type", "weathering"}, {"mode", "normalize"}, {"rate", 0.3}});
+}
+
 void expect_all_closed(const std::vector<FrameMetrics>& frames) {
   for (const FrameMetrics& m : frames)
     for (const auto& [material, s] : m.materials)
@@ -115,9 +120,7 @@ TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
 
 TEST(Weathering, NormalizeRoundsACubeIntoASphereKeepingItsVolume) {
   const double h = 0.1;
-  const Scene s =
-      scene_of(kCube, h, {{"type", "weathering"}, {"mode", "normalize"}, {"rate", 0.3}});
-  Simulation sim = simulation_of(s);
+  Simulation sim = simulation_of(normalize_cube(h));
   const auto frames = run_frames(sim, 12);
   expect_all_closed(frames);
   std::vector<double> sph;
@@ -180,18 +183,15 @@ TEST(Weathering, NoiseDurabilityIsBornWithAPointAndCarriedWithIt) {
 
 TEST(Resampling, PointCountsFollowTheSurfaceAreaOver50Frames) {
   const double h = 0.1;
-  const Scene s =
-      scene_of(kCube, h, {{"type", "weathering"}, {"mode", "normalize"}, {"rate", 0.3}});
-  Simulation sim = simulation_of(s);
+  Simulation sim = simulation_of(normalize_cube(h));
   const auto frames = run_frames(sim, 50);
   expect_all_closed(frames);
   const double d0 = density(frames[0].materials.at(1), h);
-  size_t inserted = 0, merged = 0;
+  size_t merged = 0;
   for (const auto& m : frames) {
     const double d = density(m.materials.at(1), h);
     EXPECT_GT(d, 0.8 * d0) << "frame " << m.frame;
     EXPECT_LT(d, 1.25 * d0) << "frame " << m.frame;
-    inserted += m.resample.inserted;
     merged += m.resample.merged;
   }
   EXPECT_GT(merged, 0u);  // the cube's area shrinks by a fifth: points must go
