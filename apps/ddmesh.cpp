@@ -123,6 +123,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--format", formats, "files per frame: ply, obj, vtu, png (default ply)")
       ->delimiter(',')
       ->check(CLI::IsMember({"ply", "obj", "vtu", "png"}));
+  run_cmd->add_flag("--cutaway", run.cutaway,
+                    "PNG pictures cut the objects open by a vertical plane through the middle, "
+                    "the tetrahedra on the cut outlined (with --format png)");
   run_cmd->add_option("--every", run.every, "write every k-th frame (and the last)")
       ->check(CLI::Range(1, 1000000));
   run_cmd
@@ -194,6 +197,8 @@ int main(int argc, char** argv) {
     run.obj = std::find(formats.begin(), formats.end(), "obj") != formats.end();
     run.vtu = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
     run.png = std::find(formats.begin(), formats.end(), "png") != formats.end();
+    if (run.cutaway && !run.png)
+      throw ddmesh::InputError("--cutaway draws PNG pictures: add png to --format");
     const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
     const ddmesh::RunResult result = ddmesh::run_simulation(scene, scene_arg, run);
     const char* dir = result.dir.c_str();

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs what ddmesh needs to build and test, with apt. Idempotent; quick when all is there.
 #   --data  also what the tests read with: CGAL's sample meshes (Debian's libcgal-demo, a few
-#           extracted into data/), VTK's Python reader (python3-vtk9) and python3-matplotlib
-#           for scripts/report.py
+#           extracted into data/), VTK's Python reader (python3-vtk9), python3-matplotlib
+#           for scripts/report.py, and ffmpeg for `ddmesh movie`'s MP4
 #   --bench also what the comparison benchmarks need: OpenVDB (libopenvdb-dev), for
 #           ddmesh_vs_openvdb
 #   --fuzz  clang and its OpenMP, for the libFuzzer targets (scripts/fuzz.sh)
@@ -16,7 +16,7 @@ packages=(
 data=0
 for arg in "$@"; do
   case "$arg" in
-    --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib) ;;
+    --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib ffmpeg) ;;
     --bench) packages+=(libopenvdb-dev) ;;
     --fuzz) packages+=(clang libomp-dev) ;;
     *) echo "setup.sh: unknown option $arg (known: --data, --bench, --fuzz)" >&2; exit 2 ;;

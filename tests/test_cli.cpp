@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "ddmesh/io/png.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -326,6 +327,38 @@ TEST(Cli, PngFramesArePictures) {
   EXPECT_LE(max_index, vertices);
 }
 
+TEST(Cli, CutawayPicturesShowTheTetrahedra) {
+  const fs::path d = temp_dir("cutaway");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  const std::string scene = (d / "scene.json").string();
+  const Result no_png =
+      run("run " + scene + " --frames 1 --cutaway --quiet --out " + (d / "nothing").string());
+  EXPECT_EQ(no_png.code, 2);
+  EXPECT_NE(no_png.output.find("--cutaway draws PNG pictures"), std::string::npos) << no_png.output;
+  EXPECT_FALSE(fs::exists(d / "nothing"));
+  for (const char* view : {"", " --cutaway"}) {
+    const fs::path out = d / (view[0] ? "cut" : "whole");
+    const Result r =
+        run("run " + scene + " --frames 1 --format png --quiet" + view + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(png_size(out / "png" / "frame_00001.png"), std::make_pair(960u, 720u));
+  }
+  // The cut-away picture differs from the whole one and has the outlines' dark pixels.
+  int w, h;
+  const auto whole = ddmesh::read_png((d / "whole" / "png" / "frame_00001.png").string(), w, h);
+  const auto cut = ddmesh::read_png((d / "cut" / "png" / "frame_00001.png").string(), w, h);
+  size_t differ = 0, dark = 0, dark_whole = 0;
+  for (size_t p = 0; p < cut.size(); p += 3) {
+    differ += cut[p] != whole[p] || cut[p + 1] != whole[p + 1] || cut[p + 2] != whole[p + 2];
+    dark += cut[p] + cut[p + 1] + cut[p + 2] < 90;
+    dark_whole += whole[p] + whole[p + 1] + whole[p + 2] < 90;
+  }
+  EXPECT_GT(differ, cut.size() / 3 / 50);
+  EXPECT_GT(dark, dark_whole + 500);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(d / "cut" / "run.json"))["settings"]["cutaway"],
+            true);
+}
+
 TEST(Cli, MovieMakesAContactSheetOfTheRunsPictures) {
   const fs::path d = temp_dir("movie");
   std::ofstream(d / "scene.json") << kGoodScene;
@@ -337,6 +370,19 @@ TEST(Cli, MovieMakesAContactSheetOfTheRunsPictures) {
   ASSERT_EQ(r.code, 0) << r.output;
   // Three 960 x 720 frames shrunk by 3, four to a row: one row 1280 x 240.
   EXPECT_EQ(png_size(d / "out" / "contact_sheet.png"), std::make_pair(1280u, 240u));
+  // The MP4, where ffmpeg is installed (scripts/setup.sh --data installs it): an ISO media
+  // file, its first box "ftyp".
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    EXPECT_NE(r.output.find("movie.mp4"), std::string::npos) << r.output;
+    std::ifstream mp4(d / "out" / "movie.mp4", std::ios::binary);
+    std::string head(8, '\0');
+    mp4.read(head.data(), 8);
+    EXPECT_EQ(head.substr(4, 4), "ftyp");
+    EXPECT_GT(fs::file_size(d / "out" / "movie.mp4"), 1000u);
+  } else {
+    std::printf("ffmpeg is not installed: the MP4 is not checked (scripts/setup.sh --data)\n");
+    EXPECT_NE(r.output.find("ffmpeg is not installed"), std::string::npos) << r.output;
+  }
   EXPECT_EQ(run("movie " + d.string()).code, 2);  // no pictures there
   // Chosen frames: five of them make a second row.
   ASSERT_EQ(run("movie " + (d / "out").string() + " --frames 0,1,2,2,0").code, 0);

@@ -72,3 +72,27 @@ TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
   const std::string png = encode_png(rgb, 200, 150);
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
+
+TEST(Render, OutlinedFacesHaveDarkEdgesAndAColoredMiddle) {
+  ColoredTriangleMesh m;
+  m.vertices = {{-1, 0, -1}, {1, 0, -1}, {0, 0, 1}};
+  m.colors = {{{200, 0, 0}}, {{200, 0, 0}}, {{200, 0, 0}}};
+  m.faces = {{0, 1, 2}};
+  m.materials = {1};
+  const Camera cam = Camera::framing({Vec3{-1, -1, -1}, Vec3{1, 1, 1}}, 200, 150);
+  const auto plain = render(m, cam);
+  const auto outlined = render(m, cam, {1});
+  // Pixels the triangle covers: in the outlined picture, the ones along its edges are darker,
+  // the others are as in the plain one.
+  size_t covered = 0, darker = 0, same = 0;
+  for (size_t p = 0; p < plain.size(); p += 3) {
+    if (plain[p + 1] != 0) continue;  // background (gray) has green; the triangle has none
+    ++covered;
+    if (outlined[p] < plain[p]) ++darker;
+    if (outlined[p] == plain[p]) ++same;
+  }
+  ASSERT_GT(covered, 1000u);
+  EXPECT_GT(darker, 50u);             // a pixel-wide rim
+  EXPECT_LT(darker, covered / 4);     // only a rim
+  EXPECT_EQ(darker + same, covered);  // nothing else changes
+}

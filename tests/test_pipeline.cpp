@@ -441,3 +441,32 @@ TEST(Motion, JitterKeepsEveryIdAndIsSeeded) {
   EXPECT_TRUE(a.frame().points.positions == b.frame().points.positions);
   EXPECT_FALSE(a.frame().points.positions == p0);
 }
+
+TEST(Cutaway, TheHalfBehindThePlaneIsClosedAndShowsItsTetrahedraOnTheCut) {
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.6}, {"material", 1}}}));
+  Simulation sim = simulation_of(s);
+  const FrameMetrics m = sim.measure();
+  const Cutaway view = cutaway_mesh(s, sim.frame(), Vec3{0, 0, 0}, Vec3{1, 0, 0});
+  ASSERT_EQ(view.cut.size(), view.mesh.faces.size());
+  size_t cut = 0;
+  for (uint8_t c : view.cut) cut += c;
+  const size_t surface = view.cut.size() - cut;
+  EXPECT_GT(cut, 10u);
+  // About half of the sphere's surface faces are behind the plane.
+  const double half = double(surface) / double(m.materials.at(1).faces);
+  EXPECT_GT(half, 0.35);
+  EXPECT_LT(half, 0.65);
+  // The boundary of a union of cells is closed: every edge is on an even number of its faces.
+  std::map<std::array<double, 3>, int> vertex_of;
+  auto id = [&](Vec3 p) {
+    return vertex_of.emplace(std::array{p.x, p.y, p.z}, vertex_of.size()).first->second;
+  };
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& f : view.mesh.faces)
+    for (int i = 0; i < 3; ++i) {
+      const int a = id(view.mesh.vertices[f[i]]), b = id(view.mesh.vertices[f[(i + 1) % 3]]);
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  for (const auto& [e, n] : edges) ASSERT_EQ(n % 2, 0) << "edge " << e.first << "-" << e.second;
+  for (Label l : view.mesh.materials) EXPECT_EQ(l, 1);
+}

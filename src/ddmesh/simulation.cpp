@@ -289,6 +289,16 @@ std::array<uint8_t, 3> to_rgb8(const std::array<double, 3>& c) {
   return out;
 }
 
+// The color of point v drawn on a face of `material`: its object's color when that object is
+// of the material, magenta when it is shared (thesis Figure 25), else the material's.
+std::array<uint8_t, 3> vertex_color(const Scene& scene, const PointSet& points, uint32_t v,
+                                    Label material) {
+  if (points.flags[v] & kShared) return {255, 0, 255};
+  const int32_t o = points.object[v];
+  const bool own = o >= 0 && scene.objects[o].material == material;
+  return to_rgb8(own ? scene.objects[o].color : scene.material_color(material));
+}
+
 // All materials' surfaces in one mesh; a vertex on several surfaces is repeated, colored
 // by the object that made it when that object is of the surface's material, magenta when it
 // is shared.
@@ -297,15 +307,9 @@ ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
   ColoredTriangleMesh out;
   for (const MaterialSurface& s : surfaces) {
     const uint32_t base = uint32_t(out.vertices.size());
-    const auto material_rgb = to_rgb8(scene.material_color(s.material));
     for (uint32_t v : s.vertices) {
       out.vertices.push_back(frame.points.positions[v]);
-      const int32_t o = frame.points.object[v];
-      const bool own = o >= 0 && scene.objects[o].material == s.material;
-      if (frame.points.flags[v] & kShared)
-        out.colors.push_back({255, 0, 255});  // shared points: magenta (thesis Figure 25)
-      else
-        out.colors.push_back(own ? to_rgb8(scene.objects[o].color) : material_rgb);
+      out.colors.push_back(vertex_color(scene, frame.points, v, s.material));
     }
     for (const auto& f : s.faces) {
       out.faces.push_back({base + f[0], base + f[1], base + f[2]});
@@ -314,6 +318,40 @@ ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
   }
   return out;
 }
+
+}  // namespace
+
+Cutaway cutaway_mesh(const Scene& scene, const Frame& frame, Vec3 origin, Vec3 toward_eye) {
+  const auto& cells = frame.mesh.cells;
+  const auto& labels = frame.mesh.labels;
+  const auto& pos = frame.points.positions;
+  auto kept = [&](int32_t c) {
+    if (c < 0 || labels[c] == kAir) return false;
+    const auto& t = cells[c];
+    const Vec3 centroid = 0.25 * (pos[t[0]] + pos[t[1]] + pos[t[2]] + pos[t[3]]);
+    return dot(centroid - origin, toward_eye) < 0;
+  };
+  Cutaway out;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    if (!kept(int32_t(c))) continue;
+    for (int i = 0; i < 4; ++i) {
+      const int32_t n = frame.mesh.neighbors[c][i];
+      if (kept(n)) continue;
+      const uint32_t base = uint32_t(out.mesh.vertices.size());
+      for (int k = 1; k < 4; ++k) {
+        const uint32_t v = cells[c][(i + k) % 4];
+        out.mesh.vertices.push_back(pos[v]);
+        out.mesh.colors.push_back(vertex_color(scene, frame.points, v, labels[c]));
+      }
+      out.mesh.faces.push_back({base, base + 1, base + 2});
+      out.mesh.materials.push_back(labels[c]);
+      out.cut.push_back(n >= 0 && labels[n] != kAir);  // towards a material cell: on the cut
+    }
+  }
+  return out;
+}
+
+namespace {
 
 // Makes `dir` ready for a run: created, or (with `force`) emptied of a previous ddmesh run's
 // files. Refuses a folder that holds anything else.
@@ -471,6 +509,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
              {"grid_density", options.grid_density},
              {"every", options.every},
              {"checkpoint_every", checkpoint_every},
+             {"cutaway", options.cutaway},
              {"formats", nlohmann::json::array()},
              {"out", dir.string()}}},
            {"status", "running"}};
@@ -501,9 +540,19 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
         write_file_atomic(
             (dir / "frames" / frame_file(m.frame, "obj")).string(),
             encode_obj(surfaces, "ddmesh " + scene.name + " frame " + std::to_string(m.frame)));
-      if (options.png)
+      if (options.png) {
+        std::vector<uint8_t> picture;
+        if (options.cutaway) {
+          const Vec3 eye = -1.0 * camera.forward;
+          const Cutaway view = cutaway_mesh(scene, sim->frame(), camera.center,
+                                            Vec3{eye.x, eye.y, 0} / std::hypot(eye.x, eye.y));
+          picture = render(view.mesh, camera, view.cut);
+        } else {
+          picture = render(surfaces, camera);
+        }
         write_file_atomic((dir / "png" / frame_file(m.frame, "png")).string(),
-                          encode_png(render(surfaces, camera), camera.width, camera.height));
+                          encode_png(picture, camera.width, camera.height));
+      }
       if (options.vtu) {
         const std::string name = frame_file(m.frame, "vtu");
         write_file_atomic((dir / "frames" / name).string(),

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ddmesh/checkpoint.hpp"
+#include "ddmesh/io/ply.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/motion/motion.hpp"
@@ -91,6 +92,17 @@ class Simulation {
   std::vector<Vec3> previous_;
 };
 
+// A cut-away view of a frame: the material cells whose centroid lies behind the plane
+// through `origin` with normal `toward_eye`, as the faces that bound them, one triangle each
+// (its own three vertices). cut[f] is 1 for a face on the cut (towards a material cell in
+// front of the plane), 0 for a face of the surface; render() outlines the cut faces, so the
+// tetrahedra show.
+struct Cutaway {
+  ColoredTriangleMesh mesh;
+  std::vector<uint8_t> cut;
+};
+Cutaway cutaway_mesh(const Scene& scene, const Frame& frame, Vec3 origin, Vec3 toward_eye);
+
 // How a run ended: its output folder, and the exit code (0, or 130 / 143 when SIGINT /
 // SIGTERM stopped it after finishing a frame and writing a checkpoint).
 struct RunResult {
@@ -106,7 +118,8 @@ struct RunOptions {
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
   bool ply = true, obj = false, vtu = false, png = false;  // files per frame (--format)
-  int every = 1;              // write every k-th frame's files (frame 0 and the last always)
+  bool cutaway = false;  // PNG pictures cut open (cutaway_mesh) by a vertical plane facing the eye
+  int every = 1;         // write every k-th frame's files (frame 0 and the last always)
   int checkpoint_every = -1;  // frames between checkpoints, 0 for none; -1: the scene's
   bool force = false;         // overwrite a folder that holds a previous run
   bool resume = false;        // go on from the folder's checkpoint

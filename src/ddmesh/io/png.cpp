@@ -37,7 +37,8 @@ Camera Camera::framing(const std::array<Vec3, 2>& box, int width, int height) {
   return c;
 }
 
-std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& cam) {
+std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& cam,
+                            const std::vector<uint8_t>& outlined) {
   const int W = cam.width, H = cam.height;
   std::vector<uint8_t> rgb(size_t(3) * W * H, 235);
   std::vector<double> depth(size_t(W) * H, std::numeric_limits<double>::infinity());
@@ -57,6 +58,13 @@ std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& cam) 
     const Vec3 n =
         cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     const double light = 0.3 + 0.7 * std::fabs(dot(unit(n), cam.forward));  // a headlight
+    // Distance in pixels from the edge opposite vertex i = w_i * |area| / (its length).
+    double edge_scale[3] = {0, 0, 0};
+    if (!outlined.empty() && outlined[f])
+      for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        edge_scale[i] = std::fabs(area) / std::hypot(x[a] - x[b], y[a] - y[b]);
+      }
     const int x0 = std::max(0, int(std::floor(std::min({x[0], x[1], x[2]}))));
     const int x1 = std::min(W - 1, int(std::ceil(std::max({x[0], x[1], x[2]}))));
     const int y0 = std::max(0, int(std::floor(std::min({y[0], y[1], y[2]}))));
@@ -73,10 +81,12 @@ std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& cam) 
         double& best = depth[size_t(py) * W + px];
         if (d >= best) continue;
         best = d;
+        const double edge = std::min({w0 * edge_scale[0], w1 * edge_scale[1], w2 * edge_scale[2]});
+        const double shade = edge_scale[0] > 0 && edge < 0.75 ? 0.25 * light : light;
         for (int c = 0; c < 3; ++c) {
           const double v =
               w0 * mesh.colors[t[0]][c] + w1 * mesh.colors[t[1]][c] + w2 * mesh.colors[t[2]][c];
-          rgb[(size_t(py) * W + px) * 3 + c] = uint8_t(std::clamp(v * light, 0.0, 255.0));
+          rgb[(size_t(py) * W + px) * 3 + c] = uint8_t(std::clamp(v * shade, 0.0, 255.0));
         }
       }
   }

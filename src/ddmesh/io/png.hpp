@@ -22,9 +22,12 @@ struct Camera {
 };
 
 // The mesh's triangles rasterized with a depth buffer: per-vertex colors, lit by a light at
-// the eye (both sides of a face lit alike), on a light gray background. Returns width by
-// height RGB bytes, row by row from the top.
-std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& camera);
+// the eye (both sides of a face lit alike), on a light gray background. Faces f with
+// outlined[f] != 0 (when outlined is not empty) get their edges drawn dark, a pixel wide, so
+// that a cut through tetrahedra shows them. Returns width by height RGB bytes, row by row from
+// the top.
+std::vector<uint8_t> render(const ColoredTriangleMesh& mesh, const Camera& camera,
+                            const std::vector<uint8_t>& outlined = {});
 
 // The RGB picture as PNG bytes (libpng).
 std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
