@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """The thesis' figures from ddmesh's own measurements: plots (PNG) and one report.md.
 
-  scripts/report.py --out DIR [--bench FILE ...] [--run RUNDIR ...]
+  scripts/report.py --out DIR [--bench FILE ...] [--frame FILE ...] [--run RUNDIR ...]
 
 --bench  JSON files of `ddmesh bench relabel --json`: a speedup table next to the thesis'
          numbers, a bar chart of relabel time per locator (its Figures 19, 26-28), and, over
          several files of one scene at different sizes, relabel time against cells
          (Figures 20-22).
+--frame  JSON files of `ddmesh bench frame --json`, of one scene at several sizes: the relabel
+         step and the rest of the frame against cells, per locator (Figures 20-22).
 --run    run folders of `ddmesh run`: each step's time, volume, sphericity, point counts,
          sampling density and surface pieces over the frames; and, for runs of one scene with
          different --locator or --threads, the whole run's time per locator and thread count
@@ -99,6 +101,46 @@ def bench_section(benches, out, lines):
         fig.savefig(os.path.join(out, name), dpi=100)
         plt.close(fig)
         lines.append(f"![relabel scaling, {scene}]({name})\n")
+
+
+def frame_section(frames, out, lines):
+    lines.append("## The relabel step and the rest of the frame against detail\n")
+    lines.append("Median seconds a frame of `ddmesh bench frame`; the relabel step is the locator's "
+                 "build and the queries, the rest is motion, remesh and surface.\n")
+    lines.append("| scene | cells | locator | threads | relabel step s | rest of frame s | relabel share |")
+    lines.append("|---|---|---|---|---|---|---|")
+    by_scene = {}
+    for path, b in frames:
+        by_scene.setdefault(b["scene"], []).append(b)
+    for scene, runs in by_scene.items():
+        runs.sort(key=lambda b: max(r["cells"] for r in b["results"]))
+        series = {}
+        for b in runs:
+            for r in b["results"]:
+                step = r["locator_build_s"] + r["relabel_s"]
+                rest = r["frame_s"] - step
+                series.setdefault((r["locator"], r["threads"]), []).append((r["cells"], step, rest))
+                lines.append(f"| {scene} | {r['cells']} | {r['locator']} | {r['threads']} | {step:.4f} | "
+                             f"{rest:.4f} | {100 * step / r['frame_s']:.1f}% |")
+        if len(runs) < 2:
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+        for (name, t), pts in series.items():
+            xs = [p[0] for p in pts]
+            axes[0].loglog(xs, [p[1] for p in pts], marker="o", label=f"{name}, {t} thread(s)")
+            axes[1].loglog(xs, [p[2] for p in pts], marker="o", label=f"{name}, {t} thread(s)")
+        axes[0].set_title(f"{scene}: relabel step")
+        axes[1].set_title(f"{scene}: rest of the frame")
+        for a in axes:
+            a.set_xlabel("cells")
+            a.legend()
+        axes[0].set_ylabel("seconds a frame")
+        fig.tight_layout()
+        name = f"frame_scaling_{scene}.png"
+        fig.savefig(os.path.join(out, name), dpi=100)
+        plt.close(fig)
+        lines.append(f"\n![relabel step and rest of the frame against cells, {scene}]({name})\n")
+    lines.append("")
 
 
 def sphericity(m):
@@ -214,14 +256,19 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", required=True)
     parser.add_argument("--bench", nargs="*", default=[])
+    parser.add_argument("--frame", nargs="*", default=[])
     parser.add_argument("--run", nargs="*", default=[])
     args = parser.parse_args()
-    if not args.bench and not args.run:
-        fail("nothing to report: give --bench files and/or --run folders")
+    if not args.bench and not args.frame and not args.run:
+        fail("nothing to report: give --bench files, --frame files and/or --run folders")
     benches = [(p, load_json(p)) for p in args.bench]
     for p, b in benches:
         if not isinstance(b, dict) or "results" not in b or "cells" not in b:
             fail(f"{p}: not the JSON of `ddmesh bench relabel`")
+    frames = [(p, load_json(p)) for p in args.frame]
+    for p, b in frames:
+        if not isinstance(b, dict) or "results" not in b or "peak_rss_bytes" not in b:
+            fail(f"{p}: not the JSON of `ddmesh bench frame`")
     runs = []
     for d in args.run:
         path = os.path.join(d, "metrics.jsonl")
@@ -237,6 +284,8 @@ def main():
     lines = ["# ddmesh report\n"]
     if benches:
         bench_section(benches, args.out, lines)
+    if frames:
+        frame_section(frames, args.out, lines)
     if runs:
         whole_runs_section(runs, args.out, lines)
         run_section(runs, args.out, lines)

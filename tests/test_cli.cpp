@@ -292,6 +292,13 @@ std::pair<uint32_t, uint32_t> png_size(const fs::path& path) {
   return {be(16), be(20)};
 }
 
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 }  // namespace
 
 TEST(Cli, PngFramesArePictures) {
@@ -412,10 +419,17 @@ TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
                   (d / (std::string(cells) + ".json")).string())
                   .code,
               0);
+  for (const char* cells : {"3000", "6000"})
+    ASSERT_EQ(run(std::string("bench frame --scene sphere --frames 1 --threads 1 ") +
+                  "--locators cgal,walk --cells " + cells + " --json " +
+                  (d / (std::string("frame_") + cells + ".json")).string())
+                  .code,
+              0);
   const std::string script = std::string(DDMESH_SOURCE_DIR) + "/scripts/report.py";
   const Result r = test_support::run_command(
       "/usr/bin/python3 " + script + " --out " + (d / "report").string() + " --bench " +
-      (d / "3000.json").string() + " " + (d / "6000.json").string() + " --run " +
+      (d / "3000.json").string() + " " + (d / "6000.json").string() + " --frame " +
+      (d / "frame_3000.json").string() + " " + (d / "frame_6000.json").string() + " --run " +
       (d / "run").string() + " " + (d / "run_cgal").string());
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream md(d / "report" / "report.md");
@@ -425,23 +439,20 @@ TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
   EXPECT_NE(text.str().find("every surface closed: yes"), std::string::npos) << text.str();
   // The two runs of one scene, walk and cgal: a whole-run row against cgal.
   EXPECT_NE(text.str().find("| small | 2 | walk | 1 |"), std::string::npos) << text.str();
+  // Both frame benchmarks: a row each per locator, and the plot over their sizes.
+  EXPECT_NE(text.str().find("relabel step s | rest of frame s"), std::string::npos) << text.str();
   for (const char* png : {"relabel_by_locator.png", "relabel_scaling_sphere.png", "run_run.png",
-                          "whole_run_small.png"})
+                          "whole_run_small.png", "frame_scaling_sphere.png"})
     EXPECT_TRUE(fs::exists(d / "report" / png)) << png;
   EXPECT_EQ(test_support::run_command("/usr/bin/python3 " + script + " --out " + d.string()).code,
             2);
+  const Result wrong =
+      test_support::run_command("/usr/bin/python3 " + script + " --out " + d.string() +
+                                " --frame " + (d / "3000.json").string());
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.output.find("not the JSON of `ddmesh bench frame`"), std::string::npos)
+      << wrong.output;
 }
-
-namespace {
-
-std::string file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 TEST(Cli, OutputsDoNotDependOnThreadsOrLocator) {
   const fs::path d = temp_dir("determinism");
@@ -486,6 +497,66 @@ TEST(Cli, TheExampleUserMotionRuns) {
   EXPECT_NEAR(last["volume"].get<double>(), first["volume"].get<double>(),
               0.02 * first["volume"].get<double>());
   EXPECT_NE(last["area"].get<double>(), first["area"].get<double>());
+}
+
+// The example's twist draws its rate from its own random generator: a run resumed from a
+// checkpoint gives the same frames only if the checkpoint kept the generator's state.
+TEST(Cli, AUserMotionsOwnStateIsResumed) {
+  const fs::path d = temp_dir("user_motion_resume");
+  const std::string exe = DDMESH_USER_MOTION_EXE;
+  ASSERT_EQ(test_support::run_command(exe + " " + (d / "whole").string() + " 6").code, 0);
+  ASSERT_EQ(test_support::run_command(exe + " " + (d / "parts").string() + " 3").code, 0);
+  const Result r = test_support::run_command(exe + " " + (d / "parts").string() + " 6 --resume");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"frame_00004.ply", "frame_00006.ply"}) {
+    const std::string whole = file_bytes(d / "whole" / "frames" / f);
+    EXPECT_FALSE(whole.empty()) << f;
+    EXPECT_EQ(whole, file_bytes(d / "parts" / "frames" / f)) << f;
+  }
+  // And the run's wall time counts both parts.
+  const auto run_json = nlohmann::json::parse(std::ifstream(d / "parts" / "run.json"));
+  EXPECT_EQ(run_json["resumed_from_frame"], 3);
+  EXPECT_GT(run_json["totals"]["seconds"].get<double>(),
+            run_json["totals"]["timings_s"]["remesh"].get<double>());
+}
+
+// A full disk: the run stops with exit code 2 and one line naming the file, and leaves no
+// temporary or truncated file. A small tmpfs where this user may mount one (root, as in CI);
+// else a file size limit (RLIMIT_FSIZE), which fails writes the same way.
+TEST(Cli, AFullDiskStopsTheRunCleanly) {
+  const fs::path d = temp_dir("full_disk");
+  std::ofstream(d / "scene.json") << kGoodScene;
+  const fs::path disk = d / "disk";
+  fs::create_directories(disk);
+  const bool mounted =
+      std::system(
+          ("mount -t tmpfs -o size=160k ddmesh_full " + disk.string() + " 2>/dev/null").c_str()) ==
+      0;
+  const std::string limit = mounted ? "" : "trap '' XFSZ; ulimit -f 20; ";
+  const Result r = test_support::run_command(
+      "bash -c \"" + limit + DDMESH_EXE + " run " + (d / "scene.json").string() +
+      " --frames 40 --format ply,vtu --quiet --out " + (disk / "out").string() + "\"");
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(disk / "out"))
+    if (e.is_regular_file()) left.push_back(e.path().string());
+  std::string metrics;
+  if (fs::exists(disk / "out" / "metrics.jsonl"))
+    metrics = file_bytes(disk / "out" / "metrics.jsonl");
+  const std::string ply = file_bytes(disk / "out" / "frames" / "frame_00000.ply");
+  if (mounted) std::system(("umount " + disk.string()).c_str());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(mounted ? "No space left on device" : "File too large"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("write failed"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  for (const auto& f : left) EXPECT_EQ(f.find(".tmp."), std::string::npos) << f;
+  // Every line of the metrics is whole; the first frame's PLY is whole (the header's counts).
+  EXPECT_TRUE(metrics.empty() || metrics.back() == '\n');
+  std::istringstream lines(metrics);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_FALSE(nlohmann::json::parse(line, nullptr, false).is_discarded()) << line;
+  EXPECT_FALSE(ply.empty());
 }
 
 TEST(Cli, CollisionMarksSharedPointsMagentaInThePly) {

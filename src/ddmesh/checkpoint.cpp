@@ -10,7 +10,7 @@ namespace ddmesh {
 namespace {
 
 constexpr char kMagic[8] = {'D', 'D', 'M', 'E', 'S', 'H', 'C', 'K'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: the motion's state
 
 // A 64-bit hash of bytes: mix64 over 8-byte words, then the tail and the length.
 uint64_t hash_bytes(const char* data, size_t n) {
@@ -105,6 +105,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   w.value(c.cells_hash);
   w.array(c.lattice_home);
   w.array(c.totals);
+  w.array(std::vector<char>(c.motion_state.begin(), c.motion_state.end()));
   w.value(hash_bytes(w.bytes().data(), w.bytes().size()));
   return std::move(w.bytes());
 }
@@ -136,6 +137,8 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& origin
   c.cells_hash = r.value<uint64_t>();
   c.lattice_home = r.array<Vec3>();
   c.totals = r.array<double>();
+  const std::vector<char> state = r.array<char>();
+  c.motion_state.assign(state.begin(), state.end());
   const size_t n = c.points.positions.size();
   if (!r.done() || c.points.ids.size() != n || c.points.object.size() != n ||
       c.points.flags.size() != n || c.points.durability.size() != n || c.previous.size() != n ||

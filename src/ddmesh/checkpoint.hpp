@@ -14,7 +14,8 @@ namespace ddmesh {
 // 0 (the resampler's memory) and the run's time totals. The cells are not stored: they are
 // rebuilt by triangulating the points (CGAL gives the same cells in the same order for the
 // same points), and cells_hash, a hash of the cells when the checkpoint was written, proves it.
-// The built-in motions keep no state of their own (their randomness hashes frame and id).
+// The motion's own state is kept as the bytes Motion::save_state() gave (the built-in
+// motions keep none: their randomness hashes frame and id).
 struct Checkpoint {
   uint64_t scene_hash = 0;  // scene_fingerprint of the scene the run was started with
   int32_t frame = 0;
@@ -24,7 +25,8 @@ struct Checkpoint {
   std::vector<Label> labels;
   uint64_t cells_hash = 0;
   std::vector<Vec3> lattice_home;
-  std::vector<double> totals;  // the run's seconds per step so far
+  std::vector<double> totals;  // the run's seconds per step so far, then its wall seconds
+  std::string motion_state;    // Motion::save_state()
 };
 
 // A fingerprint of a scene's JSON: a checkpoint only resumes the scene it was written for.

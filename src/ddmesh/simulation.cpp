@@ -167,6 +167,11 @@ Simulation Simulation::resume(Checkpoint c, std::unique_ptr<Motion> motion,
   f.mesh = std::move(t.mesh);
   f.mesh.labels = std::move(c.labels);
   if (resampler) resampler->restore_lattice_home(std::move(c.lattice_home));
+  try {
+    motion->restore_state(c.motion_state);
+  } catch (const InputError& e) {
+    throw InputError(origin + ": the motion's state: " + e.what());
+  }
   Simulation sim(std::move(f), std::move(motion), std::move(locator), threads, std::move(resampler),
                  false);
   sim.index_ = c.frame;
@@ -186,6 +191,7 @@ Checkpoint Simulation::checkpoint(uint64_t scene_hash, std::vector<double> total
   c.cells_hash = cells_hash(frame_.mesh);
   if (resampler_) c.lattice_home = resampler_->lattice_home();
   c.totals = std::move(totals);
+  c.motion_state = motion_->save_state();
   return c;
 }
 
@@ -393,13 +399,14 @@ std::string read_file(const fs::path& path) {
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
 
-std::vector<double> totals_of(const StepTimings& t) {
-  return {t.motion, t.remesh, t.locator_build, t.relabel, t.repair, t.surface, t.output};
+// A checkpoint's totals: the seconds of each step so far, then the run's wall seconds.
+std::vector<double> totals_of(const StepTimings& t, double seconds) {
+  return {t.motion, t.remesh, t.locator_build, t.relabel, t.repair, t.surface, t.output, seconds};
 }
 
 StepTimings timings_of(const std::vector<double>& v) {
   StepTimings t;
-  if (v.size() == 7) {
+  if (v.size() == 8) {
     t.motion = v[0], t.remesh = v[1], t.locator_build = v[2], t.relabel = v[3];
     t.repair = v[4], t.surface = v[5], t.output = v[6];
   }
@@ -451,7 +458,13 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
   auto locator = make_locator(options.locator, options.grid_density);
   Resampler resampler(scene.resample, scene.spacing, lattice_clearance(scene));
 
-  Stopwatch total_clock;
+  // The run's wall seconds: those before the checkpoint it resumed from, and this process's.
+  const auto started = std::chrono::steady_clock::now();
+  double seconds_before = 0;
+  auto seconds = [&] {
+    return seconds_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   std::optional<Simulation> sim;
   nlohmann::json run;
   StepTimings sum;
@@ -474,6 +487,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
       throw InputError((dir / "run.json").string() + ": not valid JSON: " + e.what());
     }
     sum = timings_of(c.totals);
+    if (c.totals.size() == 8) seconds_before = c.totals[7];
     sim.emplace(Simulation::resume(std::move(c), std::move(motion), std::move(locator),
                                    options.threads, std::move(resampler),
                                    checkpoint_path.string()));
@@ -575,7 +589,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
 
   auto write_checkpoint = [&] {
     write_file_atomic(checkpoint_path.string(),
-                      encode_checkpoint(sim->checkpoint(fingerprint, totals_of(sum))));
+                      encode_checkpoint(sim->checkpoint(fingerprint, totals_of(sum, seconds()))));
   };
   if (!options.resume) {
     FrameMetrics m0 = sim->measure();
@@ -633,7 +647,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
   const double relabel_step = sum.locator_build + sum.relabel;  // the thesis' relabel step
   run["status"] = "complete";
   run["totals"] = {{"frames_written", frames + 1},
-                   {"seconds", total_clock.lap()},
+                   {"seconds", seconds()},
                    {"timings_s",
                     {{"motion", sum.motion},
                      {"remesh", sum.remesh},

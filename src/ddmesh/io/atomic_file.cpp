@@ -44,9 +44,16 @@ void write_file_atomic(const std::string& path, std::string_view content) {
 void append_line(const std::string& path, std::string_view line) {
   std::FILE* f = std::fopen(path.c_str(), "ab");
   if (!f) fail(path, "cannot open for appending");
-  const bool ok = std::fwrite(line.data(), 1, line.size(), f) == line.size() &&
+  const long before = std::fseek(f, 0, SEEK_END) == 0 ? std::ftell(f) : -1;
+  const bool ok = before >= 0 && std::fwrite(line.data(), 1, line.size(), f) == line.size() &&
                   std::fputc('\n', f) != EOF && std::fflush(f) == 0;
-  if (std::fclose(f) != 0 || !ok) fail(path, "write failed");
+  const int saved = errno;
+  if (std::fclose(f) != 0 || !ok) {
+    // Cut off the part of the line that was written, so that every line stays whole.
+    if (before >= 0) (void)!truncate(path.c_str(), before);
+    errno = saved ? saved : errno;
+    fail(path, "write failed");
+  }
 }
 
 }  // namespace ddmesh

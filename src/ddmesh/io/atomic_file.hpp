@@ -11,7 +11,8 @@ namespace ddmesh {
 // disk, a folder that went away), leaving no temporary behind.
 void write_file_atomic(const std::string& path, std::string_view content);
 
-// Appends one line (a '\n' is added) to `path`, checking the write.
+// Appends one line (a '\n' is added) to `path`, checking the write; a failed write is
+// cut off again, so the file keeps whole lines only.
 void append_line(const std::string& path, std::string_view line);
 
 }  // namespace ddmesh

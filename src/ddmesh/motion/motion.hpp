@@ -45,6 +45,12 @@ class Motion {
   // Moves the points of input.frame to those of frame input.index. It may drop points and
   // add new ones, and must keep every other attribute of a point it keeps.
   virtual MovedPoints advance(const MotionInput& input) = 0;
+  // The motion's own state (a random generator's, say) as bytes, kept in every checkpoint: a
+  // motion whose advance() depends on more than its input and its parameters saves that here
+  // and takes it back in restore_state(), so that a resumed run gives the same frames. The
+  // built-in motions keep none. restore_state throws InputError on bytes it cannot read.
+  virtual std::string save_state() const { return {}; }
+  virtual void restore_state(const std::string& /*state*/) {}
 };
 
 // Makes a motion from the scene and its "motion" JSON (read with `params`, which names the
