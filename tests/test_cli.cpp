@@ -741,3 +741,43 @@ TEST(Cli, EveryBadInputInTheCorpusIsRefusedCleanly) {
     if (e.path().extension() == ".json")
       EXPECT_TRUE(listed.count(e.path().filename().string())) << e.path();
 }
+
+// The soak of issue 7: 1000 frames of the built-in weathering cube. Every surface stays
+// closed (one sphere-like piece), the sampling density stays within the resampling bound
+// (25% of frame 0's), the point count does not grow, and neither does the memory.
+TEST(Soak, AThousandFramesOfWeatheringStayBounded) {
+  const fs::path out = temp_dir("soak") / "run";
+  const Result r =
+      run("run cube_weathering --frames 1000 --every 1000 --checkpoint-every 0 "
+          "--threads 2 --quiet --out " +
+          out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto rows = metrics_of(out);
+  ASSERT_EQ(rows.size(), 1001u);
+  const auto& first = rows[0]["materials"]["1"];
+  const double density0 = first["vertices"].get<double>() / first["area"].get<double>();
+  size_t early_points = 0, late_points = 0, early_memory = 0, late_memory = 0;
+  for (int f = 0; f <= 1000; ++f) {
+    const auto& m = rows[f]["materials"]["1"];
+    ASSERT_TRUE(m["closed"].get<bool>()) << "frame " << f;
+    ASSERT_EQ(m["components"], 1) << "frame " << f;
+    ASSERT_EQ(m["euler_characteristic"], 2) << "frame " << f;
+    const double density = m["vertices"].get<double>() / m["area"].get<double>();
+    ASSERT_NEAR(density / density0, 1.0, 0.25) << "frame " << f;
+    ASSERT_NEAR(m["volume"].get<double>(), first["volume"].get<double>(),
+                0.05 * first["volume"].get<double>())
+        << "frame " << f;
+    const size_t points = rows[f]["vertices"], memory = rows[f]["resident_bytes"];
+    if (f >= 100 && f <= 200) early_points = std::max(early_points, points);
+    if (f >= 900) late_points = std::max(late_points, points);
+    if (f >= 50 && f <= 150) early_memory = std::max(early_memory, memory);
+    if (f >= 500) late_memory = std::max(late_memory, memory);
+  }
+  EXPECT_LE(late_points, early_points * 105 / 100);
+  EXPECT_GT(early_memory, 0u);
+#if !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer's quarantine grows the memory by design
+  EXPECT_LE(late_memory, early_memory * 11 / 10 + (2 << 20));
+#endif
+  std::printf("soak: %zu points at frames 100-200, %zu at 900-1000; %.1f MiB, %.1f MiB\n",
+              early_points, late_points, early_memory / 1048576.0, late_memory / 1048576.0);
+}

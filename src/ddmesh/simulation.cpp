@@ -76,6 +76,14 @@ void check_moved(const MovedPoints& m) {
     throw std::logic_error("motion returned the same point id twice");
 }
 
+// The process's resident set (Linux: /proc/self/statm), 0 where it cannot be read.
+size_t resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  size_t pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0;
+  return pages_resident * size_t(sysconf(_SC_PAGESIZE));
+}
+
 }  // namespace
 
 nlohmann::json FrameMetrics::to_json() const {
@@ -118,6 +126,7 @@ nlohmann::json FrameMetrics::to_json() const {
       {"border_vertices", border_vertices},
       {"floaters", floaters},
       {"shared", shared},
+      {"resident_bytes", resident_bytes},
       {"materials", mats}};
   if (identity_drift >= 0) j["identity_drift"] = identity_drift;
   return j;
@@ -208,6 +217,7 @@ FrameMetrics Simulation::measure() {
     m.floaters += c == VertexClass::kFloater;
   }
   for (uint8_t f : frame_.points.flags) m.shared += (f & kShared) != 0;
+  m.resident_bytes = resident_bytes();
   m.timings.surface = clock.lap();
   return m;
 }

@@ -36,6 +36,7 @@ struct FrameMetrics {
   ResampleStats resample;
   size_t repaired_cells = 0;  // cells relabeled by repair_nonmanifold_edges
   size_t border_vertices = 0, floaters = 0, shared = 0;
+  size_t resident_bytes = 0;  // the process's resident memory after the frame (0: unknown)
   std::map<Label, MaterialStats> materials;
   double identity_drift = -1;  // frame 0: share of cells relabeled differently by the
                                // identity motion; -1 elsewhere (not measured)
