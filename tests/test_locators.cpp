@@ -192,11 +192,13 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
   for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "cgal"}) {
     auto locator = make_locator(name);
     locator->build(t.points, t.mesh);
-    RelabelStats s1, s2;
+    RelabelStats s1, s2, s4;
     EXPECT_EQ(relabel(*locator, labels, q, near, 1, &s1), expected) << name;
     EXPECT_EQ(relabel(*locator, labels, q, near, 2, &s2), expected) << name << ", 2 threads";
+    EXPECT_EQ(relabel(*locator, labels, q, near, 4, &s4), expected) << name << ", 4 threads";
     EXPECT_EQ(s1.outside, sb.outside) << name;
     EXPECT_EQ(s1.inside_tests, s2.inside_tests) << name;
+    EXPECT_EQ(s1.inside_tests, s4.inside_tests) << name;
   }
 }
 
