@@ -1,6 +1,7 @@
 #include "ddmesh/delaunay.hpp"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -16,9 +17,11 @@ namespace ddmesh {
 namespace {
 
 // Inserts the points (spatially sorted, each with its index as info) and extracts the
-// finite cells, numbering them in the cells' info.
+// finite cells, numbering them by their lowest vertex (and CGAL's order among those), so
+// that cells close in space are close in memory when the points are (spatially_ordered).
+// With keep_infos, the cells' infos are renumbered to match.
 template <typename Delaunay>
-Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions) {
+Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions, bool keep_infos) {
   std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
   input.reserve(positions.size());
   for (size_t i = 0; i < positions.size(); ++i)
@@ -49,16 +52,34 @@ Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions)
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
     c->info() = dt.is_infinite(c) ? -1 : n++;
 
-  TetMesh& mesh = out.mesh;
-  mesh.cells.resize(n);
-  mesh.neighbors.resize(n);
+  std::vector<std::array<uint32_t, 4>> cells(n);
+  std::vector<std::array<int32_t, 4>> neighbors(n);
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     const int32_t id = c->info();
     for (int i = 0; i < 4; ++i) {
-      mesh.cells[id][i] = c->vertex(i)->info();
-      mesh.neighbors[id][i] = c->neighbor(i)->info();
+      cells[id][i] = c->vertex(i)->info();
+      neighbors[id][i] = c->neighbor(i)->info();
     }
   }
+  // Counting sort by lowest vertex: renumbered[c] is cell c's place.
+  std::vector<int32_t> start(out.kept.size() + 1, 0);
+  for (const auto& t : cells) ++start[*std::min_element(t.begin(), t.end()) + 1];
+  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<int32_t> renumbered(n);
+  for (int32_t c = 0; c < n; ++c)
+    renumbered[c] = start[*std::min_element(cells[c].begin(), cells[c].end())]++;
+  TetMesh& mesh = out.mesh;
+  mesh.cells.resize(n);
+  mesh.neighbors.resize(n);
+  for (int32_t c = 0; c < n; ++c) {
+    const int32_t to = renumbered[c];
+    mesh.cells[to] = cells[c];
+    for (int i = 0; i < 4; ++i)
+      mesh.neighbors[to][i] = neighbors[c][i] < 0 ? -1 : renumbered[neighbors[c][i]];
+  }
+  if (keep_infos)
+    for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+      c->info() = renumbered[c->info()];
   return out;
 }
 
@@ -68,10 +89,10 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
                                            bool keep_triangulation) {
   if (!keep_triangulation) {
     cgal::CompactDelaunay dt;
-    return triangulate(dt, positions);
+    return triangulate(dt, positions, false);
   }
   auto kept = std::make_shared<CgalTriangulation>();
-  Tetrahedralization out = triangulate(kept->dt, positions);
+  Tetrahedralization out = triangulate(kept->dt, positions, true);
   out.mesh.triangulation = std::move(kept);
   return out;
 }
@@ -88,7 +109,7 @@ Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& pos
   cgal::ParallelDelaunay::Lock_data_structure locks(
       CGAL::Bbox_3(lo.x, lo.y, lo.z, hi.x, hi.y, hi.z), lock_grid);
   cgal::ParallelDelaunay dt(&locks);
-  return triangulate(dt, positions);
+  return triangulate(dt, positions, false);
 #else
   (void)positions, (void)threads, (void)lock_grid;
   throw std::runtime_error("ddmesh was built without TBB: no parallel triangulation");

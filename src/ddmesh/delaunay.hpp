@@ -16,10 +16,12 @@ struct Tetrahedralization {
 
 // Delaunay tetrahedralization of the positions (CGAL Delaunay_triangulation_3 over
 // Exact_predicates_inexact_constructions_kernel). Only finite cells are returned, positively
-// oriented, with their face neighbors. Labels are left empty. With keep_triangulation, the
-// triangulation is built with CGAL's Delaunay hierarchy (Fast_location) and kept in
-// mesh.triangulation, its vertex and cell infos holding the mesh's indices.
-// Throws InputError when the points do not span 3D (fewer than 4 points, or all coplanar).
+// oriented, with their face neighbors, numbered by their lowest vertex (CGAL's order among
+// cells of the same one): with spatially ordered points, cells close in space are close in
+// memory, which makes every locator's walks and lookups cheaper. Labels are left empty. With
+// keep_triangulation, the triangulation is built with CGAL's Delaunay hierarchy (Fast_location) and
+// kept in mesh.triangulation, its vertex and cell infos holding the mesh's indices. Throws
+// InputError when the points do not span 3D (fewer than 4 points, or all coplanar).
 Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
                                            bool keep_triangulation = false);
 

@@ -1,5 +1,6 @@
 #include "ddmesh/shapes/sampling.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -74,7 +75,33 @@ PointSet sample_scene(const Scene& scene) {
         else
           points.push_back(p, points.size(), inside, kInteriorLattice);  // moves with it
       }
-  return points;
+  return spatially_ordered(std::move(points));
+}
+
+PointSet spatially_ordered(PointSet points) {
+  const size_t n = points.size();
+  Vec3 lo = n ? points.positions[0] : Vec3{}, hi = lo;
+  for (const Vec3& p : points.positions) lo = min(lo, p), hi = max(hi, p);
+  // Morton key: the bits of the three 21-bit grid coordinates interleaved.
+  auto key = [&](Vec3 p) {
+    uint64_t k = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double extent = hi[a] - lo[a];
+      const double t = extent > 0 ? (p[a] - lo[a]) / extent * double(1 << 21) : 0;
+      const uint64_t c = std::min<uint64_t>(uint64_t(std::max(t, 0.0)), (1u << 21) - 1);
+      for (int b = 0; b < 21; ++b) k |= ((c >> b) & 1) << (3 * b + a);
+    }
+    return k;
+  };
+  std::vector<std::pair<uint64_t, uint32_t>> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = {key(points.positions[i]), uint32_t(i)};
+  std::sort(order.begin(), order.end());
+  PointSet out;
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t v = order[i].second;
+    out.push_back(points.positions[v], i, points.object[v], points.flags[v], points.durability[v]);
+  }
+  return out;
 }
 
 std::vector<Label> label_from_solids(const std::vector<Vec3>& positions, const TetMesh& mesh,

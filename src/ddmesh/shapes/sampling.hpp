@@ -14,9 +14,15 @@ namespace ddmesh {
 // curved surfaces are moved along the normal by a seeded 1e-3 h, which breaks the
 // cosphericity that slows Delaunay down. Then a lattice of air points, spacing
 // scene.lattice_spacing * h, over scene.domain_box(), with the points closer than half a lattice
-// spacing to an object, or inside one, left out. Ids are 0..#V-1; object is the index of the
-// sampled object, -1 for lattice points.
+// spacing to an object, or inside one, left out. The points come spatially_ordered; ids are
+// 0..#V-1 in that order; object is the index of the sampled object, -1 for lattice points.
 PointSet sample_scene(const Scene& scene);
+
+// The points in Morton (Z-curve) order over their bounding box, ids renumbered 0..#V-1: points
+// close in space are close in memory, and so are the cells that delaunay_tetrahedralize
+// numbers by their lowest vertex. A motion keeps the order (new points go last), so it stays
+// spatial over a run, and walks through the mesh touch memory that is near.
+PointSet spatially_ordered(PointSet points);
 
 // How close to an object's surface an air lattice point may be: half a lattice spacing.
 inline double lattice_clearance(const Scene& scene) {
