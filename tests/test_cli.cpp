@@ -458,8 +458,8 @@ TEST(Cli, OutputsDoNotDependOnThreadsOrLocator) {
   const fs::path d = temp_dir("determinism");
   std::ofstream(d / "scene.json") << kGoodScene;
   const std::vector<std::string> variants = {
-      "--threads 1 --locator walk", "--threads 2 --locator walk", "--threads 3 --locator grid",
-      "--threads 2 --locator cgal"};
+      "--threads 1 --locator walk", "--threads 2 --locator walk",  "--threads 4 --locator walk",
+      "--threads 3 --locator grid", "--threads 4 --locator grid+", "--threads 2 --locator cgal"};
   for (size_t i = 0; i < variants.size(); ++i)
     ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --format ply,vtu --quiet " +
                   variants[i] + " --out " + (d / std::to_string(i)).string())
