@@ -248,6 +248,38 @@ TEST(Meshes, AThinPartThatBreaksIsReported) {
   EXPECT_NE(r.output.find("warning: material 1: the initial surface has Euler characteristic"),
             std::string::npos)
       << r.output;
+  // and says where: a sample of the blade left off the surface.
+  EXPECT_NE(r.output.find(" near ("), std::string::npos) << r.output;
   const auto run_json = nlohmann::json::parse(std::ifstream(d / "out" / "run.json"));
   EXPECT_EQ(run_json.at("warnings").size(), 1u);
+}
+
+// Two cubes in one file that overlap: faces intersect. Accepted only when the scene allows
+// it, and then the overlap is inside (winding number 2), where the parity of ray crossings
+// would call it outside.
+TEST(Meshes, TheOverlapOfASelfIntersectingMeshIsInside) {
+  const fs::path d = temp_dir("mesh_overlap");
+  std::ofstream off(d / "two_cubes.off");
+  off << "OFF\n16 12 0\n";
+  for (double shift : {0.0, 0.5})
+    for (int k = 0; k < 8; ++k)
+      off << (k & 1) + shift << " " << ((k >> 1) & 1) + 0.5 * shift << " " << ((k >> 2) & 1)
+          << "\n";
+  // Each cube's six faces as quads, outward (vertex k has x = bit 0, y = bit 1, z = bit 2).
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int base : {0, 8})
+    for (const auto& q : quads)
+      off << "4 " << q[0] + base << " " << q[1] + base << " " << q[2] + base << " " << q[3] + base
+          << "\n";
+  off.close();
+  EXPECT_NE(check_mesh((d / "two_cubes.off").string()).problem.find("self-intersecting"),
+            std::string::npos);
+  const auto solid =
+      make_mesh_solid((d / "two_cubes.off").string(), std::nullopt, Transform{}, true);
+  EXPECT_LT(solid->signed_distance({0.75, 0.5, 0.5}), 0);  // in both cubes
+  EXPECT_LT(solid->signed_distance({0.2, 0.2, 0.5}), 0);   // in the first only
+  EXPECT_LT(solid->signed_distance({1.3, 0.9, 0.5}), 0);   // in the second only
+  EXPECT_GT(solid->signed_distance({1.3, 0.2, 0.5}), 0);   // in neither
+  EXPECT_GT(solid->signed_distance({0.75, 0.5, 1.5}), 0);  // above both
 }

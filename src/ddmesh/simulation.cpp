@@ -132,6 +132,43 @@ nlohmann::json FrameMetrics::to_json() const {
   return j;
 }
 
+std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
+                                     const std::vector<MaterialSurface>& surfaces,
+                                     const std::map<Label, MaterialStats>& stats, size_t object) {
+  const Label material = scene.objects[object].material;
+  for (size_t o = 0; o < scene.objects.size(); ++o)
+    if (o != object && scene.objects[o].material == material) return {};
+  const auto st = stats.find(material);
+  const auto surface =
+      std::find_if(surfaces.begin(), surfaces.end(),
+                   [&](const MaterialSurface& s) { return s.material == material; });
+  std::vector<uint8_t> on_surface(f.points.size(), 0);
+  if (surface != surfaces.end())
+    for (uint32_t v : surface->vertices) on_surface[v] = 1;
+  const bool faithful =
+      st != stats.end() && st->second.closed &&
+      st->second.euler_characteristic == scene.objects[object].solid->euler_characteristic();
+  // A sample is buried, and rightly off the surface, when the solid is on all six sides of
+  // it (a face of a self-intersecting mesh inside another part of it).
+  const Solid& solid = *scene.objects[object].solid;
+  const double e = 0.25 * scene.spacing;
+  auto buried = [&](Vec3 p) {
+    for (int a = 0; a < 3; ++a)
+      for (double s : {-e, e}) {
+        Vec3 q = p;
+        q[a] += s;
+        if (solid.signed_distance(q) >= 0) return false;
+      }
+    return true;
+  };
+  std::vector<Vec3> lost;
+  for (size_t v = 0; !faithful && v < f.points.size(); ++v)
+    if (f.points.object[v] == int32_t(object) && f.points.flags[v] == 0 && !on_surface[v] &&
+        !buried(f.points.positions[v]))
+      lost.push_back(f.points.positions[v]);
+  return lost;
+}
+
 Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
   Frame f;
   f.points = sample_scene(scene);
@@ -623,14 +660,25 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
       }
       // With one object of the material, its topology is known: compare.
       const SceneObject* only = nullptr;
-      size_t count = 0;
-      for (const auto& o : scene.objects)
-        if (o.material == material) only = (++count == 1) ? &o : nullptr;
-      if (only && st.euler_characteristic != only->solid->euler_characteristic())
+      size_t count = 0, index = 0;
+      for (size_t o = 0; o < scene.objects.size(); ++o)
+        if (scene.objects[o].material == material) {
+          only = (++count == 1) ? &scene.objects[o] : nullptr;
+          index = o;
+        }
+      if (only && st.euler_characteristic != only->solid->euler_characteristic()) {
+        // Where: a sample the broken part left off the surface.
+        const auto lost =
+            unfaithful_samples(scene, sim->frame(), sim->surfaces(), m0.materials, index);
+        char where[120] = "";
+        if (!lost.empty())
+          std::snprintf(where, sizeof where, " near (%.4g, %.4g, %.4g)", lost[0].x, lost[0].y,
+                        lost[0].z);
         warn(name + ": the initial surface has Euler characteristic " +
              std::to_string(st.euler_characteristic) + " in " + std::to_string(st.components) +
-             " pieces, its object " + std::to_string(only->solid->euler_characteristic()) +
+             " pieces, its object " + std::to_string(only->solid->euler_characteristic()) + where +
              too_thin);
+      }
     }
     run["warnings"] = warnings;
     finish_frame(m0);

@@ -43,10 +43,19 @@ struct FrameMetrics {
   nlohmann::json to_json() const;
 };
 
-// Frame 0: sample the scene, tetrahedralize, label from the solids. keep_triangulation keeps
-// CGAL's triangulation with the mesh, for the `cgal` locator.
+// Frame 0: sample the scene, tetrahedralize, label from the solids, repair. keep_triangulation
+// keeps CGAL's triangulation with the mesh, for the `cgal` locator.
 // Throws InputError when the samples do not make a 3D mesh.
 Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = false);
+
+// The samples of object `object` that are not on its material's labeled surface, when that
+// surface is not faithful (not closed, or not the object's Euler characteristic) and the
+// object is its material's only one, leaving out samples with the solid on all sides (on a
+// face of a self-intersecting mesh inside another part of it): where a part too thin for the
+// spacing broke. Empty otherwise.
+std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& frame,
+                                     const std::vector<MaterialSurface>& surfaces,
+                                     const std::map<Label, MaterialStats>& stats, size_t object);
 
 // Runs the frame loop over a frame, one step at a time.
 class Simulation {

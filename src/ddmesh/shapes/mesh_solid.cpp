@@ -16,6 +16,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -326,7 +327,8 @@ class MeshSolid final : public Solid {
         mesh_(std::move(mesh)),
         volume_(report.volume),
         area_(report.area),
-        euler_(2 * (int64_t(report.components) - report.genus)) {
+        euler_(2 * (int64_t(report.components) - report.genus)),
+        winding_(report.self_intersections > 0) {
     tree_.insert(faces(mesh_).first, faces(mesh_).second, mesh_);
     tree_.accelerate_distance_queries();
     side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(tree_);
@@ -365,8 +367,46 @@ class MeshSolid final : public Solid {
   double local_signed_distance(Vec3 p) const override {
     const K::Point_3 q(p.x, p.y, p.z);
     const double d = std::sqrt(tree_.squared_distance(q));
-    return (*side_)(q) == CGAL::ON_BOUNDED_SIDE ? -d : d;
+    const bool inside = winding_ ? winding_number(p) != 0 : (*side_)(q) == CGAL::ON_BOUNDED_SIDE;
+    return inside ? -d : d;
   }
+  // The winding number of the (outward oriented) surface around p: the crossings of a ray
+  // from p, each +1 where the ray leaves through a face and -1 where it enters. It is the
+  // inside test of a self-intersecting mesh, where the parity of crossings (Side_of_
+  // triangle_mesh) would call the overlap of two parts outside. A ray that passes closer
+  // than 1e-9 of a face's size to an edge is not trusted; the next direction is tried.
+  int winding_number(Vec3 p) const {
+    static constexpr std::array<std::array<double, 3>, 4> kDirections = {{{0.5773, 0.5774, 0.5773},
+                                                                          {-0.2673, 0.8018, 0.5345},
+                                                                          {0.8165, -0.4082, 0.4082},
+                                                                          {-0.6, -0.48, 0.64}}};
+    for (const auto& dir : kDirections) {
+      const Vec3 d{dir[0], dir[1], dir[2]};
+      const K::Ray_3 ray(K::Point_3(p.x, p.y, p.z), K::Vector_3(d.x, d.y, d.z));
+      std::vector<Tree::Primitive_id> hit;
+      tree_.all_intersected_primitives(ray, std::back_inserter(hit));
+      int winding = 0;
+      bool trusted = true;
+      for (auto f : hit) {
+        const auto h = mesh_.halfedge(f);
+        const Vec3 a = vec(mesh_.point(mesh_.source(h))), b = vec(mesh_.point(mesh_.target(h))),
+                   c = vec(mesh_.point(mesh_.target(mesh_.next(h))));
+        // Moeller-Trumbore: the ray's crossing in barycentric coordinates (u, v).
+        const Vec3 e1 = b - a, e2 = c - a, s = cross(d, e2);
+        const double det = dot(e1, s);
+        const Vec3 t = p - a, r = cross(t, e1);
+        const double u = dot(t, s) / det, v = dot(d, r) / det, w = 1 - u - v;
+        if (!(std::fabs(det) > 1e-12 * dot(e1, e1)) || std::min({u, v, w}) < 1e-9) {
+          trusted = false;
+          break;
+        }
+        winding += det > 0 ? -1 : 1;  // det > 0: the ray enters against the outward normal
+      }
+      if (trusted) return winding;
+    }
+    return (*side_)(K::Point_3(p.x, p.y, p.z)) == CGAL::ON_BOUNDED_SIDE ? 1 : 0;
+  }
+
   double local_area() const override { return area_; }
   double local_volume() const override { return volume_; }
   Vec3 local_half_extent() const override { return e_; }
@@ -391,6 +431,7 @@ class MeshSolid final : public Solid {
   std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> side_;
   double volume_, area_;
   int64_t euler_;
+  bool winding_;  // self-intersecting: inside where the winding number is not 0
   Vec3 e_;
   std::vector<Mesh::Face_index> triangles_;
   std::vector<double> cumulative_;  // running sums of the triangles' areas

@@ -33,7 +33,8 @@ MeshReport check_mesh(const std::string& path);
 
 // The solid bounded by the mesh in `path`, which check_mesh must accept (else InputError
 // with its problem), or, with allow_self_intersections, accept but for intersecting faces
-// (inside tests near them follow the parity of ray crossings). With `fit`, the mesh is first
+// (the inside of such a mesh is where its winding number is not 0, so that where two parts
+// overlap is inside). With `fit`, the mesh is first
 // centered and scaled uniformly so that its bounding box's largest side is `fit`. Inside tests use
 // CGAL's Side_of_triangle_mesh over an AABB tree, distances the same tree; sharp edges are sampled
 // as features.
