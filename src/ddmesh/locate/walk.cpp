@@ -60,6 +60,65 @@ WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3
   return {-1, cell};
 }
 
+namespace {
+
+// Where one interleaved walk is: its query, its cell, the cell it came from, and, once the
+// cell's vertices and neighbors are read, those.
+struct Lane {
+  int64_t query = -1;  // -1: the lane is idle
+  Vec3 q;
+  int32_t cell = -1, from = -1;
+  bool read = false;
+  std::array<uint32_t, 4> v;
+  std::array<int32_t, 4> nb;
+  size_t visited = 0;
+};
+
+constexpr int kLanes = 16;
+constexpr int32_t kWalking = -2;
+
+// Starts a lane's walk to q from `cell`, prefetching the cell for the lane's next turn.
+inline void start_walk(Lane& lane, int64_t query, Vec3 q, int32_t cell, const TetMesh& mesh) {
+  lane.query = query;
+  lane.q = q;
+  lane.cell = cell;
+  lane.from = -1;
+  lane.read = false;
+  lane.visited = 0;
+  __builtin_prefetch(&mesh.cells[cell]);
+  __builtin_prefetch(&mesh.neighbors[cell]);
+}
+
+// One turn of an interleaved walk: read the lane's cell and prefetch its corners, or test the
+// cell and step on, prefetching the next one. Returns kWalking, or where the walk ended: the
+// cell containing the query, -1 outside the hull (lane.cell is then the last cell visited).
+inline int32_t turn(Lane& lane, const std::vector<Vec3>& P, const TetMesh& mesh,
+                    LocateCounters& counters) {
+  if (!lane.read) {
+    lane.v = mesh.cells[lane.cell];
+    lane.nb = mesh.neighbors[lane.cell];
+    for (uint32_t k : lane.v) __builtin_prefetch(&P[k]);
+    lane.read = true;
+    return kWalking;
+  }
+  if (++lane.visited > mesh.size())  // not a Delaunay mesh: the plain walk decides
+    return visibility_walk(P, mesh, lane.q, lane.cell, counters).cell;
+  ++counters.inside_tests;
+  const int exit = exit_face({P[lane.v[0]], P[lane.v[1]], P[lane.v[2]], P[lane.v[3]]}, lane.nb,
+                             lane.from, lane.q);
+  if (exit < 0) return lane.cell;
+  if (lane.nb[exit] < 0) return -1;
+  lane.from = lane.cell;
+  lane.cell = lane.nb[exit];
+  lane.read = false;
+  ++counters.walk_steps;
+  __builtin_prefetch(&mesh.cells[lane.cell]);
+  __builtin_prefetch(&mesh.neighbors[lane.cell]);
+  return kWalking;
+}
+
+}  // namespace
+
 void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   positions_ = &positions;
   mesh_ = &mesh;
@@ -78,7 +137,8 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
                        "the walk's seed grid of " + std::to_string(grid_.cell_count()) + " cells");
   // Seed each grid cell with the mesh cell containing its center, walking from the seed of
   // the grid cell before it: first down the x = 0 column of every row, then along the rows
-  // in parallel. Each walk is short, as consecutive centers are one grid cell apart.
+  // in parallel, kLanes rows at a time with their walks interleaved (see locate_all). Each
+  // walk is short, as consecutive centers are one grid cell apart.
   const auto& res = grid_.res;
   seeds_.assign(size_t(grid_.cell_count()), 0);
   LocateCounters ignored;
@@ -88,14 +148,32 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
       seeds_[grid_.index(0, y, z)] = at =
           visibility_walk(positions, mesh, grid_.center(0, y, z), at, ignored).last;
   const int64_t rows = res[1] * res[2];
-#pragma omp parallel for schedule(dynamic, 16)
-  for (int64_t row = 0; row < rows; ++row) {
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t first = 0; first < rows; first += kLanes) {
     LocateCounters c;
-    const int64_t y = row % res[1], z = row / res[1];
-    int32_t seed = seeds_[grid_.index(0, y, z)];
-    for (int64_t x = 1; x < res[0]; ++x)
-      seeds_[grid_.index(x, y, z)] = seed =
-          visibility_walk(positions, mesh, grid_.center(x, y, z), seed, c).last;
+    std::array<Lane, kLanes> lanes;
+    std::array<int64_t, kLanes> x{}, y{}, z{};
+    for (int k = 0; k < kLanes; ++k) {
+      const int64_t row = first + k;
+      if (row >= rows || res[0] == 1) continue;
+      y[k] = row % res[1], z[k] = row / res[1], x[k] = 1;
+      start_walk(lanes[k], 1, grid_.center(1, y[k], z[k]), seeds_[grid_.index(0, y[k], z[k])],
+                 mesh);
+    }
+    for (bool active = true; active;) {
+      active = false;
+      for (int k = 0; k < kLanes; ++k) {
+        Lane& lane = lanes[k];
+        if (lane.query < 0) continue;
+        active = true;
+        if (turn(lane, positions, mesh, c) == kWalking) continue;
+        seeds_[grid_.index(x[k], y[k], z[k])] = lane.cell;  // inside, or the hull cell nearest
+        if (++x[k] < res[0])
+          start_walk(lane, x[k], grid_.center(x[k], y[k], z[k]), lane.cell, mesh);
+        else
+          lane.query = -1;
+      }
+    }
   }
 }
 
@@ -108,23 +186,6 @@ int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counter
   if (seeds_.empty() || !is_finite(q)) return -1;
   return visibility_walk(*positions_, *mesh_, q, start_cell(q, near_vertex), counters).cell;
 }
-
-namespace {
-
-// Where one interleaved walk is: its query, its cell, the cell it came from, and, once the
-// cell's vertices and neighbors are read, those.
-struct Lane {
-  int64_t query = -1;
-  int32_t cell = -1, from = -1;
-  bool read = false;
-  std::array<uint32_t, 4> v;
-  std::array<int32_t, 4> nb;
-  size_t visited = 0;
-};
-
-constexpr int kLanes = 8;
-
-}  // namespace
 
 std::vector<int32_t> WalkLocator::locate_all(const std::vector<Vec3>& queries,
                                              const std::vector<int32_t>& near, int threads,
@@ -149,47 +210,20 @@ std::vector<int32_t> WalkLocator::locate_all(const std::vector<Vec3>& queries,
         lane.query = -1;
         while (next < end && !is_finite(queries[next])) ++next;
         if (next == end) return;
-        lane.query = next++;
-        lane.cell = start_cell(queries[lane.query], near.empty() ? -1 : near[lane.query]);
-        lane.from = -1;
-        lane.read = false;
-        lane.visited = 0;
-        __builtin_prefetch(&mesh.cells[lane.cell]);
-        __builtin_prefetch(&mesh.neighbors[lane.cell]);
+        const Vec3 q = queries[next];
+        start_walk(lane, next, q, start_cell(q, near.empty() ? -1 : near[next]), mesh);
+        ++next;
       };
       for (Lane& lane : lanes) take(lane);
-      for (int active = kLanes; active > 0;) {
-        active = 0;
+      for (bool active = true; active;) {
+        active = false;
         for (Lane& lane : lanes) {
           if (lane.query < 0) continue;
-          ++active;
-          if (!lane.read) {  // read the cell and prefetch its corners for the next turn
-            lane.v = mesh.cells[lane.cell];
-            lane.nb = mesh.neighbors[lane.cell];
-            for (uint32_t k : lane.v) __builtin_prefetch(&P[k]);
-            lane.read = true;
-            continue;
-          }
-          const Vec3 q = queries[lane.query];
-          if (++lane.visited > mesh.size()) {  // not a Delaunay mesh: the plain walk decides
-            cells[lane.query] = visibility_walk(P, mesh, q, lane.cell, local).cell;
-            take(lane);
-            continue;
-          }
-          ++local.inside_tests;
-          const int exit = exit_face({P[lane.v[0]], P[lane.v[1]], P[lane.v[2]], P[lane.v[3]]},
-                                     lane.nb, lane.from, q);
-          if (exit < 0 || lane.nb[exit] < 0) {
-            cells[lane.query] = exit < 0 ? lane.cell : -1;
-            take(lane);
-            continue;
-          }
-          lane.from = lane.cell;
-          lane.cell = lane.nb[exit];
-          lane.read = false;
-          ++local.walk_steps;
-          __builtin_prefetch(&mesh.cells[lane.cell]);
-          __builtin_prefetch(&mesh.neighbors[lane.cell]);
+          active = true;
+          const int32_t found = turn(lane, P, mesh, local);
+          if (found == kWalking) continue;
+          cells[lane.query] = found;
+          take(lane);
         }
       }
     }

@@ -37,7 +37,7 @@ class WalkLocator final : public PointLocator {
 
   void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
-  // Walks kLanes queries at once, one step each in turn, prefetching the next cell of each
+  // Walks kLanes (16) queries at once, one step each in turn, prefetching the next cell of each
   // walk: the cache misses of different walks overlap instead of adding up.
   std::vector<int32_t> locate_all(const std::vector<Vec3>& queries,
                                   const std::vector<int32_t>& near, int threads,
