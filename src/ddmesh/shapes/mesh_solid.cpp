@@ -40,7 +40,8 @@ Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
 // What is wrong with an OFF file, or "" when nothing is: ddmesh reads ASCII OFF ("OFF" header,
 // then V F E, V lines of x y z, F lines of n i_1 .. i_n; anything after those on a line, such
-// as colors, is ignored; # comments). Checked before CGAL reads the file: CGAL 5.5's OFF
+// as colors, is ignored; comments are lines that start with #, as CGAL reads a # elsewhere
+// as data). Checked before CGAL reads the file: CGAL 5.5's OFF
 // reader converts face indices such as -1 or 1e30 to unsigned integers and multiplies the
 // header's counts in int (undefined behavior, found by fuzz/fuzz_mesh.cpp), and reserves
 // memory for whatever counts the header claims.
@@ -50,6 +51,17 @@ std::string diagnose_off(const std::string& path) {
   const auto bytes = std::filesystem::file_size(path, ec);
   std::string line;
   long number = 0;
+  while (std::getline(in, line)) {  // first: every # starts its line
+    ++number;
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos && hash != line.find_first_not_of(" \t\r\v\f"))
+      return "line " + std::to_string(number) +
+             ": a # that does not start its line (ddmesh reads comments only on lines of their "
+             "own)";
+  }
+  in.clear();
+  in.seekg(0);
+  number = 0;
   auto next_line = [&](std::vector<std::string>& tokens) {  // the next line with tokens
     while (std::getline(in, line)) {
       ++number;
