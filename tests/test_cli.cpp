@@ -1,6 +1,7 @@
 // The command line end to end: a short run's files, and bad input refused cleanly.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -332,6 +333,25 @@ TEST(Cli, PngFramesArePictures) {
             m["materials"]["1"]["faces"].get<long>() + m["materials"]["2"]["faces"].get<long>());
   EXPECT_EQ(groups, 2);
   EXPECT_LE(max_index, vertices);
+}
+
+// The built-in sphere, centered in its domain: its picture has the sphere in the middle (lit,
+// in its color) and the gray background at the four corners.
+TEST(Cli, APictureOfTheSphereHasItInTheMiddle) {
+  const fs::path out = temp_dir("png_sphere") / "out";
+  const Result r = run("run sphere --frames 0 --format png --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  int w = 0, h = 0;
+  const auto rgb = ddmesh::read_png((out / "png" / "frame_00000.png").string(), w, h);
+  ASSERT_EQ(std::make_pair(w, h), std::make_pair(960, 720));
+  auto pixel = [&](int x, int y) {
+    const uint8_t* p = &rgb[(size_t(y) * w + x) * 3];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  const std::array<int, 3> background{235, 235, 235};
+  for (auto [x, y] : {std::pair{0, 0}, {w - 1, 0}, {0, h - 1}, {w - 1, h - 1}})
+    EXPECT_EQ(pixel(x, y), background) << x << ", " << y;
+  EXPECT_NE(pixel(w / 2, h / 2), background);
 }
 
 TEST(Cli, CutawayPicturesShowTheTetrahedra) {

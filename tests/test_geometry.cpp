@@ -51,12 +51,22 @@ TEST(Geometry, CircumcenterIsEquidistant) {
 
 #include "ddmesh/io/png.hpp"
 
-TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
+namespace {
+
+// One red triangle in the plane y = 0, facing the camera of framing({-1, -1, -1}, {1, 1, 1}).
+ColoredTriangleMesh red_triangle() {
   ColoredTriangleMesh m;
   m.vertices = {{-1, 0, -1}, {1, 0, -1}, {0, 0, 1}};
   m.colors = {{{200, 0, 0}}, {{200, 0, 0}}, {{200, 0, 0}}};
   m.faces = {{0, 1, 2}};
   m.materials = {1};
+  return m;
+}
+
+}  // namespace
+
+TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
+  const ColoredTriangleMesh m = red_triangle();
   const Camera cam = Camera::framing({Vec3{-1, -1, -1}, Vec3{1, 1, 1}}, 200, 150);
   const auto rgb = render(m, cam);
   ASSERT_EQ(rgb.size(), size_t(3 * 200 * 150));
@@ -74,11 +84,7 @@ TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
 }
 
 TEST(Render, OutlinedFacesHaveDarkEdgesAndAColoredMiddle) {
-  ColoredTriangleMesh m;
-  m.vertices = {{-1, 0, -1}, {1, 0, -1}, {0, 0, 1}};
-  m.colors = {{{200, 0, 0}}, {{200, 0, 0}}, {{200, 0, 0}}};
-  m.faces = {{0, 1, 2}};
-  m.materials = {1};
+  const ColoredTriangleMesh m = red_triangle();
   const Camera cam = Camera::framing({Vec3{-1, -1, -1}, Vec3{1, 1, 1}}, 200, 150);
   const auto plain = render(m, cam);
   const auto outlined = render(m, cam, {1});

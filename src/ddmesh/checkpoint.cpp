@@ -35,7 +35,7 @@ class Writer {
   template <typename T>
   void array(const std::vector<T>& v) {
     value(uint64_t(v.size()));
-    bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   std::string& bytes() { return bytes_; }
 
@@ -69,7 +69,7 @@ class Reader {
  private:
   void take(void* out, size_t n) {
     if (n > end_ - at_) fail("truncated");
-    std::memcpy(out, bytes_.data() + at_, n);
+    if (n > 0) std::memcpy(out, bytes_.data() + at_, n);  // an empty array's data() may be null
     at_ += n;
   }
   const std::string& bytes_;

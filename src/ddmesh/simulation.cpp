@@ -138,19 +138,17 @@ std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
   const Label material = scene.objects[object].material;
   for (size_t o = 0; o < scene.objects.size(); ++o)
     if (o != object && scene.objects[o].material == material) return {};
+  const Solid& solid = *scene.objects[object].solid;
   const auto st = stats.find(material);
-  const auto surface =
-      std::find_if(surfaces.begin(), surfaces.end(),
-                   [&](const MaterialSurface& s) { return s.material == material; });
+  if (st != stats.end() && st->second.closed &&
+      st->second.euler_characteristic == solid.euler_characteristic())
+    return {};  // faithful
   std::vector<uint8_t> on_surface(f.points.size(), 0);
-  if (surface != surfaces.end())
-    for (uint32_t v : surface->vertices) on_surface[v] = 1;
-  const bool faithful =
-      st != stats.end() && st->second.closed &&
-      st->second.euler_characteristic == scene.objects[object].solid->euler_characteristic();
+  for (const MaterialSurface& s : surfaces)
+    if (s.material == material)
+      for (uint32_t v : s.vertices) on_surface[v] = 1;
   // A sample is buried, and rightly off the surface, when the solid is on all six sides of
   // it (a face of a self-intersecting mesh inside another part of it).
-  const Solid& solid = *scene.objects[object].solid;
   const double e = 0.25 * scene.spacing;
   auto buried = [&](Vec3 p) {
     for (int a = 0; a < 3; ++a)
@@ -162,7 +160,7 @@ std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
     return true;
   };
   std::vector<Vec3> lost;
-  for (size_t v = 0; !faithful && v < f.points.size(); ++v)
+  for (size_t v = 0; v < f.points.size(); ++v)
     if (f.points.object[v] == int32_t(object) && f.points.flags[v] == 0 && !on_surface[v] &&
         !buried(f.points.positions[v]))
       lost.push_back(f.points.positions[v]);
