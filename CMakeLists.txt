@@ -61,6 +61,7 @@ add_library(ddmesh_lib
   src/ddmesh/relabel.cpp
   src/ddmesh/resample.cpp
   src/ddmesh/scene.cpp
+  src/ddmesh/shapes/delaunay_refinement.cpp
   src/ddmesh/shapes/mesh_solid.cpp
   src/ddmesh/shapes/sampling.cpp
   src/ddmesh/shapes/solid.cpp

@@ -225,6 +225,60 @@ TEST(Meshes, CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing) {
     GTEST_SKIP() << "CGAL's sample meshes are not in data/: run scripts/setup.sh --data";
 }
 
+namespace {
+
+// The first frame's surface stats of one mesh object at spacing h, the mesh's own keys merged in.
+MaterialStats first_surface(const std::string& path, double h, const nlohmann::json& keys) {
+  nlohmann::json object = {{"shape", "mesh"}, {"path", path}, {"material", 1}};
+  object.update(keys);
+  const Scene s = parse_scene({{"spacing", h}, {"domain_margin", 10 * h}, {"objects", {object}}},
+                              path);
+  Simulation sim(initial_frame(s, 2), make_motion(s, path), make_locator("walk"), 2);
+  return sim.measure().materials.at(1);
+}
+
+}  // namespace
+
+// The rotor's blades are thinner than 1% of its size: darts at that spacing break them (the
+// next test), CGAL's Delaunay refinement puts points where they are thin until the surface is
+// a manifold close to the mesh.
+TEST(Meshes, DelaunayRefinementKeepsTheRotorsThinBladesAtOnePercent) {
+  const std::string path = sample_mesh("rotor");
+  if (path.empty()) GTEST_SKIP() << "data/rotor.off is absent: run scripts/setup.sh --data";
+  const MeshReport report = check_mesh(path);
+  ASSERT_TRUE(report.acceptable()) << report.problem;
+  ASSERT_EQ(report.genus, 1);
+  const MaterialStats st = first_surface(path, 0.01, {{"sampling", "delaunay_refinement"}});
+  EXPECT_TRUE(st.manifold()) << st.pinched_vertices << " pinched vertices";
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.euler_characteristic, 0);
+  EXPECT_NEAR(st.volume, report.volume, 0.01 * report.volume);
+}
+
+// CGAL's cow.off intersects itself along the middle of its face: a strip of faces there runs
+// in front of the head, joined to it above and below and 0.01 (1% of the cow) away in between,
+// so the union of its parts, which is the solid, has a tunnel behind the strip: one handle,
+// Euler characteristic 0, although the mesh itself, as a surface, is a sphere.
+TEST(Meshes, TheCowAtOnePercentIsAClosedManifoldWithTheTunnelItsMeshEncloses) {
+  const std::string path = sample_mesh("cow");
+  if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";
+  const auto solid = make_mesh_solid(path, std::nullopt, Transform{}, true);
+  EXPECT_LT(solid->signed_distance({-0.432, 0.1, 0}), 0);  // the strip
+  EXPECT_GT(solid->signed_distance({-0.421, 0.1, 0}), 0);  // the tunnel behind it
+  EXPECT_LT(solid->signed_distance({-0.41, 0.1, 0}), 0);   // the head
+  const MeshReport report = check_mesh(path);
+  ASSERT_GT(report.self_intersections, 0u);
+  EXPECT_EQ(report.genus, 0);
+  const Vec3 size = report.hi - report.lo;
+  const double h = 0.01 * std::max({size.x, size.y, size.z});
+  const MaterialStats st = first_surface(
+      path, h, {{"sampling", "delaunay_refinement"}, {"allow_self_intersections", true}});
+  EXPECT_TRUE(st.manifold()) << st.pinched_vertices << " pinched vertices";
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.euler_characteristic, 0);
+  EXPECT_NEAR(st.volume, report.volume, 0.03 * report.volume);
+}
+
 TEST(Meshes, TheCowIsRefusedForItsSelfIntersections) {
   const std::string path = sample_mesh("cow");
   if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";

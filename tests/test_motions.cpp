@@ -118,6 +118,31 @@ TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
   EXPECT_EQ(stats[1].components, 1);
 }
 
+TEST(SurfaceStats, TwoCellsMeetingAtOneVertexAreClosedButPinched) {
+  std::vector<Vec3> points;
+  Rng rng(3);
+  for (int i = 0; i < 400; ++i) points.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
+  TetMesh mesh = delaunay_tetrahedralize(points).mesh;
+  mesh.labels.assign(mesh.size(), kAir);
+  mesh.labels[0] = 1;
+  auto stats = material_stats(points, mesh, material_surfaces(mesh));
+  EXPECT_TRUE(stats[1].manifold());
+  // Another cell with exactly one vertex of cell 0.
+  size_t other = 0;
+  for (size_t c = 1; c < mesh.size() && !other; ++c) {
+    int shared = 0;
+    for (uint32_t v : mesh.cells[c]) shared += int(std::count(mesh.cells[0].begin(), mesh.cells[0].end(), v));
+    if (shared == 1) other = c;
+  }
+  ASSERT_GT(other, 0u);
+  mesh.labels[other] = 1;
+  stats = material_stats(points, mesh, material_surfaces(mesh));
+  EXPECT_TRUE(stats[1].closed);
+  EXPECT_EQ(stats[1].pinched_vertices, 1);
+  EXPECT_FALSE(stats[1].manifold());
+  EXPECT_EQ(stats[1].components, 2);
+}
+
 TEST(Weathering, NormalizeRoundsACubeIntoASphereKeepingItsVolume) {
   const double h = 0.1;
   Simulation sim = simulation_of(normalize_cube(h));

@@ -19,6 +19,8 @@ enum VertexFlag : uint8_t {
   kLatticePoint = 1,     // a point of the air lattice, not of an object's surface
   kShared = 2,           // came to lie inside another object's material (collision); for good
   kInteriorLattice = 4,  // a point of the optional interior lattice, moving with its object
+  kRefined = 8,          // placed by Delaunay refinement: never merged away (it may be closer than
+                         // h to others because the surface needs it there)
 };
 
 // The points of a frame. All arrays have #V entries.

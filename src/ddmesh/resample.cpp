@@ -77,7 +77,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   stats.inserted = p.size() - before;
 
   // Merge: surface points in order (the frame's, then the new midpoints), each dropped when
-  // one kept before it is closer than merge_below h.
+  // one kept before it is closer than merge_below h; refined points are kept in any case.
   std::vector<uint8_t> keep(p.size(), 1), surface_point(p.size(), 0);
   for (size_t i = 0; i < p.size(); ++i)
     surface_point[i] =
@@ -85,7 +85,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   DiskGrid close(s_.merge_below * h_), kept_surface(s_.floater_distance * h_);
   for (size_t i = 0; i < p.size(); ++i) {
     if (!surface_point[i]) continue;
-    if (close.free(p.positions[i])) {
+    if ((p.flags[i] & kRefined) || close.free(p.positions[i])) {
       close.insert(p.positions[i]);
       kept_surface.insert(p.positions[i]);
     } else {

@@ -92,8 +92,8 @@ nlohmann::json FrameMetrics::to_json() const {
     auto& j = mats[std::to_string(m)] = {
         {"volume", s.volume},         {"area", s.area},
         {"components", s.components}, {"euler_characteristic", s.euler_characteristic},
-        {"closed", s.closed},         {"faces", s.faces},
-        {"vertices", s.vertices}};
+        {"closed", s.closed},         {"pinched_vertices", s.pinched_vertices},
+        {"faces", s.faces},           {"vertices", s.vertices}};
     if (!s.closed && s.faces > 0)  // where to look: an edge not shared by two faces
       j["defect"] = {{"at", {s.defect.x, s.defect.y, s.defect.z}}, {"faces", s.defect_faces}};
   }
@@ -141,7 +141,8 @@ std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
   const Solid& solid = *scene.objects[object].solid;
   const auto st = stats.find(material);
   if (st != stats.end() && st->second.closed &&
-      st->second.euler_characteristic == solid.euler_characteristic())
+      st->second.euler_characteristic == solid.euler_characteristic().value_or(
+                                             st->second.euler_characteristic))
     return {};  // faithful
   std::vector<uint8_t> on_surface(f.points.size(), 0);
   for (const MaterialSurface& s : surfaces)
@@ -161,7 +162,8 @@ std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
   };
   std::vector<Vec3> lost;
   for (size_t v = 0; v < f.points.size(); ++v)
-    if (f.points.object[v] == int32_t(object) && f.points.flags[v] == 0 && !on_surface[v] &&
+    if (f.points.object[v] == int32_t(object) && (f.points.flags[v] & ~kRefined) == 0 &&
+        !on_surface[v] &&
         !buried(f.points.positions[v]))
       lost.push_back(f.points.positions[v]);
   return lost;
@@ -664,7 +666,8 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
           only = (++count == 1) ? &scene.objects[o] : nullptr;
           index = o;
         }
-      if (only && st.euler_characteristic != only->solid->euler_characteristic()) {
+      const auto euler = only ? only->solid->euler_characteristic() : std::nullopt;
+      if (euler && st.euler_characteristic != *euler) {
         // Where: a sample the broken part left off the surface.
         const auto lost =
             unfaithful_samples(scene, sim->frame(), sim->surfaces(), m0.materials, index);
@@ -674,7 +677,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
                         lost[0].z);
         warn(name + ": the initial surface has Euler characteristic " +
              std::to_string(st.euler_characteristic) + " in " + std::to_string(st.components) +
-             " pieces, its object " + std::to_string(only->solid->euler_characteristic()) + where +
+             " pieces, its object " + std::to_string(*euler) + where +
              too_thin);
       }
     }

@@ -265,6 +265,35 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       i = j;
     }
     st.closed = closed && !s.faces.empty();
+    // Fans: around each vertex, its faces joined where they share an edge at the vertex, that
+    // is where their link edges (the edges opposite it) share an end.
+    std::vector<std::array<uint32_t, 3>> links;  // (vertex, link edge's ends)
+    links.reserve(3 * s.faces.size());
+    for (const auto& t : s.faces)
+      for (int k = 0; k < 3; ++k) links.push_back({t[k], t[(k + 1) % 3], t[(k + 2) % 3]});
+    std::sort(links.begin(), links.end());
+    std::vector<uint32_t> ends, fan;
+    for (size_t i = 0; i < links.size();) {
+      size_t j = i;
+      ends.clear();
+      while (j < links.size() && links[j][0] == links[i][0]) {
+        ends.push_back(links[j][1]);
+        ends.push_back(links[j][2]);
+        ++j;
+      }
+      std::sort(ends.begin(), ends.end());
+      ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+      fan.resize(ends.size());
+      std::iota(fan.begin(), fan.end(), 0u);
+      auto at = [&](uint32_t v) {
+        return uint32_t(std::lower_bound(ends.begin(), ends.end(), v) - ends.begin());
+      };
+      for (size_t k = i; k < j; ++k) fan[find_root(fan, at(links[k][1]))] = find_root(fan, at(links[k][2]));
+      int64_t fans = 0;
+      for (uint32_t e = 0; e < fan.size(); ++e) fans += find_root(fan, e) == e;
+      st.pinched_vertices += fans > 1;
+      i = j;
+    }
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
     for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
   }

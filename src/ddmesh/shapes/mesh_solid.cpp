@@ -363,7 +363,10 @@ class MeshSolid final : public Solid {
     }
   }
   bool smooth() const override { return sharp_.empty(); }
-  int64_t euler_characteristic() const override { return euler_; }
+  std::optional<int64_t> euler_characteristic() const override {
+    if (winding_) return std::nullopt;
+    return euler_;
+  }
 
   std::vector<Vec3> feature_points(double spacing) const override {
     std::vector<Vec3> pts;

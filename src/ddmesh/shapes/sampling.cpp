@@ -7,6 +7,7 @@
 #include "ddmesh/disk_grid.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
+#include "ddmesh/shapes/delaunay_refinement.hpp"
 
 namespace ddmesh {
 
@@ -22,13 +23,18 @@ PointSet sample_scene(const Scene& scene) {
   PointSet points;
   Rng rng(mix64(scene.seed));
   DiskGrid disks(h);
-  auto accept = [&](Vec3 p, int32_t object) {
-    points.push_back(p, points.size(), object, 0);
+  auto accept = [&](Vec3 p, int32_t object, uint8_t flags = 0) {
+    points.push_back(p, points.size(), object, flags);
     disks.insert(p);
   };
 
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Solid& solid = *scene.objects[o].solid;
+    if (scene.objects[o].delaunay_refinement) {
+      for (const Vec3& p : delaunay_refinement_points(solid, h, mix64(scene.seed + o)))
+        accept(p, int32_t(o), kRefined);
+      continue;
+    }
     // Sharp features first, at most h apart along their edges: each is kept unless a point
     // lies within h/2 (the same feature of another object), then registered so that the
     // darts keep h away from it.

@@ -101,7 +101,7 @@ class Box final : public Solid {
 class Torus final : public Solid {
  public:
   Torus(double R, double r, Transform t) : Solid(t), R_(R), r_(r) {}
-  int64_t euler_characteristic() const override { return 0; }
+  std::optional<int64_t> euler_characteristic() const override { return 0; }
 
  protected:
   double local_signed_distance(Vec3 p) const override {
@@ -304,7 +304,7 @@ class Gear final : public Solid {
     region_area_ = 0.5 * twice_area - kPi * hole_ * hole_;
   }
   bool smooth() const override { return false; }
-  int64_t euler_characteristic() const override { return 0; }  // the axle hole
+  std::optional<int64_t> euler_characteristic() const override { return 0; }  // the axle hole
 
   std::vector<Vec3> feature_points(double spacing) const override {
     std::vector<Vec3> pts;

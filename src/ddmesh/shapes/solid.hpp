@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,8 +47,10 @@ class Solid {
   virtual std::vector<Vec3> feature_points(double /*spacing*/) const { return {}; }
   // Whether the surface is smooth (curved); smooth surfaces get perturbed samples.
   virtual bool smooth() const { return true; }
-  // V - E + F of the surface: 2 per piece minus 2 per handle (a sphere 2, a torus 0).
-  virtual int64_t euler_characteristic() const { return 2; }
+  // V - E + F of the surface: 2 per piece minus 2 per handle (a sphere 2, a torus 0); none
+  // when unknown (a self-intersecting mesh bounds the union of its parts, whose topology the
+  // mesh's own V - E + F does not tell).
+  virtual std::optional<int64_t> euler_characteristic() const { return 2; }
   const Transform& transform() const { return transform_; }
 
  protected:
