@@ -70,7 +70,8 @@ add_library(ddmesh_lib
   ${DDMESH_SCENES_CPP})
 set_target_properties(ddmesh_lib PROPERTIES OUTPUT_NAME ddmesh)
 target_include_directories(ddmesh_lib PUBLIC src)
-target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}"
+                           DDMESH_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
 target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
 target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX
                                         nlohmann_json::nlohmann_json PNG::PNG)

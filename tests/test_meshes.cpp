@@ -231,8 +231,8 @@ namespace {
 MaterialStats first_surface(const std::string& path, double h, const nlohmann::json& keys) {
   nlohmann::json object = {{"shape", "mesh"}, {"path", path}, {"material", 1}};
   object.update(keys);
-  const Scene s = parse_scene({{"spacing", h}, {"domain_margin", 10 * h}, {"objects", {object}}},
-                              path);
+  const Scene s =
+      parse_scene({{"spacing", h}, {"domain_margin", 10 * h}, {"objects", {object}}}, path);
   Simulation sim(initial_frame(s, 2), make_motion(s, path), make_locator("walk"), 2);
   return sim.measure().materials.at(1);
 }
@@ -255,17 +255,17 @@ TEST(Meshes, DelaunayRefinementKeepsTheRotorsThinBladesAtOnePercent) {
   EXPECT_NEAR(st.volume, report.volume, 0.01 * report.volume);
 }
 
-// CGAL's cow.off intersects itself along the middle of its face: a strip of faces there runs
-// in front of the head, joined to it above and below and 0.01 (1% of the cow) away in between,
-// so the union of its parts, which is the solid, has a tunnel behind the strip: one handle,
-// Euler characteristic 0, although the mesh itself, as a surface, is a sphere.
+// CGAL's cow.off intersects itself where its tail meets its rump, at the root and again lower
+// down; in between the tail hangs 0.01 (1% of the cow) behind the rump. So the union of its
+// parts, which is the solid, has a tunnel between tail and rump: one handle, Euler
+// characteristic 0, although the mesh itself, as a surface, is a sphere.
 TEST(Meshes, TheCowAtOnePercentIsAClosedManifoldWithTheTunnelItsMeshEncloses) {
   const std::string path = sample_mesh("cow");
   if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";
   const auto solid = make_mesh_solid(path, std::nullopt, Transform{}, true);
-  EXPECT_LT(solid->signed_distance({-0.432, 0.1, 0}), 0);  // the strip
-  EXPECT_GT(solid->signed_distance({-0.421, 0.1, 0}), 0);  // the tunnel behind it
-  EXPECT_LT(solid->signed_distance({-0.41, 0.1, 0}), 0);   // the head
+  EXPECT_LT(solid->signed_distance({-0.432, 0.1, 0}), 0);  // the tail
+  EXPECT_GT(solid->signed_distance({-0.421, 0.1, 0}), 0);  // the tunnel
+  EXPECT_LT(solid->signed_distance({-0.41, 0.1, 0}), 0);   // the rump
   const MeshReport report = check_mesh(path);
   ASSERT_GT(report.self_intersections, 0u);
   EXPECT_EQ(report.genus, 0);

@@ -131,7 +131,8 @@ TEST(SurfaceStats, TwoCellsMeetingAtOneVertexAreClosedButPinched) {
   size_t other = 0;
   for (size_t c = 1; c < mesh.size() && !other; ++c) {
     int shared = 0;
-    for (uint32_t v : mesh.cells[c]) shared += int(std::count(mesh.cells[0].begin(), mesh.cells[0].end(), v));
+    for (uint32_t v : mesh.cells[c])
+      shared += int(std::count(mesh.cells[0].begin(), mesh.cells[0].end(), v));
     if (shared == 1) other = c;
   }
   ASSERT_GT(other, 0u);

@@ -43,25 +43,26 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(size.x > 0 && size.y > 0 && size.z > 0)) obj.fail("size", "must be positive");
     out.solid = make_box(size, transform);
   } else if (shape == "torus") {
-    obj.only_keys(
-        {"shape", "material", "color", "transform", "durability", "sampling", "major_radius", "minor_radius"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling",
+                   "major_radius", "minor_radius"});
     const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
     if (!(r < R)) obj.fail("minor_radius", "must be smaller than major_radius");
     out.solid = make_torus(R, r, transform);
   } else if (shape == "capsule") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "length", "radius"});
+    obj.only_keys(
+        {"shape", "material", "color", "transform", "durability", "sampling", "length", "radius"});
     out.solid = make_capsule(obj.positive("length"), obj.positive("radius"), transform);
   } else if (shape == "y") {
-    obj.only_keys(
-        {"shape", "material", "color", "transform", "durability", "sampling", "arm_length", "radius", "blend"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling",
+                   "arm_length", "radius", "blend"});
     const double arm = obj.positive("arm_length", 1.0), r = obj.positive("radius", 0.25);
     const double blend = obj.positive("blend", 0.4 * r);
     if (!(r < arm)) obj.fail("radius", "must be smaller than arm_length");
     if (!(blend < r)) obj.fail("blend", "must be smaller than radius");
     out.solid = make_y(arm, r, blend, transform);
   } else if (shape == "gear") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "teeth", "root_radius",
-                   "tip_radius", "hole_radius", "thickness"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "teeth",
+                   "root_radius", "tip_radius", "hole_radius", "thickness"});
     const int teeth = int(obj.integer("teeth", 12, 3, 1000));
     const double root = obj.positive("root_radius", 0.8), tip = obj.positive("tip_radius", 1.0);
     const double hole = obj.positive("hole_radius", 0.25), thick = obj.positive("thickness", 0.3);
@@ -69,8 +70,8 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (shape == "mesh") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "path", "fit",
-                   "allow_self_intersections"});
+    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "path",
+                   "fit", "allow_self_intersections"});
     std::string path = obj.string("path", "");
     if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
     if (!base_dir.empty() && std::filesystem::path(path).is_relative())
@@ -96,7 +97,8 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   }
   const std::string sampling = obj.string("sampling", "blue_noise");
   if (sampling != "blue_noise" && sampling != "delaunay_refinement")
-    obj.fail("sampling", "unknown sampling '" + sampling + "' (known: blue_noise, delaunay_refinement)");
+    obj.fail("sampling",
+             "unknown sampling '" + sampling + "' (known: blue_noise, delaunay_refinement)");
   out.delaunay_refinement = sampling == "delaunay_refinement";
   out.material = Label(obj.integer("material", 1, 1 << 20));
   out.durability = obj.positive("durability", 1.0);
@@ -262,6 +264,7 @@ Scene load_scene(const std::string& file_or_name) {
   } else if (builtin) {
     text = *builtin;
     origin = "built-in scene " + file_or_name;
+    base_dir = DDMESH_SCENES_DIR;  // its meshes are found where its file was compiled from
   } else {
     throw InputError(file_or_name +
                      ": no such scene file or built-in scene (`ddmesh scenes` lists them)");
@@ -274,7 +277,14 @@ Scene load_scene(const std::string& file_or_name) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(origin + ": not valid JSON: " + e.what());
   }
-  return parse_scene(json, origin, base_dir);
+  try {
+    return parse_scene(json, origin, base_dir);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (builtin && what.find("no such mesh file") != std::string::npos)
+      throw InputError(what + " (CGAL's sample meshes: scripts/setup.sh --data puts them there)");
+    throw;
+  }
 }
 
 }  // namespace ddmesh

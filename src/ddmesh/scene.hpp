@@ -18,7 +18,8 @@ struct SceneObject {
   Label material = 1;
   std::array<double, 3> color{0.8, 0.8, 0.8};  // RGB in [0, 1]
   double durability = 1;                       // how slowly it weathers (motion/weathering.hpp)
-  bool delaunay_refinement = false;  // surface points by Mesh_3 (delaunay_refinement.hpp), not darts
+  bool delaunay_refinement =
+      false;  // surface points by Mesh_3 (delaunay_refinement.hpp), not darts
 };
 
 // How the frame loop keeps the surface sampled (resample.hpp); the scene's "resample".

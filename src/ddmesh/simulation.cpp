@@ -141,8 +141,8 @@ std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
   const Solid& solid = *scene.objects[object].solid;
   const auto st = stats.find(material);
   if (st != stats.end() && st->second.closed &&
-      st->second.euler_characteristic == solid.euler_characteristic().value_or(
-                                             st->second.euler_characteristic))
+      st->second.euler_characteristic ==
+          solid.euler_characteristic().value_or(st->second.euler_characteristic))
     return {};  // faithful
   std::vector<uint8_t> on_surface(f.points.size(), 0);
   for (const MaterialSurface& s : surfaces)
@@ -163,8 +163,7 @@ std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
   std::vector<Vec3> lost;
   for (size_t v = 0; v < f.points.size(); ++v)
     if (f.points.object[v] == int32_t(object) && (f.points.flags[v] & ~kRefined) == 0 &&
-        !on_surface[v] &&
-        !buried(f.points.positions[v]))
+        !on_surface[v] && !buried(f.points.positions[v]))
       lost.push_back(f.points.positions[v]);
   return lost;
 }
@@ -666,8 +665,15 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
           only = (++count == 1) ? &scene.objects[o] : nullptr;
           index = o;
         }
-      const auto euler = only ? only->solid->euler_characteristic() : std::nullopt;
-      if (euler && st.euler_characteristic != *euler) {
+      // (unknown for a self-intersecting mesh: then nothing to compare).
+      const int64_t expected =
+          only ? only->solid->euler_characteristic().value_or(st.euler_characteristic)
+               : st.euler_characteristic;
+      const std::string pinched = st.pinched_vertices
+                                      ? ", " + std::to_string(st.pinched_vertices) +
+                                            " vertices where it pinches (two or more fans of faces)"
+                                      : "";
+      if (st.euler_characteristic != expected) {
         // Where: a sample the broken part left off the surface.
         const auto lost =
             unfaithful_samples(scene, sim->frame(), sim->surfaces(), m0.materials, index);
@@ -677,8 +683,9 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
                         lost[0].z);
         warn(name + ": the initial surface has Euler characteristic " +
              std::to_string(st.euler_characteristic) + " in " + std::to_string(st.components) +
-             " pieces, its object " + std::to_string(*euler) + where +
-             too_thin);
+             " pieces, its object " + std::to_string(expected) + pinched + where + too_thin);
+      } else if (st.pinched_vertices) {
+        warn(name + ": the initial surface is not a manifold" + pinched + too_thin);
       }
     }
     run["warnings"] = warnings;

@@ -288,7 +288,8 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       auto at = [&](uint32_t v) {
         return uint32_t(std::lower_bound(ends.begin(), ends.end(), v) - ends.begin());
       };
-      for (size_t k = i; k < j; ++k) fan[find_root(fan, at(links[k][1]))] = find_root(fan, at(links[k][2]));
+      for (size_t k = i; k < j; ++k)
+        fan[find_root(fan, at(links[k][1]))] = find_root(fan, at(links[k][2]));
       int64_t fans = 0;
       for (uint32_t e = 0; e < fan.size(); ++e) fans += find_root(fan, e) == e;
       st.pinched_vertices += fans > 1;
