@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "../bench/side_by_side.hpp"
 #include "ddmesh/error.hpp"
@@ -18,10 +19,20 @@
 namespace {
 
 int list_scenes() {
+  // From the JSON alone: the meshes some scenes read are loaded (and may be absent) only to run.
   for (const auto& [name, text] : ddmesh::builtin_scenes()) {
-    const auto scene = ddmesh::parse_scene(nlohmann::json::parse(text), name);
-    std::printf("%-16s %zu object%s, spacing %g, %d frames\n", name.c_str(), scene.objects.size(),
-                scene.objects.size() == 1 ? "" : "s", scene.spacing, scene.frames);
+    const auto json = nlohmann::json::parse(text);
+    const size_t objects = json.at("objects").size();
+    std::set<std::string> meshes;
+    for (const auto& o : json.at("objects"))
+      if (o.value("shape", "") == "mesh")
+        meshes.insert(std::filesystem::path(o.at("path").get<std::string>()).filename().string());
+    std::string reads;
+    for (const auto& m : meshes) reads += (reads.empty() ? ", reads " : " ") + m;
+    if (!reads.empty()) reads += " (scripts/setup.sh --data)";
+    std::printf("%-22s %zu object%s, spacing %g, %d frames%s\n", name.c_str(), objects,
+                objects == 1 ? "" : "s", json.value("spacing", 0.0), json.value("frames", 30),
+                reads.c_str());
   }
   return 0;
 }

@@ -279,6 +279,20 @@ TEST(Meshes, TheCowAtOnePercentIsAClosedManifoldWithTheTunnelItsMeshEncloses) {
   EXPECT_NEAR(st.volume, report.volume, 0.03 * report.volume);
 }
 
+// The built-in cow scenes find data/cow.off from any working directory.
+TEST(Meshes, TheBuiltInCowScenesLoadFromAnywhere) {
+  if (sample_mesh("cow").empty())
+    GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";
+  const fs::path here = fs::current_path();
+  fs::current_path(temp_dir("cow_scenes"));
+  for (const char* name : {"cow", "two_cows"}) {
+    const Scene s = load_scene(name);
+    EXPECT_FALSE(s.objects.empty()) << name;
+    for (const auto& o : s.objects) EXPECT_TRUE(o.delaunay_refinement) << name;
+  }
+  fs::current_path(here);
+}
+
 TEST(Meshes, TheCowIsRefusedForItsSelfIntersections) {
   const std::string path = sample_mesh("cow");
   if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";

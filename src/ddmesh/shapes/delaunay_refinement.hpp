@@ -16,7 +16,7 @@ namespace ddmesh {
 // differ, so ddmesh's own labeling of these points has the refinement's surface. It inserts
 // points where the solid is thin or curved until that surface is manifold and close to the
 // solid's, so thin parts survive where darts at spacing h break them. Deterministic (serial,
-// seeded by `seed`); about 20-50 microseconds a point for a mesh solid.
+// seeded by `seed`); CGAL's rotor at spacing 1% of its size: 27 k points in about 4 s.
 std::vector<Vec3> delaunay_refinement_points(const Solid& solid, double spacing, uint64_t seed);
 
 }  // namespace ddmesh

@@ -380,10 +380,12 @@ class MeshSolid final : public Solid {
 
  protected:
   double local_signed_distance(Vec3 p) const override {
-    const K::Point_3 q(p.x, p.y, p.z);
-    const double d = std::sqrt(tree_.squared_distance(q));
-    const bool inside = winding_ ? winding_number(p) != 0 : (*side_)(q) == CGAL::ON_BOUNDED_SIDE;
-    return inside ? -d : d;
+    const double d = std::sqrt(tree_.squared_distance(K::Point_3(p.x, p.y, p.z)));
+    return local_contains(p) ? -d : d;
+  }
+  bool local_contains(Vec3 p) const override {  // without the distance query
+    return winding_ ? winding_number(p) != 0
+                    : (*side_)(K::Point_3(p.x, p.y, p.z)) == CGAL::ON_BOUNDED_SIDE;
   }
   // The winding number of the (outward oriented) surface around p: the crossings of a ray
   // from p, each +1 where the ray leaves through a face and -1 where it enters. It is the

@@ -37,7 +37,7 @@ class Solid {
   double signed_distance(Vec3 world) const {
     return transform_.scale * local_signed_distance(transform_.apply_inverse(world));
   }
-  bool contains(Vec3 world) const { return signed_distance(world) < 0; }
+  bool contains(Vec3 world) const { return local_contains(transform_.apply_inverse(world)); }
   double area() const { return transform_.scale * transform_.scale * local_area(); }
   double volume() const { return std::pow(transform_.scale, 3) * local_volume(); }
   std::array<Vec3, 2> bounding_box() const;  // world axis-aligned bounds
@@ -55,6 +55,8 @@ class Solid {
 
  protected:
   virtual double local_signed_distance(Vec3 p) const = 0;
+  // Whether p is inside; a solid whose sign is cheaper than its distance says so here.
+  virtual bool local_contains(Vec3 p) const { return local_signed_distance(p) < 0; }
   virtual double local_area() const = 0;
   virtual double local_volume() const = 0;
   virtual Vec3 local_half_extent() const = 0;  // local bounds are [-e, e]
