@@ -118,30 +118,49 @@ TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
   EXPECT_EQ(stats[1].components, 1);
 }
 
-TEST(SurfaceStats, TwoCellsMeetingAtOneVertexAreClosedButPinched) {
+TEST(SurfaceRepair, TwoCellsMeetingAtOneVertexArePinchedAndMended) {
   std::vector<Vec3> points;
   Rng rng(3);
   for (int i = 0; i < 400; ++i) points.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
   TetMesh mesh = delaunay_tetrahedralize(points).mesh;
   mesh.labels.assign(mesh.size(), kAir);
-  mesh.labels[0] = 1;
+  std::vector<uint8_t> on_hull(points.size(), 0);
+  for (size_t c = 0; c < mesh.size(); ++c)
+    for (int f = 0; f < 4; ++f)
+      if (mesh.neighbors[c][f] < 0)
+        for (int k = 0; k < 4; ++k)
+          if (k != f) on_hull[mesh.cells[c][k]] = 1;
+  // Two cells with exactly one vertex in common, inside the hull.
+  size_t first = 0, other = 0;
+  for (size_t a = 0; a < mesh.size() && !other; ++a)
+    for (size_t b = a + 1; b < mesh.size() && !other; ++b) {
+      int shared = 0;
+      uint32_t at = 0;
+      for (uint32_t v : mesh.cells[b])
+        if (std::count(mesh.cells[a].begin(), mesh.cells[a].end(), v)) ++shared, at = v;
+      if (shared == 1 && !on_hull[at]) first = a, other = b;
+    }
+  ASSERT_GT(other, 0u);
+  mesh.labels[first] = 1;
   auto stats = material_stats(points, mesh, material_surfaces(mesh));
   EXPECT_TRUE(stats[1].manifold());
-  // Another cell with exactly one vertex of cell 0.
-  size_t other = 0;
-  for (size_t c = 1; c < mesh.size() && !other; ++c) {
-    int shared = 0;
-    for (uint32_t v : mesh.cells[c])
-      shared += int(std::count(mesh.cells[0].begin(), mesh.cells[0].end(), v));
-    if (shared == 1) other = c;
-  }
-  ASSERT_GT(other, 0u);
   mesh.labels[other] = 1;
   stats = material_stats(points, mesh, material_surfaces(mesh));
   EXPECT_TRUE(stats[1].closed);
   EXPECT_EQ(stats[1].pinched_vertices, 1);
   EXPECT_FALSE(stats[1].manifold());
   EXPECT_EQ(stats[1].components, 2);
+  // Mended: the smaller of the two cells, the cheapest piece of the vertex's star, is air.
+  const auto cell_volume = [&](size_t c) {
+    const auto& v = mesh.cells[c];
+    return std::abs(signed_volume({points[v[0]], points[v[1]], points[v[2]], points[v[3]]}));
+  };
+  const size_t smaller = cell_volume(first) < cell_volume(other) ? first : other;
+  EXPECT_EQ(repair_pinched_vertices(points, mesh), 1u);
+  EXPECT_EQ(mesh.labels[smaller], kAir);
+  stats = material_stats(points, mesh, material_surfaces(mesh));
+  EXPECT_TRUE(stats[1].manifold());
+  EXPECT_EQ(stats[1].components, 1);
 }
 
 TEST(Weathering, NormalizeRoundsACubeIntoASphereKeepingItsVolume) {

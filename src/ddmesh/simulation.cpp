@@ -175,7 +175,7 @@ Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
   if (t.kept.size() < f.points.size()) keep_only(f.points, t.kept);
   f.mesh = std::move(t.mesh);
   f.mesh.labels = label_from_solids(f.points.positions, f.mesh, scene.objects, threads);
-  repair_nonmanifold_edges(f.points.positions, f.mesh);
+  repair_surface(f.points.positions, f.mesh);
   return f;
 }
 
@@ -306,7 +306,7 @@ FrameMetrics Simulation::step() {
           : std::vector<int32_t>{};
   tet.mesh.labels = relabel(*locator_, frame_.mesh.labels, queries, near, threads_, &stats);
   t.relabel = clock.lap();
-  const size_t repaired = repair_nonmanifold_edges(moved.points.positions, tet.mesh);
+  const size_t repaired = repair_surface(moved.points.positions, tet.mesh);
   t.repair = clock.lap();
 
   frame_.points = std::move(moved.points);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <tuple>
 
 #include "ddmesh/geometry.hpp"
 
@@ -218,7 +219,137 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
   return x;
 }
 
+// A surface face seen from one of its corners: `key` names the corner (and what else tells
+// surfaces apart), a and b are the ends of the face's edge opposite it (its link edge).
+struct Link {
+  uint64_t key;
+  uint32_t a, b;
+  bool operator<(const Link& o) const { return std::tie(key, a, b) < std::tie(o.key, o.a, o.b); }
+};
+
+// The keys around which the faces form two or more fans: faces that share an edge at the
+// corner share an end of their link edges. Sorts `links`.
+std::vector<uint64_t> pinched_keys(std::vector<Link>& links) {
+  std::sort(links.begin(), links.end());
+  std::vector<uint64_t> out;
+  std::vector<uint32_t> ends, fan;
+  for (size_t i = 0; i < links.size();) {
+    size_t j = i;
+    ends.clear();
+    for (; j < links.size() && links[j].key == links[i].key; ++j) {
+      ends.push_back(links[j].a);
+      ends.push_back(links[j].b);
+    }
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    fan.resize(ends.size());
+    std::iota(fan.begin(), fan.end(), 0u);
+    auto at = [&](uint32_t v) {
+      return uint32_t(std::lower_bound(ends.begin(), ends.end(), v) - ends.begin());
+    };
+    for (size_t k = i; k < j; ++k)
+      fan[find_root(fan, at(links[k].a))] = find_root(fan, at(links[k].b));
+    size_t fans = 0;
+    for (uint32_t e = 0; e < fan.size(); ++e) fans += find_root(fan, e) == e;
+    if (fans > 1) out.push_back(links[i].key);
+    i = j;
+  }
+  return out;
+}
+
 }  // namespace
+
+size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
+  size_t changed = 0;
+  std::vector<uint8_t> touched(mesh.size(), 0);
+  for (int round = 0; round < max_rounds; ++round) {
+    std::vector<Link> links;  // key: vertex << 32 | material
+    for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& t, Label) {
+      for (int k = 0; k < 3; ++k)
+        links.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
+    });
+    const std::vector<uint64_t> pinched = pinched_keys(links);
+    if (pinched.empty()) break;
+    // The star of each pinched vertex (its cells), found in one pass over the cells.
+    std::vector<uint32_t> vertices;
+    for (uint64_t k : pinched) vertices.push_back(uint32_t(k >> 32));
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    std::vector<std::vector<int32_t>> stars(vertices.size());
+    for (size_t c = 0; c < mesh.size(); ++c)
+      for (uint32_t v : mesh.cells[c]) {
+        const auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
+        if (it != vertices.end() && *it == v) stars[it - vertices.begin()].push_back(int32_t(c));
+      }
+    size_t round_changed = 0;
+    for (uint64_t key : pinched) {
+      const uint32_t v = uint32_t(key >> 32);
+      const Label m = Label(uint32_t(key));
+      const auto& star =
+          stars[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()];
+      // Pieces of the star: cells joined across the faces at v when both are m or both not.
+      auto index = [&](int32_t c) {
+        return uint32_t(std::find(star.begin(), star.end(), c) - star.begin());
+      };
+      std::vector<uint32_t> piece(star.size());
+      std::iota(piece.begin(), piece.end(), 0u);
+      bool on_hull = false;
+      for (size_t i = 0; i < star.size(); ++i)
+        for (int f = 0; f < 4; ++f) {
+          if (mesh.cells[star[i]][f] == v) continue;  // the face opposite v
+          const int32_t d = mesh.neighbors[star[i]][f];
+          if (d < 0) {
+            on_hull = true;
+            continue;
+          }
+          if ((mesh.labels[star[i]] == m) == (mesh.labels[d] == m))
+            piece[find_root(piece, index(d))] = find_root(piece, uint32_t(i));
+        }
+      if (on_hull) continue;  // the outside is part of the star: left alone
+      // Relabel the piece of least volume (m to the label across from it, the rest to m):
+      // it merges the pieces around it; a cell relabeled before is not relabeled again.
+      std::vector<double> volume(star.size(), 0.0);
+      size_t m_pieces = 0, other_pieces = 0;
+      for (size_t i = 0; i < star.size(); ++i) {
+        const auto& c = mesh.cells[star[i]];
+        const uint32_t r = find_root(piece, uint32_t(i));
+        volume[r] += touched[star[i]] ? INFINITY
+                                      : std::abs(signed_volume({positions[c[0]], positions[c[1]],
+                                                                positions[c[2]], positions[c[3]]}));
+        if (r == i) (mesh.labels[star[i]] == m ? m_pieces : other_pieces)++;
+      }
+      if (m_pieces < 2 && other_pieces < 2) continue;  // mended by an earlier relabeling
+      size_t cheapest = star.size();
+      for (size_t i = 0; i < star.size(); ++i)
+        if (find_root(piece, uint32_t(i)) == i && std::isfinite(volume[i]) &&
+            (cheapest == star.size() || volume[i] < volume[cheapest]))
+          cheapest = i;
+      if (cheapest == star.size()) continue;
+      Label to = m;  // an m piece takes the label of a cell next to it
+      for (size_t i = 0; i < star.size() && to == m && mesh.labels[star[cheapest]] == m; ++i)
+        if (find_root(piece, uint32_t(i)) == cheapest)
+          for (int f = 0; f < 4; ++f) {
+            const int32_t d = mesh.neighbors[star[i]][f];
+            if (mesh.cells[star[i]][f] != v && mesh.labels[d] != m) to = mesh.labels[d];
+          }
+      for (size_t i = 0; i < star.size(); ++i)
+        if (find_root(piece, uint32_t(i)) == cheapest) {
+          mesh.labels[star[i]] = to;
+          touched[star[i]] = 1;
+          ++round_changed;
+        }
+    }
+    changed += round_changed;
+    if (!round_changed) break;
+  }
+  return changed;
+}
+
+size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh) {
+  size_t changed = repair_nonmanifold_edges(positions, mesh);
+  if (const size_t pinches = repair_pinched_vertices(positions, mesh))
+    changed += pinches + repair_nonmanifold_edges(positions, mesh);
+  return changed;
+}
 
 std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
                                               const TetMesh& mesh,
@@ -265,36 +396,11 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       i = j;
     }
     st.closed = closed && !s.faces.empty();
-    // Fans: around each vertex, its faces joined where they share an edge at the vertex, that
-    // is where their link edges (the edges opposite it) share an end.
-    std::vector<std::array<uint32_t, 3>> links;  // (vertex, link edge's ends)
+    std::vector<Link> links;  // key: the surface's vertex
     links.reserve(3 * s.faces.size());
     for (const auto& t : s.faces)
       for (int k = 0; k < 3; ++k) links.push_back({t[k], t[(k + 1) % 3], t[(k + 2) % 3]});
-    std::sort(links.begin(), links.end());
-    std::vector<uint32_t> ends, fan;
-    for (size_t i = 0; i < links.size();) {
-      size_t j = i;
-      ends.clear();
-      while (j < links.size() && links[j][0] == links[i][0]) {
-        ends.push_back(links[j][1]);
-        ends.push_back(links[j][2]);
-        ++j;
-      }
-      std::sort(ends.begin(), ends.end());
-      ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
-      fan.resize(ends.size());
-      std::iota(fan.begin(), fan.end(), 0u);
-      auto at = [&](uint32_t v) {
-        return uint32_t(std::lower_bound(ends.begin(), ends.end(), v) - ends.begin());
-      };
-      for (size_t k = i; k < j; ++k)
-        fan[find_root(fan, at(links[k][1]))] = find_root(fan, at(links[k][2]));
-      int64_t fans = 0;
-      for (uint32_t e = 0; e < fan.size(); ++e) fans += find_root(fan, e) == e;
-      st.pinched_vertices += fans > 1;
-      i = j;
-    }
+    st.pinched_vertices = int64_t(pinched_keys(links).size());
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
     for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
   }

@@ -68,6 +68,19 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
 size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh,
                                 int max_rounds = 8);
 
+// Where a material's surface pinches at a vertex (its faces there form two or more fans: two
+// parts touching at a point, or a tunnel closing to one), relabels the piece of the vertex's
+// star of least volume, where the star's cells are in pieces joined across the faces at the
+// vertex when both are the material or both are not: a piece of the material takes the label
+// across from it, any other piece the material. No cell is relabeled twice; vertices of the
+// hull are left alone. Repeats while vertices are left, at most `max_rounds` times. Returns
+// the number of cells relabeled.
+size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh,
+                               int max_rounds = 8);
+
+// Both repairs: edges, then vertices, then edges again where mending a vertex broke one.
+size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh);
+
 // Discrete differential geometry of a surface at its vertices (Meyer, Desbrun, Schroeder &
 // Barr 2003): the mean curvature normal K(x_i) = 1/(2 A_i) sum_j (cot a_ij + cot b_ij)(x_i - x_j)
 // over the one-ring, with A_i the vertex's mixed Voronoi area.
