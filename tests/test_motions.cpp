@@ -84,13 +84,23 @@ TEST(Curvature, MeanCurvatureOfASphereIsOneOverItsRadius) {
   EXPECT_EQ(outward, surfaces[0].vertices.size());
 }
 
-TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
-  // Random points; around one interior edge, two cells that share no face become material.
-  std::vector<Vec3> points;
-  Rng rng(7);
+namespace {
+
+// The Delaunay mesh of 400 random points in the unit cube, all air.
+TetMesh random_air_mesh(uint64_t seed, std::vector<Vec3>& points) {
+  Rng rng(seed);
   for (int i = 0; i < 400; ++i) points.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
   TetMesh mesh = delaunay_tetrahedralize(points).mesh;
   mesh.labels.assign(mesh.size(), kAir);
+  return mesh;
+}
+
+}  // namespace
+
+TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
+  // Random points; around one interior edge, two cells that share no face become material.
+  std::vector<Vec3> points;
+  TetMesh mesh = random_air_mesh(7, points);
   bool made = false;
   for (size_t c = 0; c < mesh.size() && !made; ++c) {
     const uint32_t a = mesh.cells[c][0], b = mesh.cells[c][1];
@@ -120,10 +130,7 @@ TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
 
 TEST(SurfaceRepair, TwoCellsMeetingAtOneVertexArePinchedAndMended) {
   std::vector<Vec3> points;
-  Rng rng(3);
-  for (int i = 0; i < 400; ++i) points.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
-  TetMesh mesh = delaunay_tetrahedralize(points).mesh;
-  mesh.labels.assign(mesh.size(), kAir);
+  TetMesh mesh = random_air_mesh(3, points);
   std::vector<uint8_t> on_hull(points.size(), 0);
   for (size_t c = 0; c < mesh.size(); ++c)
     for (int f = 0; f < 4; ++f)
