@@ -646,8 +646,12 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
       std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
       warnings.push_back(w);
     };
+    bool darts = false;  // some object sampled by darts: refinement is the way out
+    for (const auto& o : scene.objects) darts = darts || !o.delaunay_refinement;
     const std::string too_thin =
-        "; a part may be too thin for spacing " + std::to_string(scene.spacing);
+        "; a part may be too thin for spacing " + std::to_string(scene.spacing) +
+        (darts ? " (\"sampling\": \"delaunay_refinement\" samples an object where it is thin)"
+               : "");
     for (const auto& [material, st] : m0.materials) {
       const std::string name = "material " + std::to_string(material);
       if (!st.closed) {
