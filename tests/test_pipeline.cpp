@@ -219,8 +219,14 @@ TEST(InitialMesh, SmoothSurfacesStayWithinOneSpacingOfTheSolid) {
         json{{"shape", "torus"}, {"major_radius", 0.8}, {"minor_radius", 0.3}, {"material", 1}},
         json{{"shape", "capsule"}, {"length", 0.8}, {"radius", 0.3}, {"material", 1}}}) {
     const SurfaceDistances d = surface_distances(scene_of(json::array({object}), h), 2000);
-    EXPECT_LT(d.to_solid, 1.0 * h) << object.dump();
+    EXPECT_LT(d.to_solid, 1.0 * h) << object.dump();  // the bound; measured 0.07-0.12 h
     EXPECT_LT(d.from_solid, 1.0 * h) << object.dump();
+    // Delaunay refinement bounds the distance of its facets' surface centers by h / 10.
+    json refined = object;
+    refined["sampling"] = "delaunay_refinement";
+    const SurfaceDistances r = surface_distances(scene_of(json::array({refined}), h), 2000);
+    EXPECT_LT(r.to_solid, 0.15 * h) << refined.dump();  // measured 0.05-0.10 h
+    EXPECT_LT(r.from_solid, 0.15 * h) << refined.dump();
   }
 }
 
