@@ -198,8 +198,8 @@ int bench_frame(const BenchOptions& o) {
   nlohmann::json results = nlohmann::json::array();
   std::printf("scene %s, spacing %.5g, %d frames a run, median per frame\n", scene.name.c_str(),
               scene.spacing, o.frames);
-  std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion", "remesh",
-              "build", "relabel", "surface", "frame_s", "relabel%");
+  std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion",
+              "remesh", "build", "relabel", "repair", "surface", "frame_s", "relabel%");
   for (int t : o.threads) {
     omp_set_num_threads(t);
     for (const std::string& name : names) {
@@ -216,6 +216,7 @@ int bench_frame(const BenchOptions& o) {
         steps["remesh"].push_back(m.timings.remesh);
         steps["locator_build"].push_back(m.timings.locator_build);
         steps["relabel"].push_back(m.timings.relabel);
+        steps["repair"].push_back(m.timings.repair);
         steps["surface"].push_back(m.timings.surface);
         steps["frame"].push_back(m.timings.total());
       }
@@ -224,10 +225,11 @@ int bench_frame(const BenchOptions& o) {
       const double share = (r["locator_build_s"].get<double>() + r["relabel_s"].get<double>()) /
                            r["frame_s"].get<double>();
       r["relabel_share"] = share;
-      std::printf("%-7s %7d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.1f%%\n", name.c_str(), t,
+      std::printf("%-7s %7d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.1f%%\n", name.c_str(), t,
                   r["motion_s"].get<double>(), r["remesh_s"].get<double>(),
                   r["locator_build_s"].get<double>(), r["relabel_s"].get<double>(),
-                  r["surface_s"].get<double>(), r["frame_s"].get<double>(), 100 * share);
+                  r["repair_s"].get<double>(), r["surface_s"].get<double>(),
+                  r["frame_s"].get<double>(), 100 * share);
       std::fflush(stdout);
       results.push_back(r);
     }

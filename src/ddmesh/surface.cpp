@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <tuple>
 
 #include "ddmesh/geometry.hpp"
 
@@ -222,37 +221,47 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
 // A surface face seen from one of its corners: `key` names the corner (and what else tells
 // surfaces apart), a and b are the ends of the face's edge opposite it (its link edge).
 struct Link {
-  uint64_t key;
+  uint64_t key;  // corner vertex << 32 | what else tells surfaces apart
   uint32_t a, b;
-  bool operator<(const Link& o) const { return std::tie(key, a, b) < std::tie(o.key, o.a, o.b); }
 };
 
 // The keys around which the faces form two or more fans: faces that share an edge at the
-// corner share an end of their link edges. Sorts `links`.
-std::vector<uint64_t> pinched_keys(std::vector<Link>& links) {
-  std::sort(links.begin(), links.end());
+// corner share an end of their link edges. The links are grouped by corner vertex (below
+// `vertex_count`) with a counting sort, then by key.
+std::vector<uint64_t> pinched_keys(const std::vector<Link>& links, size_t vertex_count) {
+  std::vector<uint32_t> start(vertex_count + 1, 0);
+  for (const Link& l : links) ++start[(l.key >> 32) + 1];
+  for (size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
+  std::vector<Link> grouped(links.size());
+  {
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (const Link& l : links) grouped[next[l.key >> 32]++] = l;
+  }
   std::vector<uint64_t> out;
   std::vector<uint32_t> ends, fan;
-  for (size_t i = 0; i < links.size();) {
-    size_t j = i;
-    ends.clear();
-    for (; j < links.size() && links[j].key == links[i].key; ++j) {
-      ends.push_back(links[j].a);
-      ends.push_back(links[j].b);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const auto first = grouped.begin() + start[v], last = grouped.begin() + start[v + 1];
+    std::sort(first, last, [](const Link& x, const Link& y) { return x.key < y.key; });
+    for (auto i = first; i != last;) {
+      auto j = i;
+      ends.clear();
+      for (; j != last && j->key == i->key; ++j) {
+        ends.push_back(j->a);
+        ends.push_back(j->b);
+      }
+      std::sort(ends.begin(), ends.end());
+      ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+      fan.resize(ends.size());
+      std::iota(fan.begin(), fan.end(), 0u);
+      auto at = [&](uint32_t e) {
+        return uint32_t(std::lower_bound(ends.begin(), ends.end(), e) - ends.begin());
+      };
+      for (auto k = i; k != j; ++k) fan[find_root(fan, at(k->a))] = find_root(fan, at(k->b));
+      size_t fans = 0;
+      for (uint32_t e = 0; e < fan.size(); ++e) fans += find_root(fan, e) == e;
+      if (fans > 1) out.push_back(i->key);
+      i = j;
     }
-    std::sort(ends.begin(), ends.end());
-    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
-    fan.resize(ends.size());
-    std::iota(fan.begin(), fan.end(), 0u);
-    auto at = [&](uint32_t v) {
-      return uint32_t(std::lower_bound(ends.begin(), ends.end(), v) - ends.begin());
-    };
-    for (size_t k = i; k < j; ++k)
-      fan[find_root(fan, at(links[k].a))] = find_root(fan, at(links[k].b));
-    size_t fans = 0;
-    for (uint32_t e = 0; e < fan.size(); ++e) fans += find_root(fan, e) == e;
-    if (fans > 1) out.push_back(links[i].key);
-    i = j;
   }
   return out;
 }
@@ -268,7 +277,7 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
       for (int k = 0; k < 3; ++k)
         links.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
     });
-    const std::vector<uint64_t> pinched = pinched_keys(links);
+    const std::vector<uint64_t> pinched = pinched_keys(links, positions.size());
     if (pinched.empty()) break;
     // The star of each pinched vertex (its cells), found in one pass over the cells.
     std::vector<uint32_t> vertices;
@@ -399,8 +408,9 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     std::vector<Link> links;  // key: the surface's vertex
     links.reserve(3 * s.faces.size());
     for (const auto& t : s.faces)
-      for (int k = 0; k < 3; ++k) links.push_back({t[k], t[(k + 1) % 3], t[(k + 2) % 3]});
-    st.pinched_vertices = int64_t(pinched_keys(links).size());
+      for (int k = 0; k < 3; ++k)
+        links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
+    st.pinched_vertices = int64_t(pinched_keys(links, s.vertices.size()).size());
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
     for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
   }
