@@ -218,10 +218,10 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
   return x;
 }
 
-// A surface face seen from one of its corners: `key` names the corner (and what else tells
-// surfaces apart), a and b are the ends of the face's edge opposite it (its link edge).
+// A surface face seen from one of its corners: a and b are the ends of the face's edge
+// opposite the corner (its link edge).
 struct Link {
-  uint64_t key;  // corner vertex << 32 | what else tells surfaces apart
+  uint64_t key;  // corner vertex << 32 | what else tells surfaces apart (a material)
   uint32_t a, b;
 };
 
