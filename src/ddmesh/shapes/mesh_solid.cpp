@@ -43,7 +43,8 @@ Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 // as colors, is ignored; comments are lines that start with #, as CGAL reads a # elsewhere
 // as data). Checked before CGAL reads the file: CGAL 5.5's OFF
 // reader converts face indices such as -1 or 1e30 to unsigned integers and multiplies the
-// header's counts in int (undefined behavior, found by fuzz/fuzz_mesh.cpp), and reserves
+// header's counts, the unused edge count too, in int (undefined behavior, found by
+// fuzz/fuzz_mesh.cpp), and reserves
 // memory for whatever counts the header claims.
 std::string diagnose_off(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -90,6 +91,10 @@ std::string diagnose_off(const std::string& path) {
   if (t.size() < 3 || !count(t[0], nv) || !count(t[1], nf) || !count(t[2], ne))
     return at_line + std::to_string(number) +
            ": the header's counts are not three non-negative integers";
+  // CGAL doubles the edge count (which it does not use) in an int.
+  if (ne > 1073741823)
+    return at_line + std::to_string(number) + ": the header's edge count " + std::to_string(ne) +
+           " is more than ddmesh reads (at most 1073741823; the count is not used)";
   // Each vertex takes at least 6 bytes ("0 0 0\n"), each face 8 ("3 0 1 2\n").
   if (ec || double(nv) * 6 + double(nf) * 8 > double(bytes))
     return "the header claims " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
