@@ -255,6 +255,32 @@ TEST(Meshes, DelaunayRefinementKeepsTheRotorsThinBladesAtOnePercent) {
   EXPECT_NEAR(st.volume, report.volume, 0.01 * report.volume);
 }
 
+// CGAL's own initial points, rays from the middle of the box, miss small pieces away from it;
+// ddmesh starts the refinement from points on the whole surface.
+TEST(Meshes, DelaunayRefinementFindsEveryPieceOfAMesh) {
+  const fs::path d = temp_dir("mesh_pieces");
+  std::ofstream off(d / "three_cubes.off");
+  off << "OFF\n24 18 0\n";
+  const std::array<std::array<double, 2>, 3> cubes = {{{0.0, 1.0}, {3.0, 0.3}, {-2.0, 0.2}}};
+  for (const auto& [shift, size] : cubes)
+    for (int k = 0; k < 8; ++k)
+      off << (k & 1) * size + shift << " " << ((k >> 1) & 1) * size << " " << ((k >> 2) & 1) * size
+          << "\n";
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int base : {0, 8, 16})
+    for (const auto& q : quads)
+      off << "4 " << q[0] + base << " " << q[1] + base << " " << q[2] + base << " " << q[3] + base
+          << "\n";
+  off.close();
+  const MaterialStats st =
+      first_surface((d / "three_cubes.off").string(), 0.05, {{"sampling", "delaunay_refinement"}});
+  EXPECT_TRUE(st.manifold());
+  EXPECT_EQ(st.components, 3);
+  EXPECT_EQ(st.euler_characteristic, 6);
+  EXPECT_NEAR(st.volume, 1.035, 0.01 * 1.035);  // the small cubes are 2.6% and 0.8% of it
+}
+
 // CGAL's cow.off intersects itself where its tail meets its rump, at the root and again lower
 // down; in between the tail hangs 0.01 (1% of the cow) behind the rump. So the union of its
 // parts, which is the solid, has a tunnel between tail and rump: one handle, Euler
