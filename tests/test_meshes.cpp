@@ -193,6 +193,16 @@ std::string sample_mesh(const std::string& name) {
   return fs::exists(p) ? p.string() : "";
 }
 
+// The first frame's surface stats of one mesh object at spacing h, the mesh's own keys merged in.
+MaterialStats first_surface(const std::string& path, double h, const nlohmann::json& keys) {
+  nlohmann::json object = {{"shape", "mesh"}, {"path", path}, {"material", 1}};
+  object.update(keys);
+  const Scene s =
+      parse_scene({{"spacing", h}, {"domain_margin", 10 * h}, {"objects", {object}}}, path);
+  Simulation sim(initial_frame(s, 2), make_motion(s, path), make_locator("walk"), 2);
+  return sim.measure().materials.at(1);
+}
+
 }  // namespace
 
 TEST(Meshes, CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing) {
@@ -209,13 +219,7 @@ TEST(Meshes, CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing) {
     EXPECT_EQ(2 - 2 * report.genus, euler) << name;
     const Vec3 size = report.hi - report.lo;
     const double h = 0.01 * std::max({size.x, size.y, size.z});
-    const Scene s =
-        parse_scene({{"spacing", h},
-                     {"domain_margin", 10 * h},
-                     {"objects", {{{"shape", "mesh"}, {"path", path}, {"material", 1}}}}},
-                    name);
-    Simulation sim(initial_frame(s, 2), make_motion(s, name), make_locator("walk"), 2);
-    const MaterialStats st = sim.measure().materials.at(1);
+    const MaterialStats st = first_surface(path, h, nlohmann::json::object());
     EXPECT_TRUE(st.closed) << name;
     EXPECT_EQ(st.components, 1) << name;
     EXPECT_EQ(st.euler_characteristic, euler) << name;
@@ -224,20 +228,6 @@ TEST(Meshes, CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing) {
   if (ran == 0)
     GTEST_SKIP() << "CGAL's sample meshes are not in data/: run scripts/setup.sh --data";
 }
-
-namespace {
-
-// The first frame's surface stats of one mesh object at spacing h, the mesh's own keys merged in.
-MaterialStats first_surface(const std::string& path, double h, const nlohmann::json& keys) {
-  nlohmann::json object = {{"shape", "mesh"}, {"path", path}, {"material", 1}};
-  object.update(keys);
-  const Scene s =
-      parse_scene({{"spacing", h}, {"domain_margin", 10 * h}, {"objects", {object}}}, path);
-  Simulation sim(initial_frame(s, 2), make_motion(s, path), make_locator("walk"), 2);
-  return sim.measure().materials.at(1);
-}
-
-}  // namespace
 
 // The rotor's blades are thinner than 1% of its size: darts at that spacing break them (the
 // next test), CGAL's Delaunay refinement puts points where they are thin until the surface is

@@ -30,39 +30,39 @@ Transform parse_transform(const JsonReader& obj) {
   return {t.vec3("translate", {}), t.vec3("rotate_deg", {}), t.positive("scale", 1.0)};
 }
 
+// The keys of every object, whatever its shape.
+constexpr std::initializer_list<const char*> kObjectKeys = {"shape",     "material",   "color",
+                                                            "transform", "durability", "sampling"};
+
 SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   SceneObject out;
   const std::string shape = obj.string("shape", "");
   const Transform transform = parse_transform(obj);
   if (shape == "sphere") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "radius"});
+    obj.only_keys(kObjectKeys, {"radius"});
     out.solid = make_sphere(obj.positive("radius"), transform);
   } else if (shape == "box") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "size"});
+    obj.only_keys(kObjectKeys, {"size"});
     const Vec3 size = obj.vec3("size", {1, 1, 1});
     if (!(size.x > 0 && size.y > 0 && size.z > 0)) obj.fail("size", "must be positive");
     out.solid = make_box(size, transform);
   } else if (shape == "torus") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling",
-                   "major_radius", "minor_radius"});
+    obj.only_keys(kObjectKeys, {"major_radius", "minor_radius"});
     const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
     if (!(r < R)) obj.fail("minor_radius", "must be smaller than major_radius");
     out.solid = make_torus(R, r, transform);
   } else if (shape == "capsule") {
-    obj.only_keys(
-        {"shape", "material", "color", "transform", "durability", "sampling", "length", "radius"});
+    obj.only_keys(kObjectKeys, {"length", "radius"});
     out.solid = make_capsule(obj.positive("length"), obj.positive("radius"), transform);
   } else if (shape == "y") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling",
-                   "arm_length", "radius", "blend"});
+    obj.only_keys(kObjectKeys, {"arm_length", "radius", "blend"});
     const double arm = obj.positive("arm_length", 1.0), r = obj.positive("radius", 0.25);
     const double blend = obj.positive("blend", 0.4 * r);
     if (!(r < arm)) obj.fail("radius", "must be smaller than arm_length");
     if (!(blend < r)) obj.fail("blend", "must be smaller than radius");
     out.solid = make_y(arm, r, blend, transform);
   } else if (shape == "gear") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "teeth",
-                   "root_radius", "tip_radius", "hole_radius", "thickness"});
+    obj.only_keys(kObjectKeys, {"teeth", "root_radius", "tip_radius", "hole_radius", "thickness"});
     const int teeth = int(obj.integer("teeth", 12, 3, 1000));
     const double root = obj.positive("root_radius", 0.8), tip = obj.positive("tip_radius", 1.0);
     const double hole = obj.positive("hole_radius", 0.25), thick = obj.positive("thickness", 0.3);
@@ -70,8 +70,7 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (shape == "mesh") {
-    obj.only_keys({"shape", "material", "color", "transform", "durability", "sampling", "path",
-                   "fit", "allow_self_intersections"});
+    obj.only_keys(kObjectKeys, {"path", "fit", "allow_self_intersections"});
     std::string path = obj.string("path", "");
     if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
     if (!base_dir.empty() && std::filesystem::path(path).is_relative())

@@ -15,14 +15,17 @@ void JsonReader::fail(const char* key, const std::string& what) const {
   throw InputError(where_ + "." + key + ": " + what);
 }
 
-void JsonReader::only_keys(std::initializer_list<const char*> known) const {
+void JsonReader::only_keys(std::initializer_list<const char*> known,
+                           std::initializer_list<const char*> also) const {
   for (const auto& [key, value] : j_.items()) {
     bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
+    for (const auto* list : {&known, &also})
+      for (const char* k : *list) ok = ok || key == k;
     if (!ok) {
-      std::string list;
-      for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw InputError(where_ + ": unknown key '" + key + "' (known: " + list + ")");
+      std::string names;
+      for (const auto* list : {&known, &also})
+        for (const char* k : *list) names += (names.empty() ? "" : ", ") + std::string(k);
+      throw InputError(where_ + ": unknown key '" + key + "' (known: " + names + ")");
     }
   }
 }

@@ -15,8 +15,9 @@ class JsonReader {
   // `where` is the path of this object in messages, e.g. "scene.json: objects[2]".
   JsonReader(const nlohmann::json& object, std::string where);
 
-  // Throws unless every key of the object is one of `known`.
-  void only_keys(std::initializer_list<const char*> known) const;
+  // Throws unless every key of the object is one of `known` or `also`.
+  void only_keys(std::initializer_list<const char*> known,
+                 std::initializer_list<const char*> also = {}) const;
   bool has(const char* key) const { return j_.contains(key); }
   const nlohmann::json& at(const char* key) const;  // throws when missing
 
