@@ -5,6 +5,7 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/interleaved_walk.hpp"
 
 namespace ddmesh {
 
@@ -12,27 +13,6 @@ WalkLocator::WalkLocator(Start start, double density) : start_(start), density_(
   if (!(density > 0) || !std::isfinite(density))
     throw InputError("the walk's grid density must be a positive number");
 }
-
-namespace {
-
-// One step of a visibility walk: a face of the cell (corners t, neighbors nb) whose plane has
-// q strictly (after symbolic perturbation) on its outer side, or -1 when q is inside. The
-// face toward `from`, just crossed, is skipped: q is on this side of it.
-inline int exit_face(const std::array<Vec3, 4>& t, const std::array<int32_t, 4>& nb, int32_t from,
-                     Vec3 q) {
-  const std::array<Vec3, 4> d = {t[0] - q, t[1] - q, t[2] - q, t[3] - q};
-  for (int i = 0; i < 4; ++i) {
-    if (nb[i] == from && from >= 0) continue;
-    const auto& f = kOutwardFace[i];
-    int side =
-        orientation_from_differences(d[f[0]], d[f[2]], d[f[1]], t[f[0]], t[f[2]], t[f[1]], q);
-    if (side == 0) side = detail::perturbation_sign(t[f[0]], t[f[2]], t[f[1]]);
-    if (side < 0) return i;
-  }
-  return -1;
-}
-
-}  // namespace
 
 WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3 q, int32_t cell,
                            LocateCounters& counters) {
@@ -43,7 +23,7 @@ WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3
     ++counters.inside_tests;
     const auto& v = mesh.cells[cell];
     const auto& nb = mesh.neighbors[cell];
-    const int exit = exit_face({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, nb, from, q);
+    const int exit = walk::exit_face({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}, nb, from, q);
     if (exit < 0) return {cell, cell};
     if (nb[exit] < 0) return {-1, cell};  // beyond a hull face: outside the convex hull
     from = cell;
@@ -59,65 +39,6 @@ WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3
   }
   return {-1, cell};
 }
-
-namespace {
-
-// Where one interleaved walk is: its query, its cell, the cell it came from, and, once the
-// cell's vertices and neighbors are read, those.
-struct Lane {
-  int64_t query = -1;  // -1: the lane is idle
-  Vec3 q;
-  int32_t cell = -1, from = -1;
-  bool read = false;
-  std::array<uint32_t, 4> v;
-  std::array<int32_t, 4> nb;
-  size_t visited = 0;
-};
-
-constexpr int kLanes = 16;
-constexpr int32_t kWalking = -2;
-
-// Starts a lane's walk to q from `cell`, prefetching the cell for the lane's next turn.
-inline void start_walk(Lane& lane, int64_t query, Vec3 q, int32_t cell, const TetMesh& mesh) {
-  lane.query = query;
-  lane.q = q;
-  lane.cell = cell;
-  lane.from = -1;
-  lane.read = false;
-  lane.visited = 0;
-  __builtin_prefetch(&mesh.cells[cell]);
-  __builtin_prefetch(&mesh.neighbors[cell]);
-}
-
-// One turn of an interleaved walk: read the lane's cell and prefetch its corners, or test the
-// cell and step on, prefetching the next one. Returns kWalking, or where the walk ended: the
-// cell containing the query, -1 outside the hull (lane.cell is then the last cell visited).
-inline int32_t turn(Lane& lane, const std::vector<Vec3>& P, const TetMesh& mesh,
-                    LocateCounters& counters) {
-  if (!lane.read) {
-    lane.v = mesh.cells[lane.cell];
-    lane.nb = mesh.neighbors[lane.cell];
-    for (uint32_t k : lane.v) __builtin_prefetch(&P[k]);
-    lane.read = true;
-    return kWalking;
-  }
-  if (++lane.visited > mesh.size())  // not a Delaunay mesh: the plain walk decides
-    return visibility_walk(P, mesh, lane.q, lane.cell, counters).cell;
-  ++counters.inside_tests;
-  const int exit = exit_face({P[lane.v[0]], P[lane.v[1]], P[lane.v[2]], P[lane.v[3]]}, lane.nb,
-                             lane.from, lane.q);
-  if (exit < 0) return lane.cell;
-  if (lane.nb[exit] < 0) return -1;
-  lane.from = lane.cell;
-  lane.cell = lane.nb[exit];
-  lane.read = false;
-  ++counters.walk_steps;
-  __builtin_prefetch(&mesh.cells[lane.cell]);
-  __builtin_prefetch(&mesh.neighbors[lane.cell]);
-  return kWalking;
-}
-
-}  // namespace
 
 void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   positions_ = &positions;
@@ -148,32 +69,29 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
       seeds_[grid_.index(0, y, z)] = at =
           visibility_walk(positions, mesh, grid_.center(0, y, z), at, ignored).last;
   const int64_t rows = res[1] * res[2];
+  if (res[0] == 1) return;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int64_t first = 0; first < rows; first += kLanes) {
+  for (int64_t first = 0; first < rows; first += walk::kLanes) {
     LocateCounters c;
-    std::array<Lane, kLanes> lanes;
-    std::array<int64_t, kLanes> x{}, y{}, z{};
-    for (int k = 0; k < kLanes; ++k) {
+    std::array<int64_t, walk::kLanes> x{}, y{}, z{};
+    // Lane k seeds row first + k from x = 1 on, each walk starting where the last one ended.
+    auto next = [&](int k, walk::Lane& lane) {
       const int64_t row = first + k;
-      if (row >= rows || res[0] == 1) continue;
-      y[k] = row % res[1], z[k] = row / res[1], x[k] = 1;
-      start_walk(lanes[k], 1, grid_.center(1, y[k], z[k]), seeds_[grid_.index(0, y[k], z[k])],
-                 mesh);
-    }
-    for (bool active = true; active;) {
-      active = false;
-      for (int k = 0; k < kLanes; ++k) {
-        Lane& lane = lanes[k];
-        if (lane.query < 0) continue;
-        active = true;
-        if (turn(lane, positions, mesh, c) == kWalking) continue;
-        seeds_[grid_.index(x[k], y[k], z[k])] = lane.cell;  // inside, or the hull cell nearest
-        if (++x[k] < res[0])
-          start_walk(lane, x[k], grid_.center(x[k], y[k], z[k]), lane.cell, mesh);
-        else
-          lane.query = -1;
+      if (row >= rows || (lane.query >= 0 && ++x[k] == res[0])) {
+        lane.query = -1;
+        return;
       }
-    }
+      int32_t from = lane.cell;
+      if (lane.query < 0) {  // the row's first walk
+        y[k] = row % res[1], z[k] = row / res[1], x[k] = 1;
+        from = seeds_[grid_.index(0, y[k], z[k])];
+      }
+      walk::start(lane, x[k], grid_.center(x[k], y[k], z[k]), from, mesh);
+    };
+    auto done = [&](int k, const walk::Lane& lane, int32_t) {
+      seeds_[grid_.index(x[k], y[k], z[k])] = lane.cell;  // inside, or the hull cell nearest
+    };
+    walk::interleave(positions, mesh, next, done, c);
   }
 }
 
@@ -190,49 +108,10 @@ int32_t WalkLocator::locate(Vec3 q, int32_t near_vertex, LocateCounters& counter
 std::vector<int32_t> WalkLocator::locate_all(const std::vector<Vec3>& queries,
                                              const std::vector<int32_t>& near, int threads,
                                              LocateCounters& counters) const {
-  const int64_t n = int64_t(queries.size());
-  std::vector<int32_t> cells(n, -1);
-  if (seeds_.empty()) return cells;
-  const auto& P = *positions_;
-  const auto& mesh = *mesh_;
-  constexpr int64_t kChunk = 4096;
-  uint64_t tests = 0, steps = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
-  {
-    LocateCounters local;
-#pragma omp for schedule(dynamic, 1)
-    for (int64_t begin = 0; begin < n; begin += kChunk) {
-      const int64_t end = std::min(n, begin + kChunk);
-      int64_t next = begin;
-      std::array<Lane, kLanes> lanes;
-      // Gives a lane its next finite query, if any is left.
-      auto take = [&](Lane& lane) {
-        lane.query = -1;
-        while (next < end && !is_finite(queries[next])) ++next;
-        if (next == end) return;
-        const Vec3 q = queries[next];
-        start_walk(lane, next, q, start_cell(q, near.empty() ? -1 : near[next]), mesh);
-        ++next;
-      };
-      for (Lane& lane : lanes) take(lane);
-      for (bool active = true; active;) {
-        active = false;
-        for (Lane& lane : lanes) {
-          if (lane.query < 0) continue;
-          active = true;
-          const int32_t found = turn(lane, P, mesh, local);
-          if (found == kWalking) continue;
-          cells[lane.query] = found;
-          take(lane);
-        }
-      }
-    }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
-  }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
-  return cells;
+  if (seeds_.empty()) return std::vector<int32_t>(queries.size(), -1);
+  return walk::locate_by_walks(
+      *positions_, *mesh_, queries, threads, counters,
+      [&](Vec3 q, int64_t i) { return start_cell(q, near.empty() ? -1 : near[i]); });
 }
 
 size_t WalkLocator::memory_bytes() const {

@@ -3,27 +3,14 @@
 
 #include <array>
 
+#include "ddmesh/locate/interleaved_walk.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/locate/uniform_grid.hpp"
 
 namespace ddmesh {
 
-// Where a visibility walk ended: the cell containing the query, or -1; and the last cell it
-// visited (a hull cell when the query is outside).
-struct WalkResult {
-  int32_t cell;
-  int32_t last;
-};
-
-// Walks from `start` to the cell containing q (see WalkLocator).
-WalkResult visibility_walk(const std::vector<Vec3>& positions, const TetMesh& mesh, Vec3 q,
-                           int32_t start, LocateCounters& counters);
-
-// A visibility walk (Devillers, Pion & Teillaud 2002, "Walking in a triangulation"): from
-// the current cell, cross a face whose plane separates it from the query, until no face
-// does (the cell contains the query) or the walk leaves the hull (no cell does). In a
-// Delaunay triangulation such a walk always ends. Each visited cell counts as an inside
-// test, each move as a walk step. Two ways to pick the start cell:
+// Locating by a visibility walk (visibility_walk, interleaved_walk.hpp). Two ways to pick the
+// start cell:
 // - kJump ("walk"): jump and walk (Muecke, Saias & Zhu 1996) over a uniform grid of about
 //   M = density * N grid cells for N mesh cells, each grid cell holding the mesh cell that
 //   contains its center; the walk starts from the grid cell of the query.
