@@ -87,7 +87,7 @@ int bench_relabel(const BenchOptions& o) {
 
   std::vector<std::string> names = o.locators;
   if (names.empty()) {
-    names = {"cgal", "grid", "grid+", "walk", "walk-lagrange"};
+    names = {"cgal", "grid", "grid+", "walk", "walk-lagrange", "region"};
     if (queries <= 30000) names.push_back("brute");
   }
   // cgal first: every other row is compared with it.
@@ -159,14 +159,15 @@ int bench_relabel(const BenchOptions& o) {
       r["inside_tests_per_query"] = name == "cgal"
                                         ? nlohmann::json(nullptr)
                                         : nlohmann::json(double(stats.inside_tests) / per_q);
-      if (name == "walk") r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
+      const bool walks = name == "walk" || name == "region";
+      if (walks) r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
+      if (name == "region") r["labeled_by_region_fraction"] = double(stats.by_region) / per_q;
       std::printf(
           "%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %9.1f %8.2fx %7.2fx %6zu\n", name.c_str(), build,
           query, total, 1e9 * total / per_q,
           name == "cgal" ? "-"
                          : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
-          name == "walk" ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str()
-                         : "-",
+          walks ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str() : "-",
           double(memory) / 1e6, cgal_total / total, total / floor_s, differ);
       results.push_back(r);
     }
@@ -192,7 +193,7 @@ int bench_relabel(const BenchOptions& o) {
 int bench_frame(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
   std::vector<std::string> names = o.locators;
-  if (names.empty()) names = {"cgal", "grid", "grid+", "walk"};
+  if (names.empty()) names = {"cgal", "grid", "grid+", "walk", "region"};
   names.erase(std::remove(names.begin(), names.end(), "cgal"), names.end());
   names.insert(names.begin(), "cgal");  // the pipeline every ratio is quoted against
   nlohmann::json results = nlohmann::json::array();

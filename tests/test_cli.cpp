@@ -195,7 +195,7 @@ TEST(Cli, BenchRelabelComparesEveryLocatorWithCgal) {
     for (const char* k : {"build_s", "query_s", "ns_per_query", "memory_bytes", "speedup_vs_cgal"})
       EXPECT_TRUE(row.contains(k)) << name << " " << k;
   }
-  for (const char* name : {"cgal", "grid", "grid+", "walk", "walk-lagrange", "brute"})
+  for (const char* name : {"cgal", "grid", "grid+", "walk", "walk-lagrange", "region", "brute"})
     for (const char* t : {"1", "2"})
       EXPECT_EQ(seen.count(std::string(name) + "/" + t), 1u) << name << " " << t;
 }
@@ -457,8 +457,8 @@ TEST(Cli, ReportScriptPlotsBenchmarksAndRuns) {
   text << md.rdbuf();
   EXPECT_NE(text.str().find("| sphere |"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("every surface closed: yes"), std::string::npos) << text.str();
-  // The two runs of one scene, walk and cgal: a whole-run row against cgal.
-  EXPECT_NE(text.str().find("| small | 2 | walk | 1 |"), std::string::npos) << text.str();
+  // The two runs of one scene, region (the default) and cgal: a whole-run row against cgal.
+  EXPECT_NE(text.str().find("| small | 2 | region | 1 |"), std::string::npos) << text.str();
   // Both frame benchmarks: a row each per locator, and the plot over their sizes.
   EXPECT_NE(text.str().find("relabel step s | rest of frame s"), std::string::npos) << text.str();
   for (const char* png : {"relabel_by_locator.png", "relabel_scaling_sphere.png", "run_run.png",
@@ -478,8 +478,9 @@ TEST(Cli, OutputsDoNotDependOnThreadsOrLocator) {
   const fs::path d = temp_dir("determinism");
   std::ofstream(d / "scene.json") << kGoodScene;
   const std::vector<std::string> variants = {
-      "--threads 1 --locator walk", "--threads 2 --locator walk",  "--threads 4 --locator walk",
-      "--threads 3 --locator grid", "--threads 4 --locator grid+", "--threads 2 --locator cgal"};
+      "--threads 1 --locator walk",   "--threads 2 --locator walk",  "--threads 4 --locator walk",
+      "--threads 3 --locator grid",   "--threads 4 --locator grid+", "--threads 2 --locator cgal",
+      "--threads 1 --locator region", "--threads 3 --locator region"};
   for (size_t i = 0; i < variants.size(); ++i)
     ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --format ply,vtu --quiet " +
                   variants[i] + " --out " + (d / std::to_string(i)).string())

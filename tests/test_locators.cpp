@@ -7,6 +7,7 @@
 #include "ddmesh/locate/brute_force.hpp"
 #include "ddmesh/locate/compact_grid.hpp"
 #include "ddmesh/locate/fast_grid.hpp"
+#include "ddmesh/locate/region_grid.hpp"
 #include "ddmesh/random.hpp"
 #include "ddmesh/relabel.hpp"
 
@@ -98,7 +99,7 @@ void expect_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, 
 }
 
 void expect_all_match_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s) {
-  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "cgal"}) {
+  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "region", "cgal"}) {
     auto locator = make_locator(name);
     expect_matches_oracle(t, queries, s, *locator, name);
   }
@@ -162,7 +163,7 @@ TEST(CompactGrid, ThesisLayoutOfArrays) {
 
 TEST(Locators, RefuseAGridThatWouldNotFitInMemory) {
   const TestMesh t = random_mesh(200, 11, false);
-  for (const std::string name : {"grid", "grid+", "walk"}) {
+  for (const std::string name : {"grid", "grid+", "walk", "region"}) {
     auto locator = make_locator(name, 1e12);
     try {
       locator->build(t.points, t.mesh);
@@ -189,7 +190,7 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
   RelabelStats sb;
   const auto expected = relabel(brute, labels, q, near, 1, &sb);
   EXPECT_GT(sb.outside, 0u);
-  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "cgal"}) {
+  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "region", "cgal"}) {
     auto locator = make_locator(name);
     locator->build(t.points, t.mesh);
     RelabelStats s1, s2, s4;
@@ -200,6 +201,100 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
     EXPECT_EQ(s1.inside_tests, s2.inside_tests) << name;
     EXPECT_EQ(s1.inside_tests, s4.inside_tests) << name;
   }
+}
+
+namespace {
+
+// Labels that form regions, as materials do: 1 in a ball, 2 in a slab, 0 (air) elsewhere,
+// decided by each cell's centroid.
+std::vector<Label> region_labels(const TestMesh& t, double s) {
+  std::vector<Label> labels(t.mesh.size(), kAir);
+  for (size_t c = 0; c < labels.size(); ++c) {
+    const auto p = corners(t, int32_t(c));
+    const Vec3 m = (p[0] + p[1] + p[2] + p[3]) / 4.0;
+    if (norm(m - Vec3{0.35 * s, 0.5 * s, 0.5 * s}) < 0.25 * s)
+      labels[c] = 1;
+    else if (m.x > 0.7 * s && m.x < 0.9 * s)
+      labels[c] = 2;
+  }
+  return labels;
+}
+
+// Queries everywhere a region grid could go wrong: random ones inside and outside the hull,
+// vertices, points on and a hair off every surface face (between two labels), edge midpoints
+// of surface faces, and the region grid's own grid cell corners.
+std::vector<Vec3> region_queries(const TestMesh& t, const std::vector<Label>& labels, double s) {
+  std::vector<Vec3> q = queries_for(t, 21, s);
+  for (size_t c = 0; c < t.mesh.size(); ++c)
+    for (int i = 0; i < 4; ++i) {
+      const int32_t other = t.mesh.neighbors[c][i];
+      if (other >= 0 && labels[other] == labels[c]) continue;
+      const auto p = corners(t, int32_t(c));
+      const auto& f = kOutwardFace[i];
+      const Vec3 a = p[f[0]], b = p[f[1]], d = p[f[2]];
+      const Vec3 on = (a + b + d) / 3.0, n = cross(b - a, d - a);
+      q.push_back(on);
+      q.push_back((a + b) / 2.0);
+      q.push_back(on + (1e-14 * s / norm(n)) * n);
+      q.push_back(on - (1e-14 * s / norm(n)) * n);
+    }
+  const UniformGrid g = UniformGrid::around(t.points, 2.0 * double(t.mesh.size()));
+  for (int64_t z = 0; z <= g.res[2]; z += 3)
+    for (int64_t y = 0; y <= g.res[1]; y += 2)
+      for (int64_t x = 0; x <= g.res[0]; ++x)
+        q.push_back(g.lo + Vec3{double(x) * g.cell_size.x, double(y) * g.cell_size.y,
+                                double(z) * g.cell_size.z});
+  return q;
+}
+
+}  // namespace
+
+TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
+  for (const bool integer : {false, true}) {
+    const double s = integer ? 600 : 1;
+    const TestMesh t = random_mesh(3000, 14, integer);
+    const auto labels = region_labels(t, s);
+    const auto q = region_queries(t, labels, s);
+    BruteForceLocator brute;
+    brute.build(t.points, t.mesh);
+    RelabelStats sb;
+    const auto expected = relabel(brute, labels, q, {}, 1, &sb);
+    TetMesh labeled = t.mesh;
+    labeled.labels = labels;
+    for (double density : {0.3, 2.0, 8.0}) {
+      RegionGrid region(density);
+      region.build(t.points, labeled);
+      EXPECT_GT(region.known_fraction(), 0.2) << density;
+      for (int threads : {1, 2, 4}) {
+        RelabelStats st;
+        EXPECT_EQ(relabel(region, labels, q, {}, threads, &st), expected)
+            << "density " << density << ", " << threads << " threads, integer " << integer;
+        EXPECT_EQ(st.outside, sb.outside);
+        EXPECT_GT(st.by_region, q.size() / 5) << density;
+      }
+    }
+    // Of the random queries (the first 3000, inside the hull), most are labeled from the grid.
+    RegionGrid region;
+    region.build(t.points, labeled);
+    RelabelStats st;
+    const std::vector<Vec3> random(q.begin(), q.begin() + 3000);
+    relabel(region, labels, random, {}, 1, &st);
+    EXPECT_GT(st.by_region, random.size() / 2);
+  }
+}
+
+TEST(RegionGrid, AnUnlabeledMeshWalksEveryQuery) {
+  const TestMesh t = random_mesh(1000, 15, false);
+  const auto labels = region_labels(t, 1);  // given to relabel, not to the mesh
+  const auto q = queries_for(t, 22, 1);
+  BruteForceLocator brute;
+  brute.build(t.points, t.mesh);
+  RegionGrid region;
+  region.build(t.points, t.mesh);
+  EXPECT_EQ(region.known_fraction(), 0.0);
+  RelabelStats st;
+  EXPECT_EQ(relabel(region, labels, q, {}, 2, &st), relabel(brute, labels, q, {}, 1, nullptr));
+  EXPECT_EQ(st.by_region, 0u);
 }
 
 TEST(Delaunay, RefusesFewerThanFourPointsAndCoplanarPoints) {

@@ -353,7 +353,7 @@ TEST(Relabel, EveryLocatorRunsTheSameFrames) {
                            0.1, {{"type", "jitter"}, {"jitter", 0.2}});
   Simulation brute = simulation_of(s, "brute");
   std::vector<Simulation> others;
-  for (const char* name : {"cgal", "grid", "grid+", "walk", "walk-lagrange"})
+  for (const char* name : {"cgal", "grid", "grid+", "walk", "walk-lagrange", "region"})
     others.push_back(simulation_of(s, name));
   for (int k = 1; k <= 3; ++k) {
     brute.step();

@@ -62,20 +62,13 @@ std::vector<Label> relabel(const PointLocator& locator, const std::vector<Label>
                            const std::vector<Vec3>& queries, const std::vector<int32_t>& near,
                            int threads, RelabelStats* stats) {
   LocateCounters counters;
-  const std::vector<int32_t> cells = locator.locate_all(queries, near, threads, counters);
-  const int64_t n = int64_t(queries.size());
-  std::vector<Label> labels(n);
-  uint64_t outside = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : outside)
-  for (int64_t q = 0; q < n; ++q) {
-    outside += cells[q] < 0;
-    labels[q] = cells[q] < 0 ? kAir : old_labels[cells[q]];
-  }
+  std::vector<Label> labels = locator.label_all(queries, near, old_labels, threads, counters);
   if (stats) {
-    stats->queries += uint64_t(n);
+    stats->queries += uint64_t(queries.size());
     stats->inside_tests += counters.inside_tests;
     stats->walk_steps += counters.walk_steps;
-    stats->outside += outside;
+    stats->outside += counters.outside;
+    stats->by_region += counters.by_region;
   }
   return labels;
 }

@@ -34,6 +34,7 @@ struct RelabelStats {
   uint64_t inside_tests = 0;  // point-in-tetrahedron tests made by the locator
   uint64_t walk_steps = 0;    // cell-to-cell moves of walking locators
   uint64_t outside = 0;       // queries that no old cell contains (labeled air)
+  uint64_t by_region = 0;     // queries labeled without locating their cell (region)
 };
 
 // Labels of the queries: the label of the old cell containing each query, air where none.

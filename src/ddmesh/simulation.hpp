@@ -124,7 +124,7 @@ struct RunOptions {
   int frames = -1;      // -1: the scene's
   std::string out_dir;  // empty: out/<scene name>
   int threads = 1;
-  std::string locator = "walk";
+  std::string locator = "region";
   double grid_density = 0;  // 0: the locator's default
   bool quiet = false;
   bool ply = true, obj = false, vtu = false, png = false;  // files per frame (--format)

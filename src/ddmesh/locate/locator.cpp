@@ -10,6 +10,7 @@
 #include "ddmesh/locate/cgal_hierarchy.hpp"
 #include "ddmesh/locate/compact_grid.hpp"
 #include "ddmesh/locate/fast_grid.hpp"
+#include "ddmesh/locate/region_grid.hpp"
 #include "ddmesh/locate/walk.hpp"
 
 namespace ddmesh {
@@ -34,6 +35,23 @@ std::vector<int32_t> PointLocator::locate_all(const std::vector<Vec3>& queries,
   return cells;
 }
 
+std::vector<Label> PointLocator::label_all(const std::vector<Vec3>& queries,
+                                           const std::vector<int32_t>& near,
+                                           const std::vector<Label>& old_labels, int threads,
+                                           LocateCounters& counters) const {
+  const std::vector<int32_t> cells = locate_all(queries, near, threads, counters);
+  const int64_t n = int64_t(queries.size());
+  std::vector<Label> labels(n);
+  uint64_t outside = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : outside)
+  for (int64_t q = 0; q < n; ++q) {
+    outside += cells[q] < 0;
+    labels[q] = cells[q] < 0 ? kAir : old_labels[cells[q]];
+  }
+  counters.outside += outside;
+  return labels;
+}
+
 void check_locator_memory(double bytes, const std::string& what) {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
   const double budget = pages > 0 && page > 0 ? double(pages) * double(page) / 2 : 1e10;
@@ -45,7 +63,7 @@ void check_locator_memory(double bytes, const std::string& what) {
 }
 
 std::vector<std::string> locator_names() {
-  return {"cgal", "grid", "grid+", "walk", "walk-lagrange", "brute"};
+  return {"cgal", "grid", "grid+", "walk", "walk-lagrange", "region", "brute"};
 }
 
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density) {
@@ -56,6 +74,7 @@ std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_
   if (name == "walk") return std::make_unique<WalkLocator>(WalkLocator::Start::kJump, walk_density);
   if (name == "walk-lagrange")
     return std::make_unique<WalkLocator>(WalkLocator::Start::kLagrangian, walk_density);
+  if (name == "region") return std::make_unique<RegionGrid>(grid_density > 0 ? grid_density : 2);
   if (name == "brute") return std::make_unique<BruteForceLocator>();
   std::string known;
   for (const auto& n : locator_names()) known += (known.empty() ? "" : ", ") + n;

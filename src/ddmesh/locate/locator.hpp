@@ -17,6 +17,8 @@ namespace ddmesh {
 struct LocateCounters {
   uint64_t inside_tests = 0;  // point-in-tetrahedron tests (a walk counts each cell it visits)
   uint64_t walk_steps = 0;    // moves from a cell to a neighbor, for walking locators
+  uint64_t outside = 0;       // label_all: queries that no cell contains (labeled air)
+  uint64_t by_region = 0;     // label_all: queries labeled without locating their cell
 };
 
 class PointLocator {
@@ -38,6 +40,16 @@ class PointLocator {
   virtual std::vector<int32_t> locate_all(const std::vector<Vec3>& queries,
                                           const std::vector<int32_t>& near, int threads,
                                           LocateCounters& counters) const;
+
+  // The label of the cell containing each query, old_labels[cell], or kAir where no cell does
+  // (counted in counters.outside), on `threads` threads. old_labels are the labels of the
+  // mesh given to build(). The default locates every query's cell (locate_all); a locator
+  // may know a query's label without finding its cell (counted in counters.by_region), the
+  // label being the same.
+  virtual std::vector<Label> label_all(const std::vector<Vec3>& queries,
+                                       const std::vector<int32_t>& near,
+                                       const std::vector<Label>& old_labels, int threads,
+                                       LocateCounters& counters) const;
 
   // Bytes held by the locator's own index (not counting the mesh).
   virtual size_t memory_bytes() const = 0;
@@ -62,9 +74,11 @@ std::vector<std::string> locator_names();
 //   grid+  the compact grid made fast
 //   walk   jump and walk: a visibility walk from a seed grid's cell
 //   walk-lagrange  a visibility walk from a cell of the query cell's old vertex
+//   region a grid whose cells inside one material region hold its label; walks elsewhere
 //   brute  every cell tested, the oracle
 // grid_density is the grids' rho (M = rho N grid cells for N mesh cells); 0 picks each
-// one's default: 1 for grid (the thesis), 1 for grid+, 1/8 for the walks' seed grid.
+// one's default: 1 for grid (the thesis), 1 for grid+, 1/8 for the walks' seed grid, 2 for
+// region.
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density = 0);
 
 }  // namespace ddmesh
