@@ -53,6 +53,7 @@ add_library(ddmesh_lib
   src/ddmesh/locate/compact_grid.cpp
   src/ddmesh/locate/fast_grid.cpp
   src/ddmesh/locate/locator.cpp
+  src/ddmesh/locate/material_regions.cpp
   src/ddmesh/locate/region_grid.cpp
   src/ddmesh/locate/walk.cpp
   src/ddmesh/motion/collision.cpp
