@@ -250,6 +250,7 @@ std::vector<Vec3> region_queries(const TestMesh& t, const std::vector<Label>& la
 }  // namespace
 
 TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
+  // region and grid+ both label from material regions; each at several densities.
   for (const bool integer : {false, true}) {
     const double s = integer ? 600 : 1;
     const TestMesh t = random_mesh(3000, 14, integer);
@@ -263,15 +264,20 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
     labeled.labels = labels;
     for (double density : {0.3, 2.0, 8.0}) {
       RegionGrid region(density);
-      region.build(t.points, labeled);
-      EXPECT_GT(region.known_fraction(), 0.2) << density;
-      for (int threads : {1, 2, 4}) {
-        RelabelStats st;
-        EXPECT_EQ(relabel(region, labels, q, {}, threads, &st), expected)
-            << "density " << density << ", " << threads << " threads, integer " << integer;
-        EXPECT_EQ(st.outside, sb.outside);
-        EXPECT_GT(st.by_region, q.size() / 5) << density;
+      FastGrid fast(density);
+      for (PointLocator* locator : std::initializer_list<PointLocator*>{&region, &fast}) {
+        const std::string name = locator == &region ? "region" : "grid+";
+        locator->build(t.points, labeled);
+        for (int threads : {1, 2, 4}) {
+          RelabelStats st;
+          EXPECT_EQ(relabel(*locator, labels, q, {}, threads, &st), expected)
+              << name << ", density " << density << ", " << threads << " threads, integer "
+              << integer;
+          EXPECT_EQ(st.outside, sb.outside) << name;
+          EXPECT_GT(st.by_region, q.size() / 5) << name << ", density " << density;
+        }
       }
+      EXPECT_GT(region.known_fraction(), 0.2) << density;
     }
     // Of the random queries (the first 3000, inside the hull), most are labeled from the grid.
     RegionGrid region;

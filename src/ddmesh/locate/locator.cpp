@@ -69,7 +69,7 @@ std::vector<std::string> locator_names() {
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density) {
   if (name == "cgal") return std::make_unique<CgalHierarchyLocator>();
   if (name == "grid") return std::make_unique<CompactGrid>(grid_density > 0 ? grid_density : 1);
-  if (name == "grid+") return std::make_unique<FastGrid>(grid_density > 0 ? grid_density : 1);
+  if (name == "grid+") return std::make_unique<FastGrid>(grid_density > 0 ? grid_density : 1.5);
   const double walk_density = grid_density > 0 ? grid_density : 0.125;
   if (name == "walk") return std::make_unique<WalkLocator>(WalkLocator::Start::kJump, walk_density);
   if (name == "walk-lagrange")
