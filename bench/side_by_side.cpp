@@ -115,9 +115,9 @@ int bench_relabel(const BenchOptions& o) {
         "\n%d thread%s; floor (reverse-advected circumcenters alone) %.4f s, %.1f ns "
         "a cell\n",
         t, t == 1 ? "" : "s", floor_s, 1e9 * floor_s / double(queries));
-    std::printf("%-7s %9s %9s %9s %8s %8s %7s %9s %9s %8s %6s\n", "locator", "build_s", "query_s",
-                "total_s", "ns/query", "tests/q", "steps/q", "memory_MB", "vs_cgal", "x_floor",
-                "differ");
+    std::printf("%-7s %9s %9s %9s %8s %8s %7s %8s %9s %9s %8s %6s\n", "locator", "build_s",
+                "query_s", "total_s", "ns/query", "tests/q", "steps/q", "region", "memory_MB",
+                "vs_cgal", "x_floor", "differ");
     std::vector<Label> reference;
     double cgal_total = 0;
     for (const std::string& name : names) {
@@ -161,14 +161,15 @@ int bench_relabel(const BenchOptions& o) {
                                         : nlohmann::json(double(stats.inside_tests) / per_q);
       const bool walks = name == "walk" || name == "region";
       if (walks) r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
-      if (name == "region") r["labeled_by_region_fraction"] = double(stats.by_region) / per_q;
+      r["labeled_by_region_fraction"] = double(stats.by_region) / per_q;
       std::printf(
-          "%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %9.1f %8.2fx %7.2fx %6zu\n", name.c_str(), build,
-          query, total, 1e9 * total / per_q,
+          "%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %7.1f%% %9.1f %8.2fx %7.2fx %6zu\n", name.c_str(),
+          build, query, total, 1e9 * total / per_q,
           name == "cgal" ? "-"
                          : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
           walks ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str() : "-",
-          double(memory) / 1e6, cgal_total / total, total / floor_s, differ);
+          100.0 * double(stats.by_region) / per_q, double(memory) / 1e6, cgal_total / total,
+          total / floor_s, differ);
       results.push_back(r);
     }
   }

@@ -15,8 +15,14 @@ void MaterialRegions::build(const std::vector<Vec3>& P, const TetMesh& mesh,
   region_.clear();
   if (mesh.size() == 0) return;
   const uint64_t m = grid.cell_count();
-  seeds_.assign(m, -1);
-  region_.assign(m, kUnknown);
+  // Sized, then filled in parallel (resizing to the size of the last build writes nothing).
+  seeds_.resize(m);
+  region_.resize(m);
+#pragma omp parallel for schedule(static)
+  for (uint64_t k = 0; k < m; ++k) {
+    seeds_[k] = -1;
+    region_[k] = kUnknown;
+  }
   mark_surface_faces(P, mesh, grid);
   if (mesh.labels.size() != mesh.size()) region_.assign(m, kMixed);
   fill(P, mesh, grid);
@@ -92,7 +98,7 @@ void MaterialRegions::fill(const std::vector<Vec3>& P, const TetMesh& mesh,
   // from the seed to the grid cell's center.
   const auto& res = grid.res;
   const int64_t row = res[0], plane = res[0] * res[1];
-  constexpr int64_t kSlab = 8;
+  constexpr int64_t kSlab = 4;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int64_t z0 = 0; z0 < res[2]; z0 += kSlab) {
     const int64_t z1 = std::min(res[2], z0 + kSlab);
