@@ -163,8 +163,7 @@ std::vector<Label> FastGrid::label_all(const std::vector<Vec3>& queries,
                                        LocateCounters& counters) const {
   const int64_t n = int64_t(queries.size());
   std::vector<Label> labels(n, kAir);
-  uint64_t tests = 0, steps = 0, outside = 0, by_region = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside, by_region)
+#pragma omp parallel num_threads(threads)
   {
     LocateCounters local;
 #pragma omp for schedule(dynamic, 4096)
@@ -175,24 +174,20 @@ std::vector<Label> FastGrid::label_all(const std::vector<Vec3>& queries,
       if (r != MaterialRegions::kMixed) {
         // A region's label, no inside test (also outside the bounding box: the grid's cells
         // at its border reach beyond it).
-        ++by_region;
+        ++local.by_region;
         if (r >= 0) labels[i] = r;
-        outside += r < 0;
+        local.outside += r < 0;
         continue;
       }
       const int32_t cell = locate(q, near.empty() ? -1 : near[i], local);
       if (cell >= 0)
         labels[i] = old_labels[cell];
       else
-        ++outside;
+        ++local.outside;
     }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
+#pragma omp critical(ddmesh_locate_counters)
+    counters += local;
   }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
-  counters.outside += outside;
-  counters.by_region += by_region;
   return labels;
 }
 

@@ -132,8 +132,7 @@ std::vector<int32_t> locate_by_walks(const std::vector<Vec3>& P, const TetMesh& 
   const int64_t n = int64_t(queries.size());
   std::vector<int32_t> cells(n, -1);
   constexpr int64_t kChunk = 4096;
-  uint64_t tests = 0, steps = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
+#pragma omp parallel num_threads(threads)
   {
     LocateCounters local;
 #pragma omp for schedule(dynamic, 1)
@@ -151,11 +150,9 @@ std::vector<int32_t> locate_by_walks(const std::vector<Vec3>& P, const TetMesh& 
       auto done = [&](int, const Lane& lane, int32_t cell) { cells[lane.query] = cell; };
       interleave(P, mesh, next, done, local);
     }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
+#pragma omp critical(ddmesh_locate_counters)
+    counters += local;
   }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
   return cells;
 }
 
