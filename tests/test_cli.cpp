@@ -175,6 +175,19 @@ TEST(Cli, RefusesAnOutputFolderHoldingSomethingElse) {
   EXPECT_FALSE(fs::exists(d / "out" / "frames"));
 }
 
+TEST(Cli, RefusesALocatorGridTooLargeForMemoryBeforeWritingAnything) {
+  const fs::path d = temp_dir("huge_grid");
+  write(d / "scene.json", kGoodScene);
+  for (const char* locator : {"walk", "region", "grid+"}) {
+    const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --locator " + locator +
+                         " --grid-density 1e12 --out " + (d / "out").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--grid-density"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("memory"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d / "out")) << locator << ": left an output folder";
+  }
+}
+
 TEST(Cli, BenchRelabelComparesEveryLocatorWithCgal) {
   const fs::path d = temp_dir("bench");
   const fs::path json = d / "bench.json";

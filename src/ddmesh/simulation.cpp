@@ -556,6 +556,17 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
     } catch (const InputError& e) {
       throw InputError(origin + ": the initial mesh: " + e.what());
     }
+    // A locator that cannot be built (a grid too large for memory) fails here, before the
+    // output folder exists; every step builds it again over its own frame.
+    try {
+      locator->build(first.points.positions, first.mesh);
+    } catch (const InputError& e) {
+      std::ostringstream what;
+      what << "--locator " << options.locator;
+      if (options.grid_density > 0) what << " --grid-density " << options.grid_density;
+      what << ": " << e.what();
+      throw InputError(what.str());
+    }
     sim.emplace(std::move(first), std::move(motion), std::move(locator), options.threads,
                 std::move(resampler));
     prepare_output_folder(dir, options.force);

@@ -163,7 +163,8 @@ std::vector<Label> FastGrid::label_all(const std::vector<Vec3>& queries,
                                        LocateCounters& counters) const {
   const int64_t n = int64_t(queries.size());
   std::vector<Label> labels(n, kAir);
-#pragma omp parallel num_threads(threads)
+  uint64_t tests = 0, steps = 0, outside = 0, by_region = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside, by_region)
   {
     LocateCounters local;
 #pragma omp for schedule(dynamic, 4096)
@@ -174,20 +175,24 @@ std::vector<Label> FastGrid::label_all(const std::vector<Vec3>& queries,
       if (r != MaterialRegions::kMixed) {
         // A region's label, no inside test (also outside the bounding box: the grid's cells
         // at its border reach beyond it).
-        ++local.by_region;
+        ++by_region;
         if (r >= 0) labels[i] = r;
-        local.outside += r < 0;
+        outside += r < 0;
         continue;
       }
       const int32_t cell = locate(q, near.empty() ? -1 : near[i], local);
       if (cell >= 0)
         labels[i] = old_labels[cell];
       else
-        ++local.outside;
+        ++outside;
     }
-#pragma omp critical(ddmesh_locate_counters)
-    counters += local;
+    tests += local.inside_tests;
+    steps += local.walk_steps;
   }
+  counters.inside_tests += tests;
+  counters.walk_steps += steps;
+  counters.outside += outside;
+  counters.by_region += by_region;
   return labels;
 }
 

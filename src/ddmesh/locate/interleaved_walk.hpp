@@ -132,7 +132,8 @@ std::vector<int32_t> locate_by_walks(const std::vector<Vec3>& P, const TetMesh& 
   const int64_t n = int64_t(queries.size());
   std::vector<int32_t> cells(n, -1);
   constexpr int64_t kChunk = 4096;
-#pragma omp parallel num_threads(threads)
+  uint64_t tests = 0, steps = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
   {
     LocateCounters local;
 #pragma omp for schedule(dynamic, 1)
@@ -150,9 +151,11 @@ std::vector<int32_t> locate_by_walks(const std::vector<Vec3>& P, const TetMesh& 
       auto done = [&](int, const Lane& lane, int32_t cell) { cells[lane.query] = cell; };
       interleave(P, mesh, next, done, local);
     }
-#pragma omp critical(ddmesh_locate_counters)
-    counters += local;
+    tests += local.inside_tests;
+    steps += local.walk_steps;
   }
+  counters.inside_tests += tests;
+  counters.walk_steps += steps;
   return cells;
 }
 

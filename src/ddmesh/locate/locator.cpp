@@ -20,15 +20,18 @@ std::vector<int32_t> PointLocator::locate_all(const std::vector<Vec3>& queries,
                                               LocateCounters& counters) const {
   const int64_t n = int64_t(queries.size());
   std::vector<int32_t> cells(n);
-#pragma omp parallel num_threads(threads)
+  uint64_t tests = 0, steps = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
   {
     LocateCounters local;
 #pragma omp for schedule(dynamic, 4096)
     for (int64_t q = 0; q < n; ++q)
       cells[q] = locate(queries[q], near.empty() ? -1 : near[q], local);
-#pragma omp critical(ddmesh_locate_counters)
-    counters += local;
+    tests += local.inside_tests;
+    steps += local.walk_steps;
   }
+  counters.inside_tests += tests;
+  counters.walk_steps += steps;
   return cells;
 }
 

@@ -47,7 +47,8 @@ std::vector<Label> RegionGrid::label_all(const std::vector<Vec3>& queries,
   const auto& P = *positions_;
   const auto& mesh = *mesh_;
   constexpr int64_t kChunk = 4096;
-#pragma omp parallel num_threads(threads)
+  uint64_t tests = 0, steps = 0, outside = 0, by_region = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside, by_region)
   {
     LocateCounters local;
 #pragma omp for schedule(dynamic, 1)
@@ -85,9 +86,15 @@ std::vector<Label> RegionGrid::label_all(const std::vector<Vec3>& queries,
       };
       walk::interleave(P, mesh, next, done, local);
     }
-#pragma omp critical(ddmesh_locate_counters)
-    counters += local;
+    tests += local.inside_tests;
+    steps += local.walk_steps;
+    outside += local.outside;
+    by_region += local.by_region;
   }
+  counters.inside_tests += tests;
+  counters.walk_steps += steps;
+  counters.outside += outside;
+  counters.by_region += by_region;
   return labels;
 }
 
