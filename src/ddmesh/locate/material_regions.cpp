@@ -4,7 +4,6 @@
 
 #include <algorithm>
 
-#include "ddmesh/error.hpp"
 #include "ddmesh/locate/interleaved_walk.hpp"
 
 namespace ddmesh {
