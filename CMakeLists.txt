@@ -62,6 +62,10 @@ add_library(ddmesh_lib
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/relabel.cpp
   src/ddmesh/resample.cpp
+  src/ddmesh/run/diagnosis.cpp
+  src/ddmesh/run/frame_writers.cpp
+  src/ddmesh/run/output_folder.cpp
+  src/ddmesh/run/run.cpp
   src/ddmesh/scene.cpp
   src/ddmesh/shapes/delaunay_refinement.cpp
   src/ddmesh/shapes/mesh_solid.cpp
@@ -78,8 +82,13 @@ target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
 target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX
                                         nlohmann_json::nlohmann_json PNG::PNG)
 
-add_executable(ddmesh apps/ddmesh.cpp bench/side_by_side.cpp)
-target_link_libraries(ddmesh PRIVATE ddmesh_lib CLI11::CLI11)
+# The side-by-side benchmarks behind `ddmesh bench`.
+add_library(ddmesh_bench STATIC bench/side_by_side.cpp)
+target_include_directories(ddmesh_bench PUBLIC bench)
+target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib)
+
+add_executable(ddmesh apps/ddmesh.cpp)
+target_link_libraries(ddmesh PRIVATE ddmesh_lib ddmesh_bench CLI11::CLI11)
 
 # A program that brings its own motion (examples/user_motion.cpp).
 add_executable(user_motion examples/user_motion.cpp)

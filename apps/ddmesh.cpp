@@ -1,22 +1,92 @@
 // ddmesh command line: run a scene, list the built-in scenes.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <set>
 
-#include "../bench/side_by_side.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/run/run.hpp"
+#include "side_by_side.hpp"
 
 namespace {
+
+// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none has.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+
+// While it lives, SIGINT and SIGTERM ask the run to stop after its current frame; the
+// handlers before it are back on every way out.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    int_ = std::signal(SIGINT, on_stop_signal);
+    term_ = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, int_);
+    std::signal(SIGTERM, term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  void (*int_)(int);
+  void (*term_)(int);
+};
+
+// A progress bar with frames per second and time left on a terminal; a plain line per frame
+// otherwise (a log, a pipe).
+class Progress {
+ public:
+  void operator()(const ddmesh::FrameMetrics& m, int frames) const {
+    if (isatty(fileno(stdout))) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      const double fps = elapsed > 0 ? (m.frame + 1) / elapsed : 0;
+      const int width = 30, done = frames > 0 ? width * m.frame / frames : width;
+      std::printf("\r[%s%s] frame %d/%d  %zu cells  %.2f frames/s  %.0f s left   ",
+                  std::string(size_t(done), '#').c_str(),
+                  std::string(size_t(width - done), '.').c_str(), m.frame, frames, m.cells, fps,
+                  fps > 0 ? (frames - m.frame) / fps : 0.0);
+      if (m.frame == frames) std::printf("\n");
+    } else {
+      std::printf("frame %d/%d  vertices %zu  cells %zu  %.3f s\n", m.frame, frames, m.vertices,
+                  m.cells, m.timings.total());
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// `ddmesh run`: the run, its progress, and SIGINT / SIGTERM as a clean stop (exit 128 + the
+// signal's number, after a checkpoint).
+int run_scene(const std::string& scene_arg, const ddmesh::RunOptions& options, bool quiet) {
+  const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
+  const StopSignals signals;
+  ddmesh::RunHooks hooks;
+  if (!quiet) hooks.frame_done = Progress{};
+  hooks.stop_requested = [] { return int(g_stop_signal); };
+  const ddmesh::RunResult result = ddmesh::run_simulation(scene, scene_arg, options, hooks);
+  if (result.stopped_by) return 128 + result.stopped_by;
+  const char* dir = result.dir.c_str();
+  if (!quiet) std::printf("wrote %s/frames/, %s/metrics.jsonl, %s/run.json\n", dir, dir, dir);
+  return 0;
+}
 
 int list_scenes() {
   // From the JSON alone: the meshes some scenes read are loaded (and may be absent) only to run.
@@ -115,26 +185,27 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   ddmesh::RunOptions run;
+  bool quiet = false;
   std::string scene_arg;
   auto* run_cmd = app.add_subcommand("run", "run a scene's frame loop and write its frames");
   run_cmd->add_option("SCENE", scene_arg, "scene JSON file or built-in scene name")->required();
   run_cmd->add_option("--frames", run.frames, "frames after the initial one (default: the scene's)")
       ->check(CLI::Range(0, 1000000));
   run_cmd->add_option("--out", run.out_dir, "output folder (default: out/<scene name>)");
-  run_cmd->add_option("--threads", run.threads, "threads for relabeling")
+  run_cmd->add_option("--threads", run.simulation.threads, "threads of every parallel step")
       ->check(CLI::Range(1, 1024));
-  run_cmd->add_option("--locator", run.locator, "point locator for relabeling")
+  run_cmd->add_option("--locator", run.simulation.locator, "point locator for relabeling")
       ->check(CLI::IsMember(ddmesh::locator_names()));
   run_cmd
-      ->add_option("--grid-density", run.grid_density,
+      ->add_option("--grid-density", run.simulation.grid_density,
                    "the grids' density rho (default 1 for grid, 2 for grid+)")
       ->check(CLI::PositiveNumber);
-  run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
+  run_cmd->add_flag("--quiet", quiet, "no progress lines");
   std::vector<std::string> formats{"ply"};
   run_cmd->add_option("--format", formats, "files per frame: ply, obj, vtu, png (default ply)")
       ->delimiter(',')
       ->check(CLI::IsMember({"ply", "obj", "vtu", "png"}));
-  run_cmd->add_flag("--cutaway", run.cutaway,
+  run_cmd->add_flag("--cutaway", run.formats.cutaway,
                     "PNG pictures cut the objects open by a vertical plane through the middle, "
                     "the tetrahedra on the cut outlined (with --format png)");
   run_cmd->add_option("--every", run.every, "write every k-th frame (and the last)")
@@ -204,18 +275,14 @@ int main(int argc, char** argv) {
     if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
     if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);
-    run.ply = std::find(formats.begin(), formats.end(), "ply") != formats.end();
-    run.obj = std::find(formats.begin(), formats.end(), "obj") != formats.end();
-    run.vtu = std::find(formats.begin(), formats.end(), "vtu") != formats.end();
-    run.png = std::find(formats.begin(), formats.end(), "png") != formats.end();
-    if (run.cutaway && !run.png)
+    auto chosen = [&](const char* f) {
+      return std::find(formats.begin(), formats.end(), f) != formats.end();
+    };
+    run.formats.ply = chosen("ply"), run.formats.obj = chosen("obj");
+    run.formats.vtu = chosen("vtu"), run.formats.png = chosen("png");
+    if (run.formats.cutaway && !run.formats.png)
       throw ddmesh::InputError("--cutaway draws PNG pictures: add png to --format");
-    const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
-    const ddmesh::RunResult result = ddmesh::run_simulation(scene, scene_arg, run);
-    const char* dir = result.dir.c_str();
-    if (!run.quiet && result.exit_code == 0)
-      std::printf("wrote %s/frames/, %s/metrics.jsonl, %s/run.json\n", dir, dir, dir);
-    return result.exit_code;
+    return run_scene(scene_arg, run, quiet);
   } catch (const ddmesh::InputError& e) {
     std::fprintf(stderr, "ddmesh: error: %s\n", e.what());
     return 2;

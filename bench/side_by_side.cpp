@@ -1,6 +1,5 @@
 #include "side_by_side.hpp"
 
-#include <omp.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -53,37 +52,36 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 
 int bench_relabel(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
-  omp_set_num_threads(*std::max_element(o.threads.begin(), o.threads.end()));
   std::printf("scene %s, spacing %.5g: frame 0 and %d warm-up frame%s...\n", scene.name.c_str(),
               scene.spacing, o.warmup, o.warmup == 1 ? "" : "s");
   std::fflush(stdout);
   // Frame 0's samples lie on the surfaces, an atypical start: the measured step is the one
-  // after `warmup` frames of the cgal pipeline (which keeps the CGAL triangulation).
-  Simulation warm(initial_frame(scene, 2, /*keep_triangulation=*/true), make_motion(scene, o.scene),
-                  make_locator("cgal"), 2);
+  // after `warmup` frames of the cgal pipeline, with the scene's resampling as `ddmesh run`.
+  SimulationSettings settings;
+  settings.threads = 2;
+  settings.locator = "cgal";
+  Simulation warm(scene, o.scene, settings);
   for (int k = 0; k < o.warmup; ++k) warm.step();
   const Frame& old = warm.frame();
-  const MovedPoints moved =
-      make_motion(scene, o.scene)->advance({old, warm.surfaces(), warm.index() + 1});
+  NextFrame next = warm.move();
+  warm.remesh(next);
+  const PointSet& points = next.frame.points;
 
   // The new frame, triangulated both ways: the hierarchy is what the cgal pipeline pays for.
   std::vector<double> compact_s, hierarchy_s;
-  Tetrahedralization next;
   for (int r = 0; r < o.repeat; ++r) {
     auto t0 = Clock::now();
-    next = delaunay_tetrahedralize(moved.points.positions, false);
+    delaunay_tetrahedralize(points.positions, false);
     compact_s.push_back(seconds_since(t0));
     t0 = Clock::now();
-    delaunay_tetrahedralize(moved.points.positions, true);
+    delaunay_tetrahedralize(points.positions, true);
     hierarchy_s.push_back(seconds_since(t0));
   }
-  if (next.kept.size() != moved.points.size())
-    throw std::runtime_error("the benchmark's motion merged points");
   const double hierarchy_extra = std::max(0.0, median(hierarchy_s) - median(compact_s));
-  const TetMesh& mesh = next.mesh;
+  const TetMesh& mesh = next.frame.mesh;
   const size_t queries = mesh.size();
   const auto near =
-      near_old_vertices(mesh, old_indices(old.points, moved.points), 2);  // for walk-lagrange
+      near_old_vertices(mesh, old_indices(old.points, points), 2);  // for walk-lagrange
 
   std::vector<std::string> names = o.locators;
   if (names.empty()) {
@@ -101,12 +99,11 @@ int bench_relabel(const BenchOptions& o) {
       "hierarchy (median of %d)\n",
       old.mesh.size(), queries, median(compact_s), median(hierarchy_s), o.repeat);
   for (int t : o.threads) {
-    omp_set_num_threads(t);
     std::vector<double> floor_runs;
     std::vector<Vec3> q;
     for (int r = 0; r < o.repeat; ++r) {
       const auto t0 = Clock::now();
-      q = reverse_advected_circumcenters(moved.points.positions, moved.previous, mesh, t);
+      q = reverse_advected_circumcenters(points.positions, next.previous, mesh, t);
       floor_runs.push_back(seconds_since(t0));
     }
     const double floor_s = median(floor_runs);
@@ -122,7 +119,7 @@ int bench_relabel(const BenchOptions& o) {
     double cgal_total = 0;
     for (const std::string& name : names) {
       std::vector<double> build_runs, query_runs;
-      RelabelStats stats;
+      LocateCounters stats;
       std::vector<Label> labels;
       size_t memory = 0;
       // One locator rebuilt every run, as in the frame loop (its arrays keep their memory).
@@ -131,7 +128,7 @@ int bench_relabel(const BenchOptions& o) {
         auto t0 = Clock::now();
         locator->build(old.points.positions, old.mesh);
         build_runs.push_back(name == "cgal" ? hierarchy_extra : seconds_since(t0));
-        stats = RelabelStats{};
+        stats = LocateCounters{};
         t0 = Clock::now();
         labels = relabel(*locator, old.mesh.labels, q, near, t, &stats);
         query_runs.push_back(seconds_since(t0));
@@ -180,7 +177,7 @@ int bench_relabel(const BenchOptions& o) {
                         {"spacing", scene.spacing},
                         {"cells", old.mesh.size()},
                         {"queries", queries},
-                        {"points", moved.points.size()},
+                        {"points", points.size()},
                         {"repeat", o.repeat},
                         {"remesh_compact_s", median(compact_s)},
                         {"remesh_hierarchy_s", median(hierarchy_s)},
@@ -203,23 +200,20 @@ int bench_frame(const BenchOptions& o) {
   std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion",
               "remesh", "build", "relabel", "repair", "surface", "frame_s", "relabel%");
   for (int t : o.threads) {
-    omp_set_num_threads(t);
     for (const std::string& name : names) {
-      auto locator = make_locator(name, o.grid_density);
-      const bool keep = locator->needs_triangulation();
-      Simulation sim(initial_frame(scene, t, keep), make_motion(scene, o.scene), std::move(locator),
-                     t);
+      // The pipeline of `ddmesh run` with this locator (resampling, both repairs).
+      SimulationSettings settings;
+      settings.threads = t;
+      settings.locator = name;
+      settings.grid_density = o.grid_density;
+      Simulation sim(scene, o.scene, settings);
       std::map<std::string, std::vector<double>> steps;
       size_t cells = 0;
       for (int f = 0; f < o.frames; ++f) {
         const FrameMetrics m = sim.step();
         cells = m.cells;
-        steps["motion"].push_back(m.timings.motion);
-        steps["remesh"].push_back(m.timings.remesh);
-        steps["locator_build"].push_back(m.timings.locator_build);
-        steps["relabel"].push_back(m.timings.relabel);
-        steps["repair"].push_back(m.timings.repair);
-        steps["surface"].push_back(m.timings.surface);
+        for (const auto& [stage, field] : StepTimings::kStages)
+          if (field != &StepTimings::output) steps[stage].push_back(m.timings.*field);
         steps["frame"].push_back(m.timings.total());
       }
       nlohmann::json r = {{"locator", name}, {"threads", t}, {"cells", cells}};
@@ -256,10 +250,9 @@ int bench_frame(const BenchOptions& o) {
 
 int bench_remesh(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
-  const Frame old = initial_frame(scene, 2);
-  const MovedPoints moved =
-      make_motion(scene, o.scene)->advance({old, material_surfaces(old.mesh), 1});
-  const auto& P = moved.points.positions;
+  Simulation sim(scene, o.scene, SimulationSettings{});
+  const NextFrame next = sim.move();  // the points the first step remeshes
+  const auto& P = next.frame.points.positions;
   std::vector<double> serial;
   size_t cells = 0;
   for (int r = 0; r < o.repeat; ++r) {

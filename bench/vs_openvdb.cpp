@@ -72,7 +72,6 @@ Result run_openvdb(double h, int threads, double target, int check_every, int ma
 
 Result run_ddmesh(double h, int threads, const std::string& mode, double rate, double target,
                   int max_frames) {
-  omp_set_num_threads(threads);
   Result r{"ddmesh-" + mode, h, threads};
   const nlohmann::json scene_json = {
       {"name", "weathering_cube"},
@@ -83,10 +82,9 @@ Result run_ddmesh(double h, int threads, const std::string& mode, double rate, d
       {"motion", {{"type", "weathering"}, {"mode", mode}, {"rate", rate}}}};
   const auto start = Clock::now();
   const ddmesh::Scene scene = ddmesh::parse_scene(scene_json, "vs_openvdb cube");
-  ddmesh::Simulation sim(
-      ddmesh::initial_frame(scene, threads), ddmesh::make_motion(scene, "vs_openvdb cube"),
-      ddmesh::make_locator("walk"), threads,
-      ddmesh::Resampler(scene.resample, scene.spacing, ddmesh::lattice_clearance(scene)));
+  ddmesh::SimulationSettings settings;  // as `ddmesh run` steps it: the default locator
+  settings.threads = threads;
+  ddmesh::Simulation sim(scene, "vs_openvdb cube", settings);
   ddmesh::FrameMetrics m = sim.measure();
   for (r.steps = 0; r.steps < max_frames;) {
     m = sim.step();

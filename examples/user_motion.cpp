@@ -19,7 +19,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/scene.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/run/run.hpp"
 
 namespace {
 
@@ -81,8 +81,7 @@ int main(int argc, char** argv) {
     ddmesh::RunOptions options;
     options.out_dir = argv[1];
     options.frames = argc > 2 ? std::stoi(argv[2]) : -1;
-    options.threads = 2;
-    options.quiet = true;
+    options.simulation.threads = 2;
     options.checkpoint_every = 1;
     options.resume = argc > 3 && std::strcmp(argv[3], "--resume") == 0;
     options.force = !options.resume;

@@ -187,13 +187,13 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
   }
   BruteForceLocator brute;
   brute.build(t.points, t.mesh);
-  RelabelStats sb;
+  LocateCounters sb;
   const auto expected = relabel(brute, labels, q, near, 1, &sb);
   EXPECT_GT(sb.outside, 0u);
   for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "region", "cgal"}) {
     auto locator = make_locator(name);
     locator->build(t.points, t.mesh);
-    RelabelStats s1, s2, s4;
+    LocateCounters s1, s2, s4;
     EXPECT_EQ(relabel(*locator, labels, q, near, 1, &s1), expected) << name;
     EXPECT_EQ(relabel(*locator, labels, q, near, 2, &s2), expected) << name << ", 2 threads";
     EXPECT_EQ(relabel(*locator, labels, q, near, 4, &s4), expected) << name << ", 4 threads";
@@ -258,7 +258,7 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
     const auto q = region_queries(t, labels, s);
     BruteForceLocator brute;
     brute.build(t.points, t.mesh);
-    RelabelStats sb;
+    LocateCounters sb;
     const auto expected = relabel(brute, labels, q, {}, 1, &sb);
     TetMesh labeled = t.mesh;
     labeled.labels = labels;
@@ -269,7 +269,7 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
         const std::string name = locator == &region ? "region" : "grid+";
         locator->build(t.points, labeled);
         for (int threads : {1, 2, 4}) {
-          RelabelStats st;
+          LocateCounters st;
           EXPECT_EQ(relabel(*locator, labels, q, {}, threads, &st), expected)
               << name << ", density " << density << ", " << threads << " threads, integer "
               << integer;
@@ -282,7 +282,7 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
     // Of the random queries (the first 3000, inside the hull), most are labeled from the grid.
     RegionGrid region;
     region.build(t.points, labeled);
-    RelabelStats st;
+    LocateCounters st;
     const std::vector<Vec3> random(q.begin(), q.begin() + 3000);
     relabel(region, labels, random, {}, 1, &st);
     EXPECT_GT(st.by_region, random.size() / 2);
@@ -298,7 +298,7 @@ TEST(RegionGrid, AnUnlabeledMeshWalksEveryQuery) {
   RegionGrid region;
   region.build(t.points, t.mesh);
   EXPECT_EQ(region.known_fraction(), 0.0);
-  RelabelStats st;
+  LocateCounters st;
   EXPECT_EQ(relabel(region, labels, q, {}, 2, &st), relabel(brute, labels, q, {}, 1, nullptr));
   EXPECT_EQ(st.by_region, 0u);
 }

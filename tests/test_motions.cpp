@@ -31,9 +31,12 @@ Scene scene_of(json objects, double spacing, json motion, double margin = 0.3) {
                      "test scene");
 }
 
+// The scene's simulation as `ddmesh run` steps it, relabeling with `walk`.
 Simulation simulation_of(const Scene& s) {
-  return Simulation(initial_frame(s, 2), make_motion(s, "test scene"), make_locator("walk"), 2,
-                    Resampler(s.resample, s.spacing, lattice_clearance(s)));
+  SimulationSettings settings;
+  settings.threads = 2;
+  settings.locator = "walk";
+  return Simulation(s, "test scene", settings);
 }
 
 // Frame 0's metrics and those of `frames` steps.

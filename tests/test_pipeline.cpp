@@ -12,6 +12,7 @@
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/sampling.hpp"
+#include "ddmesh/run/frame_writers.hpp"
 #include "ddmesh/simulation.hpp"
 
 using namespace ddmesh;
@@ -28,10 +29,12 @@ Scene scene_of(json objects, double spacing = 0.06, json motion = {{"type", "rig
                      "test scene");
 }
 
+// The scene's simulation as `ddmesh run` steps it, relabeling with locator `name`.
 Simulation simulation_of(const Scene& s, const std::string& name = "grid") {
-  auto locator = make_locator(name);
-  const bool keep = locator->needs_triangulation();
-  return Simulation(initial_frame(s, 2, keep), make_motion(s, "test scene"), std::move(locator), 2);
+  SimulationSettings settings;
+  settings.threads = 2;
+  settings.locator = name;
+  return Simulation(s, "test scene", settings);
 }
 
 void expect_closed_surface(const Scene& s, int euler, double analytic_volume) {
@@ -437,7 +440,11 @@ TEST(Motion, AddingAndRemovingPointsKeepsIdsUniqueAndPreviousPositionsRight) {
 TEST(Motion, JitterKeepsEveryIdAndIsSeeded) {
   const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
                            0.1, {{"type", "jitter"}, {"jitter", 0.3}});
-  Simulation a = simulation_of(s), b = simulation_of(s);
+  // The motion alone: without resampling, which adds and drops points.
+  auto motion_only = [&] {
+    return Simulation(initial_frame(s, 2), make_motion(s, "test scene"), make_locator("grid"), 2);
+  };
+  Simulation a = motion_only(), b = motion_only();
   const auto ids0 = a.frame().points.ids;
   const auto p0 = a.frame().points.positions;
   a.step();

@@ -95,11 +95,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   w.value(c.scene_hash);
   w.value(c.frame);
   w.value(c.next_id);
-  w.array(c.points.positions);
-  w.array(c.points.ids);
-  w.array(c.points.object);
-  w.array(c.points.flags);
-  w.array(c.points.durability);
+  c.points.for_each_array([&](const auto& a) { w.array(a); });
   w.array(c.previous);
   w.array(c.labels);
   w.value(c.cells_hash);
@@ -127,11 +123,8 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& origin
   c.scene_hash = r.value<uint64_t>();
   c.frame = r.value<int32_t>();
   c.next_id = r.value<uint64_t>();
-  c.points.positions = r.array<Vec3>();
-  c.points.ids = r.array<uint64_t>();
-  c.points.object = r.array<int32_t>();
-  c.points.flags = r.array<uint8_t>();
-  c.points.durability = r.array<float>();
+  c.points.for_each_array(
+      [&](auto& a) { a = r.array<typename std::decay_t<decltype(a)>::value_type>(); });
   c.previous = r.array<Vec3>();
   c.labels = r.array<Label>();
   c.cells_hash = r.value<uint64_t>();
@@ -139,10 +132,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& origin
   c.totals = r.array<double>();
   const std::vector<char> state = r.array<char>();
   c.motion_state.assign(state.begin(), state.end());
-  const size_t n = c.points.positions.size();
-  if (!r.done() || c.points.ids.size() != n || c.points.object.size() != n ||
-      c.points.flags.size() != n || c.points.durability.size() != n || c.previous.size() != n ||
-      c.frame < 0)
+  if (!r.done() || !c.points.consistent() || c.previous.size() != c.points.size() || c.frame < 0)
     r.fail("inconsistent contents");
   return c;
 }

@@ -39,6 +39,48 @@ struct PointSet {
     flags.push_back(fl);
     durability.push_back(dur);
   }
+  // Point v of `from`, every attribute, at `position`.
+  void push_back_from(const PointSet& from, size_t v, Vec3 position) {
+    push_back(position, from.ids[v], from.object[v], from.flags[v], from.durability[v]);
+  }
+
+  // Calls f on each per-point array, in the order above (the checkpoint's order).
+  template <typename F>
+  void for_each_array(F&& f) {
+    f(positions), f(ids), f(object), f(flags), f(durability);
+  }
+  template <typename F>
+  void for_each_array(F&& f) const {
+    f(positions), f(ids), f(object), f(flags), f(durability);
+  }
+
+  // Whether every array has size() entries.
+  bool consistent() const {
+    bool same = true;
+    for_each_array([&](const auto& a) { same = same && a.size() == size(); });
+    return same;
+  }
+
+  // The points at `indices` (any order, a permutation say), every attribute.
+  PointSet select(const std::vector<uint32_t>& indices) const {
+    PointSet out;
+    out.for_each_array([&](auto& a) { a.reserve(indices.size()); });
+    for (uint32_t v : indices) out.push_back_from(*this, v, positions[v]);
+    return out;
+  }
+
+  // Keeps only the points at `kept` (increasing indices), in place.
+  void keep_only(const std::vector<uint32_t>& kept) { for_each_array(KeepOnly{kept}); }
+
+  // The same for any per-point array: keeps values[kept[i]] as values[i].
+  struct KeepOnly {
+    const std::vector<uint32_t>& kept;
+    template <typename T>
+    void operator()(std::vector<T>& values) const {
+      for (size_t i = 0; i < kept.size(); ++i) values[i] = values[kept[i]];
+      values.resize(kept.size());
+    }
+  };
 };
 
 // The CGAL triangulation (with its Delaunay hierarchy) a mesh was extracted from, kept only

@@ -60,17 +60,21 @@ std::vector<int32_t> near_old_vertices(const TetMesh& mesh, const std::vector<in
 
 std::vector<Label> relabel(const PointLocator& locator, const std::vector<Label>& old_labels,
                            const std::vector<Vec3>& queries, const std::vector<int32_t>& near,
-                           int threads, RelabelStats* stats) {
-  LocateCounters counters;
-  std::vector<Label> labels = locator.label_all(queries, near, old_labels, threads, counters);
-  if (stats) {
-    stats->queries += uint64_t(queries.size());
-    stats->inside_tests += counters.inside_tests;
-    stats->walk_steps += counters.walk_steps;
-    stats->outside += counters.outside;
-    stats->by_region += counters.by_region;
-  }
+                           int threads, LocateCounters* counters) {
+  LocateCounters work;
+  std::vector<Label> labels = locator.label_all(queries, near, old_labels, threads, work);
+  if (counters) *counters += work;
   return labels;
+}
+
+std::vector<Label> relabel_cells(const PointLocator& locator, const Frame& old,
+                                 const PointSet& points, const std::vector<Vec3>& previous,
+                                 const TetMesh& mesh, int threads, LocateCounters& counters) {
+  const auto queries = reverse_advected_circumcenters(points.positions, previous, mesh, threads);
+  const auto near = locator.uses_near_vertex()
+                        ? near_old_vertices(mesh, old_indices(old.points, points), threads)
+                        : std::vector<int32_t>{};
+  return relabel(locator, old.mesh.labels, queries, near, threads, &counters);
 }
 
 }  // namespace ddmesh

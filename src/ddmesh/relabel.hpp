@@ -29,22 +29,27 @@ std::vector<int32_t> near_old_vertices(const TetMesh& mesh, const std::vector<in
 // For each point of `now`, its index in `before` (matched by id), -1 when it is new.
 std::vector<int32_t> old_indices(const PointSet& before, const PointSet& now);
 
-struct RelabelStats {
-  uint64_t queries = 0;
-  uint64_t inside_tests = 0;  // point-in-tetrahedron tests made by the locator
-  uint64_t walk_steps = 0;    // cell-to-cell moves of walking locators
-  uint64_t outside = 0;       // queries that no old cell contains (labeled air)
-  uint64_t by_region = 0;     // queries labeled without locating their cell (region)
-};
-
 // Labels of the queries: the label of the old cell containing each query, air where none.
 //   locator     built over the old frame's mesh
 //   old_labels  #C_old labels of the old frame
 //   queries     #Q query points
 //   near        #Q old vertices near each query (near_old_vertices), or empty
-// Runs on `threads` threads (OpenMP); the result does not depend on the thread count.
+// Adds the locator's work to `counters` (when not null). Runs on `threads` threads (OpenMP);
+// the result does not depend on the thread count.
 std::vector<Label> relabel(const PointLocator& locator, const std::vector<Label>& old_labels,
                            const std::vector<Vec3>& queries, const std::vector<int32_t>& near,
-                           int threads, RelabelStats* stats);
+                           int threads, LocateCounters* counters);
+
+// The relabel step of a frame (thesis chapter 3.1): the label of each new cell from the old
+// frame, at its reverse-advected circumcenter.
+//   locator   built over old.mesh
+//   old       the old frame, labeled
+//   points    #V the new frame's points (ids matching old's where they are the same point)
+//   previous  #V where each was in the old frame
+//   mesh      the new frame's cells
+// Returns #C labels; adds the locator's work to `counters`.
+std::vector<Label> relabel_cells(const PointLocator& locator, const Frame& old,
+                                 const PointSet& points, const std::vector<Vec3>& previous,
+                                 const TetMesh& mesh, int threads, LocateCounters& counters);
 
 }  // namespace ddmesh

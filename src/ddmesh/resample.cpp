@@ -13,14 +13,10 @@ namespace {
 
 // Keeps only the moved points i with keep[i].
 void compact(MovedPoints& m, const std::vector<uint8_t>& keep) {
-  MovedPoints out;
-  for (size_t i = 0; i < m.points.size(); ++i)
-    if (keep[i]) {
-      out.points.push_back(m.points.positions[i], m.points.ids[i], m.points.object[i],
-                           m.points.flags[i], m.points.durability[i]);
-      out.previous.push_back(m.previous[i]);
-    }
-  m = std::move(out);
+  std::vector<uint32_t> kept;
+  for (size_t i = 0; i < keep.size(); ++i)
+    if (keep[i]) kept.push_back(uint32_t(i));
+  m.keep_only(kept);
 }
 
 uint64_t position_key(Vec3 p) {

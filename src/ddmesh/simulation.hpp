@@ -1,14 +1,17 @@
-// ddmesh: the frame loop of the thesis (chapter 3): motion, remesh, relabel, surface.
+// ddmesh: the frame loop of the thesis (chapter 3) as named stages: motion (with resampling),
+// remesh, relabel, repair, surface. Simulation::step() runs them in that order; the command
+// line's run, the benchmarks, the tests and the bindings all step the same Simulation.
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "ddmesh/checkpoint.hpp"
-#include "ddmesh/io/ply.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/motion/motion.hpp"
@@ -18,12 +21,25 @@
 
 namespace ddmesh {
 
+// Seconds each stage of a frame took.
 struct StepTimings {
   double motion = 0, remesh = 0, locator_build = 0, relabel = 0, repair = 0, surface = 0,
          output = 0;
-  double total() const {
-    return motion + remesh + locator_build + relabel + repair + surface + output;
-  }
+
+  // Every stage by its name in metrics.jsonl, in the order of a checkpoint's totals.
+  static constexpr std::array<std::pair<const char*, double StepTimings::*>, 7> kStages{{
+      {"motion", &StepTimings::motion},
+      {"remesh", &StepTimings::remesh},
+      {"locator_build", &StepTimings::locator_build},
+      {"relabel", &StepTimings::relabel},
+      {"repair", &StepTimings::repair},
+      {"surface", &StepTimings::surface},
+      {"output", &StepTimings::output},
+  }};
+
+  double total() const;
+  StepTimings& operator+=(const StepTimings& o);
+  nlohmann::json to_json() const;  // {stage: seconds}
 };
 
 // What one frame measured; one line of metrics.jsonl.
@@ -31,10 +47,11 @@ struct FrameMetrics {
   int frame = 0;
   size_t vertices = 0, cells = 0;
   StepTimings timings;
-  uint64_t queries = 0, inside_tests = 0, walk_steps = 0, outside_queries = 0;
+  uint64_t queries = 0;     // cells relabeled
+  LocateCounters locating;  // the locator's work while relabeling
   size_t merged_points = 0;  // points the motion put onto another point, dropped
   ResampleStats resample;
-  size_t repaired_cells = 0;  // cells relabeled by repair_nonmanifold_edges
+  size_t repaired_cells = 0;  // cells relabeled by repair_surface
   size_t border_vertices = 0, floaters = 0, shared = 0;
   size_t resident_bytes = 0;  // the process's resident memory after the frame (0: unknown)
   std::map<Label, MaterialStats> materials;
@@ -48,100 +65,104 @@ struct FrameMetrics {
 // Throws InputError when the samples do not make a 3D mesh.
 Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = false);
 
-// The samples of object `object` that are not on its material's labeled surface, when that
-// surface is not faithful (not closed, or not the object's Euler characteristic) and the
-// object is its material's only one, leaving out samples with the solid on all sides (on a
-// face of a self-intersecting mesh inside another part of it): where a part too thin for the
-// spacing broke. Empty otherwise.
-std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& frame,
-                                     const std::vector<MaterialSurface>& surfaces,
-                                     const std::map<Label, MaterialStats>& stats, size_t object);
+// How a simulation steps, beyond what its scene says.
+struct SimulationSettings {
+  int threads = 1;                // threads of every parallel stage; results do not depend on it
+  std::string locator = "region";  // the point locator of the relabel step (make_locator)
+  double grid_density = 0;         // the locator's grid density, 0 for its default
+};
+
+// The frame being made from the current one, handed from stage to stage by step().
+struct NextFrame {
+  Frame frame;                 // the moved points; remesh() adds the cells, relabel() labels
+  std::vector<Vec3> previous;  // #V where each point was in the current frame
+  FrameMetrics metrics;        // what the stages measured (timings, counters)
+};
 
 // Runs the frame loop over a frame, one step at a time.
 class Simulation {
  public:
-  // Calls motion->initialize on the initial points. Without a resampler the motion's points
-  // are remeshed as they are.
+  // The scene's simulation as `ddmesh run` steps it: frame 0 sampled (initial_frame), the
+  // scene's motion, its resampling, and the locator built over frame 0 (so that one too large
+  // for memory is refused here). The scene must outlive the simulation. Throws InputError,
+  // naming `origin` (the scene file) or the locator's setting, on what cannot be run.
+  Simulation(const Scene& scene, const std::string& origin, const SimulationSettings& settings);
+
+  // From parts, for programs and tests with frames or motions of their own: calls
+  // motion->initialize on the initial points; without a resampler the motion's points are
+  // remeshed as they are. Remeshes keep CGAL's Delaunay hierarchy when `initial` has it.
   Simulation(Frame initial, std::unique_ptr<Motion> motion, std::unique_ptr<PointLocator> locator,
              int threads, std::optional<Resampler> resampler = std::nullopt);
 
-  // Goes on from a checkpoint (the motion is not initialized again: the points carry their
-  // attributes). Throws InputError, naming `origin`, when the checkpoint's cells cannot be
-  // rebuilt as they were.
-  static Simulation resume(Checkpoint c, std::unique_ptr<Motion> motion,
-                           std::unique_ptr<PointLocator> locator, int threads,
-                           std::optional<Resampler> resampler, const std::string& origin);
+  // Goes on from a checkpoint of the scene's simulation (the motion is not initialized again:
+  // the points carry their attributes). Throws InputError, naming `origin` (the checkpoint
+  // file), when the checkpoint's cells cannot be rebuilt as they were.
+  static Simulation resume(const Scene& scene, const std::string& scene_origin,
+                           const SimulationSettings& settings, Checkpoint c,
+                           const std::string& origin);
   // The state of the current frame, for resume().
   Checkpoint checkpoint(uint64_t scene_hash, std::vector<double> totals) const;
 
   const Frame& frame() const { return frame_; }
   int index() const { return index_; }
+  // The current frame's material surfaces (extracted when it became current).
   const std::vector<MaterialSurface>& surfaces() const { return surfaces_; }
   // #V where each point of the current frame was in the previous one (frame 0: itself).
   const std::vector<Vec3>& previous_positions() const { return previous_; }
 
-  // Metrics of the current frame (surface and stats), timing the surface step.
-  FrameMetrics measure();
+  // The stages of step(), in order. Each adds its seconds to next.metrics.timings.
+  //
+  // Motion: the scene's motion moves the current frame's points (the locator is first built
+  // over the current frame: resampling and relabeling use it), then resampling; created
+  // points get fresh ids.
+  NextFrame move();
+  // Motion with positions the caller computed: #V, one for each point of the current frame,
+  // in its order; then resampling as move(). Throws std::invalid_argument, naming what is
+  // wrong, when positions has the wrong length or a non-finite value; the simulation is then
+  // unchanged.
+  NextFrame move_to(std::vector<Vec3> positions);
+  // Remesh: the Delaunay tetrahedralization of next's points; a point that landed exactly on
+  // another is dropped (counted in merged_points).
+  void remesh(NextFrame& next) const;
+  // Relabel: each new cell's label from the current frame (relabel_cells).
+  void relabel(NextFrame& next) const;
+  // Repair: the non-manifold edges and pinched vertices that relabeling left (repair_surface).
+  void repair(NextFrame& next) const;
+  // Surface: next becomes the current frame; its material surfaces are extracted and measured.
+  // Returns its metrics.
+  FrameMetrics advance(NextFrame next);
+
+  // Metrics of the current frame (surface statistics, vertex classes, memory).
+  FrameMetrics measure() const;
   // The identity drift of the current frame: relabel it against itself, no displacement.
   double identity_drift();
-  // Moves to the next frame: motion, resampling, remesh, relabel, then measure().
+  // One frame: move(), remesh, relabel, repair, advance.
   FrameMetrics step();
+  // The same with positions the caller computed (move_to).
+  FrameMetrics step(std::vector<Vec3> positions);
 
  private:
+  struct SceneParts;
+  Simulation(SceneParts parts, const Scene& scene, const SimulationSettings& settings);
   Simulation(Frame initial, std::unique_ptr<Motion> motion, std::unique_ptr<PointLocator> locator,
              int threads, std::optional<Resampler> resampler, bool initialize);
+  // Builds the locator over the current frame unless it already indexes it.
+  void build_locator(StepTimings& timings);
+  // Resampling and fresh ids after a motion: the rest of the motion stage.
+  NextFrame finish_motion(MovedPoints moved, StepTimings timings);
+  FrameMetrics run_stages(NextFrame next);
 
   Frame frame_;
   std::unique_ptr<Motion> motion_;
   std::unique_ptr<PointLocator> locator_;
+  const Frame* located_ = nullptr;  // the frame the locator was built over, if still current
   int threads_;
+  bool hierarchy_;  // remesh with CGAL's Delaunay hierarchy kept (for the `cgal` locator)
   std::optional<Resampler> resampler_;
   int index_ = 0;
   uint64_t next_id_ = 0;
   std::vector<MaterialSurface> surfaces_;
   std::vector<Vec3> previous_;
 };
-
-// A cut-away view of a frame: the material cells whose centroid lies behind the plane
-// through `origin` with normal `toward_eye`, as the faces that bound them, one triangle each
-// (its own three vertices). cut[f] is 1 for a face on the cut (towards a material cell in
-// front of the plane), 0 for a face of the surface; render() outlines the cut faces, so the
-// tetrahedra show.
-struct Cutaway {
-  ColoredTriangleMesh mesh;
-  std::vector<uint8_t> cut;
-};
-Cutaway cutaway_mesh(const Scene& scene, const Frame& frame, Vec3 origin, Vec3 toward_eye);
-
-// How a run ended: its output folder, and the exit code (0, or 130 / 143 when SIGINT /
-// SIGTERM stopped it after finishing a frame and writing a checkpoint).
-struct RunResult {
-  std::string dir;
-  int exit_code = 0;
-};
-
-struct RunOptions {
-  int frames = -1;      // -1: the scene's
-  std::string out_dir;  // empty: out/<scene name>
-  int threads = 1;
-  std::string locator = "region";
-  double grid_density = 0;  // 0: the locator's default
-  bool quiet = false;
-  bool ply = true, obj = false, vtu = false, png = false;  // files per frame (--format)
-  bool cutaway = false;  // PNG pictures cut open (cutaway_mesh) by a vertical plane facing the eye
-  int every = 1;         // write every k-th frame's files (frame 0 and the last always)
-  int checkpoint_every = -1;  // frames between checkpoints, 0 for none; -1: the scene's
-  bool force = false;         // overwrite a folder that holds a previous run
-  bool resume = false;        // go on from the folder's checkpoint
-};
-
-// The whole run: frame 0 and `frames` steps (resampled as the scene says), writing
-// DIR/frames/frame_NNNNN.ply (and .vtu with DIR/series.pvd), DIR/metrics.jsonl (every frame),
-// DIR/run.json and, every checkpoint_every frames, DIR/checkpoint.ddmc. Everything that can
-// be checked is checked before the output folder is touched. A folder holding a previous run
-// is refused unless `force` (overwrite) or `resume` (go on from its checkpoint: the frames
-// come out byte for byte as an uninterrupted run's). SIGINT and SIGTERM end the run after
-// the current frame, with a checkpoint.
-RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options);
 
 }  // namespace ddmesh

@@ -35,6 +35,12 @@ struct MotionInput {
 struct MovedPoints {
   PointSet points;             // ids are those of the previous frame, or kNewId
   std::vector<Vec3> previous;  // #V' positions in the previous frame
+
+  // Keeps only the points at `kept` (increasing indices), with their previous positions.
+  void keep_only(const std::vector<uint32_t>& kept) {
+    points.keep_only(kept);
+    PointSet::KeepOnly{kept}(previous);
+  }
 };
 
 class Motion {
@@ -70,7 +76,7 @@ std::unique_ptr<Motion> make_motion(const Scene& scene, const std::string& origi
 
 // A point kept by a motion: the input point v with every attribute, at `position`.
 inline void keep_point(MovedPoints& out, const PointSet& in, size_t v, Vec3 position) {
-  out.points.push_back(position, in.ids[v], in.object[v], in.flags[v], in.durability[v]);
+  out.points.push_back_from(in, v, position);
   out.previous.push_back(in.positions[v]);
 }
 

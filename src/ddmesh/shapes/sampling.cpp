@@ -102,11 +102,10 @@ PointSet spatially_ordered(PointSet points) {
   std::vector<std::pair<uint64_t, uint32_t>> order(n);
   for (size_t i = 0; i < n; ++i) order[i] = {key(points.positions[i]), uint32_t(i)};
   std::sort(order.begin(), order.end());
-  PointSet out;
-  for (size_t i = 0; i < n; ++i) {
-    const uint32_t v = order[i].second;
-    out.push_back(points.positions[v], i, points.object[v], points.flags[v], points.durability[v]);
-  }
+  std::vector<uint32_t> sorted(n);
+  for (size_t i = 0; i < n; ++i) sorted[i] = order[i].second;
+  PointSet out = points.select(sorted);
+  for (size_t i = 0; i < n; ++i) out.ids[i] = i;  // ids in the new order
   return out;
 }
 

@@ -1,0 +1,66 @@
+// ddmesh: a run's files for each written frame, one writer per format.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ddmesh/io/ply.hpp"
+#include "ddmesh/io/png.hpp"
+#include "ddmesh/mesh.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/surface.hpp"
+
+namespace ddmesh {
+
+// All materials' surfaces in one mesh; a vertex on several surfaces is repeated, colored by
+// the object that made it when that object is of the surface's material, magenta when it is
+// shared (thesis Figure 25), else the material's color.
+ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
+                                 const std::vector<MaterialSurface>& surfaces);
+
+// A cut-away view of a frame: the material cells whose centroid lies behind the plane
+// through `origin` with normal `toward_eye`, as the faces that bound them, one triangle each
+// (its own three vertices). cut[f] is 1 for a face on the cut (towards a material cell in
+// front of the plane), 0 for a face of the surface; render() outlines the cut faces, so the
+// tetrahedra show.
+struct Cutaway {
+  ColoredTriangleMesh mesh;
+  std::vector<uint8_t> cut;
+};
+Cutaway cutaway_mesh(const Scene& scene, const Frame& frame, Vec3 origin, Vec3 toward_eye);
+
+// The formats a run writes for a frame.
+struct FrameFormats {
+  bool ply = true, obj = false, vtu = false, png = false;
+  bool cutaway = false;  // PNG pictures cut open (cutaway_mesh) by a vertical plane facing the eye
+};
+
+// File name of a frame: frame_NNNNN.EXT.
+std::string frame_file(int frame, const char* extension);
+
+// Writes a frame's files into a run folder, atomically: DIR/frames/frame_NNNNN.ply (.obj,
+// .vtu, with DIR/series.pvd listing every VTU written) and DIR/png/frame_NNNNN.png, seen by a
+// camera fixed for the run that frames the scene's domain.
+class FrameWriters {
+ public:
+  // `series`: the VTU frames already written (a resumed run's), as (frame, relative path).
+  FrameWriters(const Scene& scene, std::filesystem::path dir, FrameFormats formats,
+               std::vector<std::pair<int, std::string>> series = {});
+
+  void write(int index, const Frame& frame, const std::vector<MaterialSurface>& surfaces,
+             const std::vector<Vec3>& previous);
+
+ private:
+  void write_png(int index, const Frame& frame, const ColoredTriangleMesh& surfaces) const;
+  void write_vtu(int index, const Frame& frame, const std::vector<Vec3>& previous);
+
+  const Scene& scene_;
+  std::filesystem::path dir_;
+  FrameFormats formats_;
+  Camera camera_;
+  std::vector<std::pair<int, std::string>> series_;
+};
+
+}  // namespace ddmesh

@@ -1,0 +1,221 @@
+#include "ddmesh/run/run.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "ddmesh/error.hpp"
+#include "ddmesh/io/atomic_file.hpp"
+#include "ddmesh/run/diagnosis.hpp"
+#include "ddmesh/run/output_folder.hpp"
+
+#ifndef DDMESH_VERSION
+#define DDMESH_VERSION "unknown"
+#endif
+
+namespace ddmesh {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A checkpoint's totals: the seconds of each step so far, then the run's wall seconds.
+std::vector<double> totals_of(const StepTimings& t, double seconds) {
+  std::vector<double> v;
+  for (const auto& [name, field] : StepTimings::kStages) v.push_back(t.*field);
+  v.push_back(seconds);
+  return v;
+}
+
+// One run in progress: its simulation, folder, run.json and totals.
+class Run {
+ public:
+  Run(const Scene& scene, const std::string& origin, const RunOptions& o)
+      : scene_(scene),
+        o_(o),
+        frames_(o.frames >= 0 ? o.frames : scene.frames),
+        checkpoint_every_(o.checkpoint_every >= 0 ? o.checkpoint_every : scene.checkpoint_every),
+        dir_(o.out_dir.empty() ? fs::path("out") / scene.name : fs::path(o.out_dir)),
+        fingerprint_(scene_fingerprint(scene.source.dump())) {
+    if (o.resume)
+      resume(origin);
+    else
+      start(origin);
+    write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
+  }
+
+  // Frame 0 (a new run's), then every step; returns what stopped it (0: nothing).
+  int frames_loop(const RunHooks& hooks) {
+    if (!o_.resume) frame_zero(hooks);
+    for (;;) {
+      if (const int stop = hooks.stop_requested ? hooks.stop_requested() : 0) {
+        write_checkpoint();  // asked to stop: this frame is written; keep it and say so
+        run_["status"] = "interrupted";
+        write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
+        std::fprintf(stderr, "ddmesh: stopped after frame %d; --resume goes on\n",
+                     sim_->index());
+        return stop;
+      }
+      if (sim_->index() >= frames_) break;
+      finish_frame(sim_->step(), hooks);
+      if (checkpoint_every_ > 0 && sim_->index() % checkpoint_every_ == 0) write_checkpoint();
+    }
+    complete();
+    return 0;
+  }
+
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  double seconds() const {
+    return seconds_before_ +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  }
+
+  void start(const std::string& origin);
+  void resume(const std::string& origin);
+  void frame_zero(const RunHooks& hooks);
+  void finish_frame(FrameMetrics m, const RunHooks& hooks);
+  void write_checkpoint();
+  void complete();
+
+  const Scene& scene_;
+  const RunOptions o_;
+  const int frames_, checkpoint_every_;
+  const fs::path dir_;
+  const uint64_t fingerprint_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  double seconds_before_ = 0;  // the run's wall seconds before the checkpoint it resumed from
+  std::optional<Simulation> sim_;
+  std::optional<FrameWriters> writers_;
+  nlohmann::json run_;
+  StepTimings sum_;
+  int checkpointed_ = -1;  // the frame of the last checkpoint this process wrote
+};
+
+void Run::start(const std::string& origin) {
+  sim_.emplace(scene_, origin, o_.simulation);
+  prepare_output_folder(dir_, o_.force);
+  nlohmann::json formats = nlohmann::json::array();
+  for (const auto& [name, on] : {std::pair{"ply", o_.formats.ply}, {"obj", o_.formats.obj},
+                                 {"vtu", o_.formats.vtu}, {"png", o_.formats.png}})
+    if (on) formats.push_back(name);
+  run_ = {{"ddmesh_version", DDMESH_VERSION},
+          {"scene", scene_.source},
+          {"scene_origin", origin},
+          {"settings",
+           {{"frames", frames_},
+            {"threads", o_.simulation.threads},
+            {"locator", o_.simulation.locator},
+            {"grid_density", o_.simulation.grid_density},
+            {"every", o_.every},
+            {"checkpoint_every", checkpoint_every_},
+            {"cutaway", o_.formats.cutaway},
+            {"formats", formats},
+            {"out", dir_.string()}}},
+          {"status", "running"}};
+  writers_.emplace(scene_, dir_, o_.formats);
+}
+
+void Run::resume(const std::string& origin) {
+  check_resumable(dir_);
+  const fs::path path = dir_ / kCheckpointFile;
+  Checkpoint c = decode_checkpoint(read_text_file(path), path.string());
+  if (c.scene_hash != fingerprint_)
+    throw InputError(path.string() + ": was written by a run of another scene");
+  if (c.frame > frames_)
+    throw InputError(path.string() + ": is of frame " + std::to_string(c.frame) +
+                     ", after this run's last frame " + std::to_string(frames_));
+  try {
+    run_ = nlohmann::json::parse(read_text_file(dir_ / "run.json"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError((dir_ / "run.json").string() + ": not valid JSON: " + e.what());
+  }
+  if (c.totals.size() == StepTimings::kStages.size() + 1) {
+    for (size_t i = 0; i < StepTimings::kStages.size(); ++i)
+      sum_.*StepTimings::kStages[i].second = c.totals[i];
+    seconds_before_ = c.totals.back();
+  }
+  sim_.emplace(Simulation::resume(scene_, origin, o_.simulation, std::move(c), path.string()));
+  // The metrics of the frames after the checkpoint are measured again.
+  std::string kept;
+  std::istringstream lines(read_text_file(dir_ / "metrics.jsonl"));
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_discarded() && j.contains("frame") && j["frame"].get<int>() <= sim_->index())
+      kept += line + "\n";
+  }
+  write_file_atomic((dir_ / "metrics.jsonl").string(), kept);
+  run_["status"] = "running";
+  run_["settings"]["frames"] = frames_;
+  run_["resumed_from_frame"] = sim_->index();
+  std::vector<std::pair<int, std::string>> series;  // the VTU frames already written
+  for (int f = 0; f <= sim_->index(); ++f) {
+    std::error_code ec;
+    if (fs::exists(dir_ / "frames" / frame_file(f, "vtu"), ec))
+      series.emplace_back(f, "frames/" + frame_file(f, "vtu"));
+  }
+  writers_.emplace(scene_, dir_, o_.formats, std::move(series));
+}
+
+void Run::frame_zero(const RunHooks& hooks) {
+  const auto clock = std::chrono::steady_clock::now();
+  FrameMetrics m0 = sim_->measure();
+  m0.timings.surface = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+  m0.identity_drift = sim_->identity_drift();
+  // An object too thin for the spacing comes out broken: say where, never silently.
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const std::string& w :
+       initial_frame_warnings(scene_, sim_->frame(), sim_->surfaces(), m0.materials)) {
+    std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
+    warnings.push_back(w);
+  }
+  run_["warnings"] = warnings;
+  finish_frame(m0, hooks);
+  if (checkpoint_every_ > 0) write_checkpoint();
+}
+
+void Run::finish_frame(FrameMetrics m, const RunHooks& hooks) {
+  const auto clock = std::chrono::steady_clock::now();
+  if (m.frame % o_.every == 0 || m.frame == frames_)
+    writers_->write(m.frame, sim_->frame(), sim_->surfaces(), sim_->previous_positions());
+  m.timings.output = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+  append_line((dir_ / "metrics.jsonl").string(), m.to_json().dump());
+  sum_ += m.timings;
+  if (hooks.frame_done) hooks.frame_done(m, frames_);
+}
+
+void Run::write_checkpoint() {
+  if (checkpointed_ == sim_->index()) return;  // this frame's is written
+  checkpointed_ = sim_->index();
+  write_file_atomic((dir_ / kCheckpointFile).string(),
+                    encode_checkpoint(sim_->checkpoint(fingerprint_, totals_of(sum_, seconds()))));
+}
+
+void Run::complete() {
+  const double steps = sum_.motion + sum_.remesh + sum_.locator_build + sum_.relabel;
+  const double relabel_step = sum_.locator_build + sum_.relabel;  // the thesis' relabel step
+  run_["status"] = "complete";
+  run_["totals"] = {{"frames_written", frames_ + 1},
+                    {"seconds", seconds()},
+                    {"timings_s", sum_.to_json()},
+                    {"relabel_share_of_frame", sum_.total() > 0 ? relabel_step / sum_.total() : 0.0},
+                    {"relabel_share_of_steps", steps > 0 ? relabel_step / steps : 0.0}};
+  write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
+}
+
+}  // namespace
+
+RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options,
+                         const RunHooks& hooks) {
+  if (options.simulation.threads < 1) throw InputError("--threads must be at least 1");
+  if (options.every < 1) throw InputError("--every must be at least 1");
+  if (options.force && options.resume) throw InputError("--force and --resume: choose one");
+  Run run(scene, origin, options);
+  const int stopped = run.frames_loop(hooks);
+  return {run.dir().string(), stopped};
+}
+
+}  // namespace ddmesh
