@@ -15,9 +15,9 @@
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/locate/locator.hpp"
+#include "ddmesh/run/run.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
-#include "ddmesh/run/run.hpp"
 #include "side_by_side.hpp"
 
 namespace {

@@ -18,8 +18,8 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/motion/motion.hpp"
-#include "ddmesh/scene.hpp"
 #include "ddmesh/run/run.hpp"
+#include "ddmesh/scene.hpp"
 
 namespace {
 

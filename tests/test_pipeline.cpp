@@ -10,9 +10,9 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/motion/rigid.hpp"
 #include "ddmesh/relabel.hpp"
+#include "ddmesh/run/frame_writers.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/sampling.hpp"
-#include "ddmesh/run/frame_writers.hpp"
 #include "ddmesh/simulation.hpp"
 
 using namespace ddmesh;

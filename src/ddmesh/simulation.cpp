@@ -92,29 +92,28 @@ nlohmann::json FrameMetrics::to_json() const {
   nlohmann::json t = timings.to_json();
   t["total"] = timings.total();
   const uint64_t tests = locating.inside_tests;
-  nlohmann::json j = {
-      {"frame", frame},
-      {"vertices", vertices},
-      {"cells", cells},
-      {"timings_s", t},
-      {"queries", queries},
-      {"inside_tests", tests},
-      {"inside_tests_per_query", queries ? double(tests) / double(queries) : 0.0},
-      {"walk_steps", locating.walk_steps},
-      {"outside_queries", locating.outside},
-      {"merged_points", merged_points},
-      {"resample",
-       {{"inserted", resample.inserted},
-        {"merged", resample.merged},
-        {"floaters_removed", resample.floaters_removed},
-        {"lattice_removed", resample.lattice_removed},
-        {"lattice_restored", resample.lattice_restored}}},
-      {"repaired_cells", repaired_cells},
-      {"border_vertices", border_vertices},
-      {"floaters", floaters},
-      {"shared", shared},
-      {"resident_bytes", resident_bytes},
-      {"materials", mats}};
+  nlohmann::json j = {{"frame", frame},
+                      {"vertices", vertices},
+                      {"cells", cells},
+                      {"timings_s", t},
+                      {"queries", queries},
+                      {"inside_tests", tests},
+                      {"inside_tests_per_query", queries ? double(tests) / double(queries) : 0.0},
+                      {"walk_steps", locating.walk_steps},
+                      {"outside_queries", locating.outside},
+                      {"merged_points", merged_points},
+                      {"resample",
+                       {{"inserted", resample.inserted},
+                        {"merged", resample.merged},
+                        {"floaters_removed", resample.floaters_removed},
+                        {"lattice_removed", resample.lattice_removed},
+                        {"lattice_restored", resample.lattice_restored}}},
+                      {"repaired_cells", repaired_cells},
+                      {"border_vertices", border_vertices},
+                      {"floaters", floaters},
+                      {"shared", shared},
+                      {"resident_bytes", resident_bytes},
+                      {"materials", mats}};
   if (identity_drift >= 0) j["identity_drift"] = identity_drift;
   return j;
 }
@@ -221,8 +220,9 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
   } catch (const InputError& e) {
     throw InputError(origin + ": the motion's state: " + e.what());
   }
-  Simulation sim(std::move(f), std::move(motion), make_locator(settings.locator, settings.grid_density),
-                 settings.threads, std::move(resampler), false);
+  Simulation sim(std::move(f), std::move(motion),
+                 make_locator(settings.locator, settings.grid_density), settings.threads,
+                 std::move(resampler), false);
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);
@@ -279,8 +279,7 @@ NextFrame Simulation::move_to(std::vector<Vec3> positions) {
   const PointSet& current = frame_.points;
   if (positions.size() != current.size())
     throw std::invalid_argument("positions: " + std::to_string(positions.size()) +
-                                " points given, the frame has " +
-                                std::to_string(current.size()));
+                                " points given, the frame has " + std::to_string(current.size()));
   for (size_t i = 0; i < positions.size(); ++i)
     if (!is_finite(positions[i]))
       throw std::invalid_argument("positions: point " + std::to_string(i) + " is not finite");

@@ -47,8 +47,8 @@ struct FrameMetrics {
   int frame = 0;
   size_t vertices = 0, cells = 0;
   StepTimings timings;
-  uint64_t queries = 0;     // cells relabeled
-  LocateCounters locating;  // the locator's work while relabeling
+  uint64_t queries = 0;      // cells relabeled
+  LocateCounters locating;   // the locator's work while relabeling
   size_t merged_points = 0;  // points the motion put onto another point, dropped
   ResampleStats resample;
   size_t repaired_cells = 0;  // cells relabeled by repair_surface
@@ -67,7 +67,7 @@ Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = f
 
 // How a simulation steps, beyond what its scene says.
 struct SimulationSettings {
-  int threads = 1;                // threads of every parallel stage; results do not depend on it
+  int threads = 1;                 // threads of every parallel stage; results do not depend on it
   std::string locator = "region";  // the point locator of the relabel step (make_locator)
   double grid_density = 0;         // the locator's grid density, 0 for its default
 };

@@ -82,9 +82,9 @@ std::vector<std::string> initial_frame_warnings(const Scene& scene, const Frame&
     // self-intersecting mesh: then nothing to compare).
     const int only = only_object(scene, material);
     const int64_t expected =
-        only >= 0 ? scene.objects[only].solid->euler_characteristic().value_or(
-                        st.euler_characteristic)
-                  : st.euler_characteristic;
+        only >= 0
+            ? scene.objects[only].solid->euler_characteristic().value_or(st.euler_characteristic)
+            : st.euler_characteristic;
     const std::string pinched = st.pinched_vertices
                                     ? ", " + std::to_string(st.pinched_vertices) +
                                           " vertices where it pinches (two or more fans of faces)"

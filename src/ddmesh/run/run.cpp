@@ -54,8 +54,7 @@ class Run {
         write_checkpoint();  // asked to stop: this frame is written; keep it and say so
         run_["status"] = "interrupted";
         write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
-        std::fprintf(stderr, "ddmesh: stopped after frame %d; --resume goes on\n",
-                     sim_->index());
+        std::fprintf(stderr, "ddmesh: stopped after frame %d; --resume goes on\n", sim_->index());
         return stop;
       }
       if (sim_->index() >= frames_) break;
@@ -99,8 +98,10 @@ void Run::start(const std::string& origin) {
   sim_.emplace(scene_, origin, o_.simulation);
   prepare_output_folder(dir_, o_.force);
   nlohmann::json formats = nlohmann::json::array();
-  for (const auto& [name, on] : {std::pair{"ply", o_.formats.ply}, {"obj", o_.formats.obj},
-                                 {"vtu", o_.formats.vtu}, {"png", o_.formats.png}})
+  for (const auto& [name, on] : {std::pair{"ply", o_.formats.ply},
+                                 {"obj", o_.formats.obj},
+                                 {"vtu", o_.formats.vtu},
+                                 {"png", o_.formats.png}})
     if (on) formats.push_back(name);
   run_ = {{"ddmesh_version", DDMESH_VERSION},
           {"scene", scene_.source},
@@ -163,7 +164,8 @@ void Run::resume(const std::string& origin) {
 void Run::frame_zero(const RunHooks& hooks) {
   const auto clock = std::chrono::steady_clock::now();
   FrameMetrics m0 = sim_->measure();
-  m0.timings.surface = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+  m0.timings.surface =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
   m0.identity_drift = sim_->identity_drift();
   // An object too thin for the spacing comes out broken: say where, never silently.
   nlohmann::json warnings = nlohmann::json::array();
@@ -181,7 +183,8 @@ void Run::finish_frame(FrameMetrics m, const RunHooks& hooks) {
   const auto clock = std::chrono::steady_clock::now();
   if (m.frame % o_.every == 0 || m.frame == frames_)
     writers_->write(m.frame, sim_->frame(), sim_->surfaces(), sim_->previous_positions());
-  m.timings.output = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+  m.timings.output =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
   append_line((dir_ / "metrics.jsonl").string(), m.to_json().dump());
   sum_ += m.timings;
   if (hooks.frame_done) hooks.frame_done(m, frames_);
@@ -198,11 +201,12 @@ void Run::complete() {
   const double steps = sum_.motion + sum_.remesh + sum_.locator_build + sum_.relabel;
   const double relabel_step = sum_.locator_build + sum_.relabel;  // the thesis' relabel step
   run_["status"] = "complete";
-  run_["totals"] = {{"frames_written", frames_ + 1},
-                    {"seconds", seconds()},
-                    {"timings_s", sum_.to_json()},
-                    {"relabel_share_of_frame", sum_.total() > 0 ? relabel_step / sum_.total() : 0.0},
-                    {"relabel_share_of_steps", steps > 0 ? relabel_step / steps : 0.0}};
+  run_["totals"] = {
+      {"frames_written", frames_ + 1},
+      {"seconds", seconds()},
+      {"timings_s", sum_.to_json()},
+      {"relabel_share_of_frame", sum_.total() > 0 ? relabel_step / sum_.total() : 0.0},
+      {"relabel_share_of_steps", steps > 0 ? relabel_step / steps : 0.0}};
   write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
 }
 
