@@ -5,8 +5,10 @@ add_executable(ddmesh_tests
   test_pipeline.cpp
   test_meshes.cpp
   test_motions.cpp
-  test_cli.cpp)
-target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib GTest::gtest_main)
+  test_cli.cpp
+  exact_oracle.cpp)
+# CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
+target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE
   DDMESH_EXE="$<TARGET_FILE:ddmesh>"
   DDMESH_USER_MOTION_EXE="$<TARGET_FILE:user_motion>"

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "ddmesh/geometry.hpp"
+#include "exact_oracle.hpp"
 
 using namespace ddmesh;
 
@@ -14,13 +15,47 @@ TEST(Geometry, OutwardFacesLeaveTheOppositeVertexBehind) {
 }
 
 TEST(Geometry, OrientationIsExactNearDegeneracy) {
-  // Points on the line y = x at coordinates where double arithmetic of det loses the sign.
-  const Vec3 a{0.5, 0.5, 0}, b{12, 12, 0}, c{24, 24, 1};
-  const Vec3 q{0.5 + 0x1p-52, 0.5, 0};  // a hair off the plane through a, b, c
-  const int o = orientation(a, b, c, q);
-  EXPECT_NE(o, 0);
-  EXPECT_EQ(orientation(a, b, c, Vec3{0.5, 0.5, 0}), 0);
-  EXPECT_EQ(orientation(a, b, c, q), -orientation(b, a, c, q));
+  // Nearly coplanar points where the double determinant orientation() filters errs (checked
+  // below against exact_oracle::naive_orientation, the same expression without the bound):
+  // with the wrong sign, with 0 for points off the plane, or off 0 for coplanar points. The
+  // filter cannot decide them, so orientation() must answer as an exact computation does.
+  struct Case {
+    Vec3 p, q, r, s;
+  };
+  const Case cases[] = {
+      // The plane x = y through q, r, s, and p 2^-53 off it: the differences to s round p
+      // onto the plane, and the double determinant is 0.
+      {{0.5, 0x1.0000000000001p-1, 0}, {12, 12, 0}, {24, 24, 1}, {18, 18, 0}},
+      {{0x1.0000000000001p-1, 0.5, 0}, {12, 12, 0}, {24, 24, 1}, {18, 18, 0}},
+      // s is the double nearest to a point on the plane through p, q, r: the double
+      // determinant has the wrong sign.
+      {{114.625, 122.5, -17},
+       {4.875, 87.375, 108},
+       {46.5, -76.5, -47.375},
+       {0x1.11f4414209ce0p+4, -0x1.44caad7620446p+6, -0x1.618eab21ee4fcp+3}},
+      {{-121.875, 72.25, -74},
+       {13.125, 110.5, 95.125},
+       {15.25, -65.625, -21.5},
+       {0x1.385d749c4ff24p+6, -0x1.3b5b7e96713d8p+5, 0x1.f72b5b65c4293p+5}},
+      // Exactly coplanar, and the double determinant is not 0.
+      {{-15.125, 87, -82.625},
+       {-24.375, 9, 108},
+       {-15.875, 76, -66},
+       {-0x1.4b491b5bdee95p+4, 0x1.3935d2a23a645p+5, 0x1.0496c8693f551p+5}},
+  };
+  int signs[3] = {0, 0, 0};  // how many cases of exact sign -1, 0, +1
+  for (const Case& c : cases) {
+    const int exact = exact_oracle::orientation(c.p, c.q, c.r, c.s);
+    ASSERT_NE(exact_oracle::naive_orientation(c.p, c.q, c.r, c.s), exact)
+        << "the double determinant is right: the exact path is not reached";
+    EXPECT_EQ(orientation(c.p, c.q, c.r, c.s), exact);
+    EXPECT_EQ(orientation(c.q, c.p, c.r, c.s), -exact);  // odd permutations flip the sign
+    EXPECT_EQ(orientation(c.s, c.q, c.r, c.p), -exact);
+    ++signs[exact + 1];
+  }
+  EXPECT_GT(signs[0], 0);
+  EXPECT_GT(signs[1], 0);
+  EXPECT_GT(signs[2], 0);
 }
 
 TEST(Geometry, PointOnSharedFaceBelongsToExactlyOneCell) {

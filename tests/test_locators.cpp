@@ -1,4 +1,4 @@
-// Every locator against the brute-force oracle, on random Delaunay meshes.
+// Every locator against the exact oracle (exact_oracle.hpp), on random Delaunay meshes.
 #include <gtest/gtest.h>
 
 #include "ddmesh/delaunay.hpp"
@@ -10,6 +10,7 @@
 #include "ddmesh/locate/region_grid.hpp"
 #include "ddmesh/random.hpp"
 #include "ddmesh/relabel.hpp"
+#include "exact_oracle.hpp"
 
 using namespace ddmesh;
 
@@ -73,57 +74,89 @@ int32_t near_vertex_for(const TestMesh& t, size_t i) {
   return i % 3 == 0 ? -1 : int32_t(mix64(i) % t.points.size());
 }
 
-void expect_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s,
-                           PointLocator& locator, const std::string& name) {
-  BruteForceLocator brute;
-  brute.build(t.points, t.mesh);
+// The exact oracle's cell for each query (tests/exact_oracle.hpp), -1 outside the hull.
+std::vector<int32_t> oracle_cells(const TestMesh& t, const std::vector<Vec3>& queries) {
+  const exact_oracle::Locator oracle(t.points, t.mesh);
+  std::vector<int32_t> cells(queries.size());
+  for (size_t i = 0; i < queries.size(); ++i) cells[i] = oracle.locate(queries[i]);
+  return cells;
+}
+
+// Labels the queries get from the cells: labels[cell], air outside.
+std::vector<Label> labels_of(const std::vector<int32_t>& cells, const std::vector<Label>& labels) {
+  std::vector<Label> out(cells.size(), kAir);
+  for (size_t i = 0; i < cells.size(); ++i)
+    if (cells[i] >= 0) out[i] = labels[cells[i]];
+  return out;
+}
+
+// `locator` answers every query with the exact oracle's cell `expected`, one at a time and in a
+// batch, and labels them as those cells are labeled.
+void expect_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries,
+                           const std::vector<int32_t>& expected, double s, PointLocator& locator,
+                           const std::string& name) {
   locator.build(t.points, t.mesh);
   size_t found = 0;
   LocateCounters counters;
+  std::vector<int32_t> near(queries.size());
   for (size_t i = 0; i < queries.size(); ++i) {
     const Vec3 q = queries[i];
-    const int32_t b = brute.locate(q, -1, counters);
-    const int32_t g = locator.locate(q, near_vertex_for(t, i), counters);
-    ASSERT_EQ(g, b) << name << ": query " << i << " at " << q.x << " " << q.y << " " << q.z;
+    near[i] = near_vertex_for(t, i);
+    const int32_t g = locator.locate(q, near[i], counters);
+    ASSERT_EQ(g, expected[i]) << name << ": query " << i << " at " << q.x << " " << q.y << " "
+                              << q.z;
     const bool in_closed_cube =
         q.x >= 0 && q.y >= 0 && q.z >= 0 && q.x <= s && q.y <= s && q.z <= s;
     const bool in_open_cube = q.x > 0 && q.y > 0 && q.z > 0 && q.x < s && q.y < s && q.z < s;
     if (in_open_cube) EXPECT_GE(g, 0) << name << ": a point inside the hull was not found";
     if (!in_closed_cube) EXPECT_EQ(g, -1) << name << ": a point outside the hull was found";
-    if (g >= 0) {
-      EXPECT_TRUE(tetrahedron_contains(corners(t, g), q));
-      ++found;
-    }
+    found += g >= 0;
   }
   EXPECT_GT(found, queries.size() / 2);
+  EXPECT_EQ(locator.locate_all(queries, near, 2, counters), expected) << name;
+  std::vector<Label> labels(t.mesh.size());
+  for (size_t c = 0; c < labels.size(); ++c) labels[c] = Label(mix64(c) % 3);
+  EXPECT_EQ(locator.label_all(queries, near, labels, 2, counters), labels_of(expected, labels))
+      << name;
 }
 
 void expect_all_match_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s) {
-  for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "region", "cgal"}) {
+  const auto expected = oracle_cells(t, queries);
+  for (const std::string& name : locator_names()) {
     auto locator = make_locator(name);
-    expect_matches_oracle(t, queries, s, *locator, name);
+    expect_matches_oracle(t, queries, expected, s, *locator, name);
   }
 }
 
 }  // namespace
 
-TEST(Locators, MatchBruteForceOnRandomMesh) {
+TEST(Locators, MatchTheExactOracleOnRandomMesh) {
   const TestMesh t = random_mesh(3000, 7, false);
   expect_all_match_oracle(t, queries_for(t, 11, 1.0), 1.0);
 }
 
-TEST(Locators, MatchBruteForceOnFacesEdgesAndVertices) {
+TEST(Locators, MatchTheExactOracleOnFacesEdgesAndVertices) {
   const TestMesh t = random_mesh(2000, 8, true);
+  // The face centroids and edge midpoints queries_for adds lie exactly on their face, edge.
+  for (size_t c = 0; c < t.mesh.size(); c += 7) {
+    const auto p = corners(t, int32_t(c));
+    ASSERT_EQ(exact_oracle::orientation(p[0], p[1], p[2], (p[0] + p[1] + p[2]) / 3.0), 0);
+    const Vec3 mid = (p[1] + p[3]) / 2.0;
+    ASSERT_EQ(exact_oracle::orientation(p[1], p[3], p[0], mid), 0);
+    ASSERT_EQ(exact_oracle::orientation(p[1], p[3], p[2], mid), 0);
+  }
   expect_all_match_oracle(t, queries_for(t, 12, 600.0), 600.0);
 }
 
-TEST(Locators, GridsMatchBruteForceAtOtherDensities) {
+TEST(Locators, GridsMatchTheExactOracleAtOtherDensities) {
   const TestMesh t = random_mesh(1500, 9, false);
+  const auto queries = queries_for(t, 13, 1.0);
+  const auto expected = oracle_cells(t, queries);
   for (double rho : {0.05, 0.5, 4.0}) {
     CompactGrid grid(rho);
     FastGrid fast(rho);
-    expect_matches_oracle(t, queries_for(t, 13, 1.0), 1.0, grid, "grid");
-    expect_matches_oracle(t, queries_for(t, 13, 1.0), 1.0, fast, "grid+");
+    expect_matches_oracle(t, queries, expected, 1.0, grid, "grid");
+    expect_matches_oracle(t, queries, expected, 1.0, fast, "grid+");
   }
 }
 
@@ -189,6 +222,7 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
   brute.build(t.points, t.mesh);
   RelabelStats sb;
   const auto expected = relabel(brute, labels, q, near, 1, &sb);
+  EXPECT_EQ(expected, labels_of(oracle_cells(t, q), labels));
   EXPECT_GT(sb.outside, 0u);
   for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "region", "cgal"}) {
     auto locator = make_locator(name);
@@ -260,6 +294,7 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
     brute.build(t.points, t.mesh);
     RelabelStats sb;
     const auto expected = relabel(brute, labels, q, {}, 1, &sb);
+    EXPECT_EQ(expected, labels_of(oracle_cells(t, q), labels)) << "integer " << integer;
     TetMesh labeled = t.mesh;
     labeled.labels = labels;
     for (double density : {0.3, 2.0, 8.0}) {
