@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -79,7 +80,16 @@ TEST(Cli, RunWritesFramesMetricsAndRunJson) {
     EXPECT_EQ(j.at("frame").get<int>(), lines);
     for (const char* k : {"motion", "remesh", "locator_build", "relabel", "surface", "output"})
       EXPECT_TRUE(j.at("timings_s").contains(k)) << k;
-    EXPECT_TRUE(j.contains("inside_tests"));
+    // Frame 0 is not relabeled but measures its identity drift; every later frame locates a
+    // query for each of its cells.
+    EXPECT_EQ(j.contains("identity_drift"), lines == 0);
+    if (lines == 0) {
+      EXPECT_LT(j.at("identity_drift").get<double>(), 0.01);
+      EXPECT_EQ(j.at("queries").get<uint64_t>(), 0u);
+    } else {
+      EXPECT_EQ(j.at("queries").get<uint64_t>(), j.at("cells").get<uint64_t>());
+      EXPECT_GT(j.at("inside_tests").get<uint64_t>(), 0u);
+    }
     for (const char* m : {"1", "2"}) {
       const auto& mat = j.at("materials").at(m);
       EXPECT_TRUE(mat.at("closed").get<bool>()) << "material " << m << " frame " << lines;
@@ -540,18 +550,31 @@ TEST(Cli, AUserMotionsOwnStateIsResumed) {
   const std::string exe = DDMESH_USER_MOTION_EXE;
   ASSERT_EQ(test_support::run_command(exe + " " + (d / "whole").string() + " 6").code, 0);
   ASSERT_EQ(test_support::run_command(exe + " " + (d / "parts").string() + " 3").code, 0);
+  const double first_seconds = nlohmann::json::parse(std::ifstream(d / "parts" / "run.json"))
+                                   .at("totals")
+                                   .at("seconds")
+                                   .get<double>();
+  const auto resume_started = std::chrono::steady_clock::now();
   const Result r = test_support::run_command(exe + " " + (d / "parts").string() + " 6 --resume");
+  const double resume_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - resume_started).count();
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"frame_00004.ply", "frame_00006.ply"}) {
     const std::string whole = file_bytes(d / "whole" / "frames" / f);
     EXPECT_FALSE(whole.empty()) << f;
     EXPECT_EQ(whole, file_bytes(d / "parts" / "frames" / f)) << f;
   }
-  // And the run's wall time counts both parts.
+  // And the run's wall time counts both parts: at least the timed steps of all its frames
+  // (frames 0 to 3 timed by the first part), at most the first part's time and the second's.
   const auto run_json = nlohmann::json::parse(std::ifstream(d / "parts" / "run.json"));
   EXPECT_EQ(run_json["resumed_from_frame"], 3);
-  EXPECT_GT(run_json["totals"]["seconds"].get<double>(),
-            run_json["totals"]["timings_s"]["remesh"].get<double>());
+  const auto rows = metrics_of(d / "parts");
+  ASSERT_EQ(rows.size(), 7u);
+  double timed = 0;
+  for (const auto& row : rows) timed += row.at("timings_s").at("total").get<double>();
+  const double seconds = run_json.at("totals").at("seconds").get<double>();
+  EXPECT_GE(seconds, timed);
+  EXPECT_LE(seconds, first_seconds + resume_seconds);
 }
 
 // A full disk: the run stops with exit code 2 and one line naming the file, and leaves no

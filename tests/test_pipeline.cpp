@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/geometry.hpp"
 #include "ddmesh/motion/rigid.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/scene.hpp"
@@ -341,11 +342,28 @@ TEST(Relabel, IdentityDriftIsSmallAndReported) {
       {{{"shape", "torus"}, {"major_radius", 0.8}, {"minor_radius", 0.3}, {"material", 1}}}));
   Simulation sim = simulation_of(s);
   const double drift = sim.identity_drift();
-  EXPECT_GE(drift, 0.0);
+  // Recounted here: the share of cells whose circumcenter lies in a cell of another label, or
+  // outside the mesh while the cell is not air, found by another locator. Near the surface
+  // some circumcenters leave their cell's material, so the drift is not 0.
+  const Frame& f = sim.frame();
+  auto walk = make_locator("walk");
+  walk->build(f.points.positions, f.mesh);
+  LocateCounters counters;
+  size_t differ = 0;
+  for (size_t c = 0; c < f.mesh.size(); ++c) {
+    const auto& v = f.mesh.cells[c];
+    const auto& P = f.points.positions;
+    const int32_t in =
+        walk->locate(circumcenter({P[v[0]], P[v[1]], P[v[2]], P[v[3]]}), -1, counters);
+    differ += (in < 0 ? kAir : f.mesh.labels[in]) != f.mesh.labels[c];
+  }
+  EXPECT_EQ(drift, double(differ) / double(f.mesh.size()));
+  EXPECT_GT(drift, 0.0);
   EXPECT_LT(drift, 0.01);
   FrameMetrics m = sim.measure();
+  EXPECT_FALSE(m.to_json().contains("identity_drift"));  // reported only where measured
   m.identity_drift = drift;
-  EXPECT_TRUE(m.to_json().contains("identity_drift"));
+  EXPECT_EQ(m.to_json().at("identity_drift").get<double>(), drift);
 }
 
 TEST(Relabel, EveryLocatorRunsTheSameFrames) {
