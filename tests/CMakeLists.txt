@@ -6,6 +6,7 @@ add_executable(ddmesh_tests
   test_meshes.cpp
   test_motions.cpp
   test_cli.cpp
+  test_frames.cpp
   exact_oracle.cpp)
 # CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
