@@ -21,4 +21,23 @@ if(TARGET ddmesh_vs_openvdb)
   add_dependencies(ddmesh_tests ddmesh_vs_openvdb)
 endif()
 include(GoogleTest)
-gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Every test is a ctest test labeled `quick` or `long`: the long ones took over about 2 s
+# each (measured on 2 cores, with the data of scripts/setup.sh --data). A developer runs the
+# quick ones with `ctest --test-dir build -L quick -j 2`, in seconds, and everything with
+# `ctest --test-dir build -j 2`. A new test is quick unless its name is added here.
+set(DDMESH_LONG_TESTS
+  Soak.AThousandFramesOfWeatheringStayBounded
+  RegionGrid.LabelsMatchBruteForceWhereMaterialsFormRegions
+  Meshes.TheCowAtOnePercentIsAClosedManifoldWithTheTunnelItsMeshEncloses
+  Meshes.DelaunayRefinementKeepsTheRotorsThinBladesAtOnePercent
+  Meshes.CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing
+  Meshes.AThinPartThatBreaksIsReported
+  Cli.ReportScriptPlotsBenchmarksAndRuns
+  Cli.AKilledRunResumesToTheSameFrames
+  Collision.TwoSpheresOfOneMaterialMergeAndSplit
+  Locators.MatchTheExactOracleOnRandomMesh)
+list(JOIN DDMESH_LONG_TESTS ":" long_tests)
+gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_tests}"
+  PROPERTIES TIMEOUT 600 LABELS long)
+gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long_tests}"
+  PROPERTIES TIMEOUT 600 LABELS quick)
