@@ -31,14 +31,14 @@ Scene weathering_scene() {
                      "test scene");
 }
 
-Resampler resampler_of(const Scene& s) {
-  return Resampler(s.resample, s.spacing, lattice_clearance(s));
+SimulationSettings settings() {
+  SimulationSettings s;
+  s.threads = 2;
+  return s;
 }
 
-Simulation simulation_of(const Scene& s) {
-  return Simulation(initial_frame(s, 2), make_motion(s, "test scene"), make_locator("region"), 2,
-                    resampler_of(s));
-}
+// The scene's simulation as `ddmesh run` steps it.
+Simulation simulation_of(const Scene& s) { return Simulation(s, "test scene", settings()); }
 
 std::array<Vec3, 4> corners(const std::vector<Vec3>& P, const std::array<uint32_t, 4>& v) {
   return {P[v[0]], P[v[1]], P[v[2]], P[v[3]]};
@@ -156,9 +156,8 @@ TEST(Checkpoint, AResumedSimulationStepsToTheSameFrames) {
   sim.step();
   const std::string bytes =
       encode_checkpoint(sim.checkpoint(scene_fingerprint(s.source.dump()), {}));
-  Simulation resumed =
-      Simulation::resume(decode_checkpoint(bytes, "test checkpoint"), make_motion(s, "test scene"),
-                         make_locator("region"), 2, resampler_of(s), "test checkpoint");
+  Simulation resumed = Simulation::resume(
+      s, "test scene", settings(), decode_checkpoint(bytes, "test checkpoint"), "test checkpoint");
   EXPECT_EQ(resumed.index(), 2);
   expect_same_points(resumed.frame().points, sim.frame().points);
   EXPECT_EQ(resumed.frame().mesh.cells, sim.frame().mesh.cells);
