@@ -45,6 +45,7 @@ add_library(ddmesh_lib
   src/ddmesh/geometry.cpp
   src/ddmesh/io/atomic_file.cpp
   src/ddmesh/io/json_reader.cpp
+  src/ddmesh/io/mesh_file.cpp
   src/ddmesh/io/ply.cpp
   src/ddmesh/io/png.cpp
   src/ddmesh/io/vtu.cpp
