@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/random.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
 #include "ddmesh/simulation.hpp"
@@ -338,6 +339,131 @@ TEST(Meshes, AThinPartThatBreaksIsReported) {
   EXPECT_EQ(run_json.at("warnings").size(), 1u);
 }
 
+namespace {
+
+using Face = std::array<size_t, 3>;
+
+// The twelve outward triangles of the box [lo, hi], on vertices base..base+7 (vertex k has the
+// x of hi when bit 0 is set, y bit 1, z bit 2).
+void box(Vec3 lo, Vec3 hi, std::vector<Vec3>& v, std::vector<Face>& f) {
+  const size_t b = v.size();
+  for (int k = 0; k < 8; ++k)
+    v.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  const size_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                              {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    f.push_back({b + q[0], b + q[1], b + q[2]});
+    f.push_back({b + q[0], b + q[2], b + q[3]});
+  }
+}
+
+// The winding number of a union of boxes around p under the symbolic rule (p stands for
+// p + (e, e^2, e^3)): the number of boxes with lo <= p < hi in each coordinate.
+int boxes_winding(const std::vector<std::array<Vec3, 2>>& boxes, Vec3 p) {
+  int w = 0;
+  for (const auto& [lo, hi] : boxes) {
+    bool in = true;
+    for (int i = 0; i < 3; ++i) in = in && lo[i] <= p[i] && p[i] < hi[i];
+    w += in;
+  }
+  return w;
+}
+
+// Whether p lies on the boundary of the box.
+bool on_box(const std::array<Vec3, 2>& b, Vec3 p) {
+  bool closed = true, face = false;
+  for (int i = 0; i < 3; ++i) {
+    closed = closed && b[0][i] <= p[i] && p[i] <= b[1][i];
+    face = face || p[i] == b[0][i] || p[i] == b[1][i];
+  }
+  return closed && face;
+}
+
+std::string off(const std::vector<Vec3>& v, const std::vector<Face>& f) {
+  std::vector<Tri> t;
+  for (const Face& x : f) t.push_back({int(x[0]), int(x[1]), int(x[2])});
+  return off(v, t);
+}
+
+}  // namespace
+
+// Points on the unit cube's faces, edges (the triangles' diagonals too) and vertices, and
+// next to them by one ulp: the ray along +x runs in the faces' planes and through edges and
+// vertices, so every degenerate case comes up. The winding number is the symbolic rule's
+// (exactly decided on the surface) and Side_of_triangle_mesh's off it.
+TEST(Meshes, TheExactWindingNumberOfACubeIsDecidedOnItsFacesEdgesAndVertices) {
+  std::vector<Vec3> v;
+  std::vector<Face> f;
+  const std::array<Vec3, 2> cube = {Vec3{0, 0, 0}, Vec3{1, 1, 1}};
+  box(cube[0], cube[1], v, f);
+  const fs::path d = temp_dir("winding_cube");
+  std::ofstream(d / "cube.off") << off(v, f);
+  const auto solid = make_mesh_solid((d / "cube.off").string(), std::nullopt, Transform{});
+  const std::vector<double> c = {-0.5, std::nextafter(0.0, -1.0), 0, std::nextafter(0.0, 1.0), 0.25,
+                                 0.5,  std::nextafter(1.0, 0.0),  1, std::nextafter(1.0, 2.0), 1.5};
+  std::vector<Vec3> q;
+  for (double x : c)
+    for (double y : c)
+      for (double z : c) q.push_back({x, y, z});
+  const std::vector<int> w = winding_numbers(v, f, q);
+  size_t on = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    EXPECT_EQ(w[i], boxes_winding({cube}, q[i])) << q[i].x << " " << q[i].y << " " << q[i].z;
+    if (on_box(cube, q[i]))
+      ++on;
+    else
+      EXPECT_EQ(w[i] != 0, solid->contains(q[i])) << q[i].x << " " << q[i].y << " " << q[i].z;
+  }
+  EXPECT_EQ(on, 6u * 6 * 6 - 4u * 4 * 4);  // the grid points on the surface
+}
+
+// On a sphere of 512 triangles (edges in the coordinate planes, vertices on the axes: the ray
+// along +x meets them): the winding number agrees with Side_of_triangle_mesh at points next to
+// its vertices, edges and faces (1e-15 to 1e-3 away) and anywhere in its box, and is 0 or 1 at
+// the vertices themselves, 1 where the displacement along +x goes in.
+TEST(Meshes, TheExactWindingNumberAgreesWithSideOfTriangleMeshNearTheSurface) {
+  std::vector<Vec3> v;
+  std::vector<Tri> t;
+  icosphere(0.6, 3, v, t);
+  std::vector<Face> f;
+  for (const Tri& x : t) f.push_back({size_t(x[0]), size_t(x[1]), size_t(x[2])});
+  const fs::path d = temp_dir("winding_sphere");
+  std::ofstream(d / "sphere.off") << off(v, t);
+  const auto solid = make_mesh_solid((d / "sphere.off").string(), std::nullopt, Transform{});
+  Rng rng(7);
+  auto direction = [&] {
+    const Vec3 u{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    return u / norm(u);
+  };
+  std::vector<Vec3> near;  // off the surface
+  for (const Face& x : f) {
+    const Vec3 a = v[x[0]], b = v[x[1]], c = v[x[2]];
+    const Vec3 n = cross(b - a, c - a) / norm(cross(b - a, c - a));
+    for (double s : {1e-15, 1e-12, 1e-9, 1e-6, 1e-3})
+      for (double sign : {-1.0, 1.0}) {
+        near.push_back((a + b + c) / 3 + sign * s * n);
+        near.push_back(0.5 * (a + b) + sign * s * direction());
+        near.push_back(a + sign * s * direction());
+      }
+  }
+  for (int k = 0; k < 2000; ++k)
+    near.push_back({rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7)});
+  const std::vector<int> w = winding_numbers(v, f, near);
+  size_t inside = 0;
+  for (size_t i = 0; i < near.size(); ++i) {
+    EXPECT_EQ(w[i], solid->contains(near[i]) ? 1 : 0)
+        << near[i].x << " " << near[i].y << " " << near[i].z;
+    inside += w[i];
+  }
+  EXPECT_GT(inside, near.size() / 4);
+  EXPECT_LT(inside, 3 * near.size() / 4);
+  const std::vector<int> at = winding_numbers(v, f, v);
+  for (size_t i = 0; i < v.size(); ++i) {
+    EXPECT_TRUE(at[i] == 0 || at[i] == 1) << i;
+    if (std::fabs(v[i].x) > 0.3 * 0.6) EXPECT_EQ(at[i], v[i].x < 0 ? 1 : 0) << i;
+  }
+}
+
 // Two cubes in one file that overlap: faces intersect. Accepted only when the scene allows
 // it, and then the overlap is inside (winding number 2), where the parity of ray crossings
 // would call it outside.
@@ -366,4 +492,22 @@ TEST(Meshes, TheOverlapOfASelfIntersectingMeshIsInside) {
   EXPECT_LT(solid->signed_distance({1.3, 0.9, 0.5}), 0);   // in the second only
   EXPECT_GT(solid->signed_distance({1.3, 0.2, 0.5}), 0);   // in neither
   EXPECT_GT(solid->signed_distance({0.75, 0.5, 1.5}), 0);  // above both
+  // Exactly, on a grid through the cubes' faces, edges and vertices and between them: the
+  // number of cubes around each point under the symbolic rule.
+  std::vector<Vec3> v;
+  std::vector<Face> f;
+  const std::vector<std::array<Vec3, 2>> cubes = {{Vec3{0, 0, 0}, Vec3{1, 1, 1}},
+                                                  {Vec3{0.5, 0.25, 0}, Vec3{1.5, 1.25, 1}}};
+  for (const auto& [lo, hi] : cubes) box(lo, hi, v, f);
+  std::vector<Vec3> q;
+  for (double x = -0.25; x <= 1.75; x += 0.25)
+    for (double y = -0.25; y <= 1.5; y += 0.25)
+      for (double z = -0.5; z <= 1.5; z += 0.25) q.push_back({x, y, z});
+  const std::vector<int> w = winding_numbers(v, f, q);
+  size_t overlap = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    EXPECT_EQ(w[i], boxes_winding(cubes, q[i])) << q[i].x << " " << q[i].y << " " << q[i].z;
+    overlap += w[i] == 2;
+  }
+  EXPECT_EQ(overlap, 2u * 3 * 4);  // x in [0.5, 1), y in [0.25, 1), z in [0, 1)
 }
