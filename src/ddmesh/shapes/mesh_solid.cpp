@@ -189,8 +189,9 @@ int ray_crossing(const K::Point_3& a, const K::Point_3& b, const K::Point_3& c,
 // crossings of the ray from the point along +x, each by exact orientation signs (CGAL's
 // filtered predicates). Simulation of Simplicity (Edelsbrunner and Muecke 1990) applied to the
 // query point alone decides the degenerate cases: the point stands for p + (e, e^2, e^3),
-// e -> 0+, which lies on no face's plane (a point on the surface is decided as that displaced
-// point), and whose ray meets no edge or vertex, so that each crossing is one face's.
+// e -> 0+, which lies on the plane of no face of non-zero area (a point on the surface is
+// decided as that displaced point), and whose ray meets no edge or vertex, so that each
+// crossing is one face's (a face of zero area is crossed by no ray).
 class ExactWindingNumber {
  public:
   explicit ExactWindingNumber(Triangles triangles) : triangles_(std::move(triangles)) {
