@@ -61,6 +61,7 @@ add_library(ddmesh_lib
   src/ddmesh/motion/rigid.cpp
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/relabel.cpp
+  src/ddmesh/repair.cpp
   src/ddmesh/resample.cpp
   src/ddmesh/scene.cpp
   src/ddmesh/shapes/delaunay_refinement.cpp
@@ -68,7 +69,10 @@ add_library(ddmesh_lib
   src/ddmesh/shapes/sampling.cpp
   src/ddmesh/shapes/solid.cpp
   src/ddmesh/simulation.cpp
-  src/ddmesh/surface.cpp
+  src/ddmesh/surface/curvature.cpp
+  src/ddmesh/surface/extraction.cpp
+  src/ddmesh/surface/fans.cpp
+  src/ddmesh/surface/statistics.cpp
   ${DDMESH_SCENES_CPP})
 set_target_properties(ddmesh_lib PROPERTIES OUTPUT_NAME ddmesh)
 target_include_directories(ddmesh_lib PUBLIC src)

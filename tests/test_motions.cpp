@@ -15,7 +15,10 @@
 #include "ddmesh/random.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 #include "ddmesh/simulation.hpp"
-#include "ddmesh/surface.hpp"
+#include "ddmesh/repair.hpp"
+#include "ddmesh/surface/curvature.hpp"
+#include "ddmesh/surface/extraction.hpp"
+#include "ddmesh/surface/statistics.hpp"
 
 using namespace ddmesh;
 using json = nlohmann::json;

@@ -9,7 +9,7 @@
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/scene.hpp"
-#include "ddmesh/surface.hpp"
+#include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {
 

@@ -20,6 +20,7 @@
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/io/vtu.hpp"
 #include "ddmesh/relabel.hpp"
+#include "ddmesh/repair.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 
 #ifndef DDMESH_VERSION

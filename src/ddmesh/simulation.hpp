@@ -14,7 +14,8 @@
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/resample.hpp"
 #include "ddmesh/scene.hpp"
-#include "ddmesh/surface.hpp"
+#include "ddmesh/surface/extraction.hpp"
+#include "ddmesh/surface/statistics.hpp"
 
 namespace ddmesh {
 

@@ -14,7 +14,7 @@
 
 #include "ddmesh/io/json_reader.hpp"
 #include "ddmesh/mesh.hpp"
-#include "ddmesh/surface.hpp"
+#include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ddmesh/random.hpp"
+#include "ddmesh/surface/curvature.hpp"
 
 namespace ddmesh {
 

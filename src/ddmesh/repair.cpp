@@ -1,0 +1,256 @@
+#include "ddmesh/repair.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+#include "ddmesh/geometry.hpp"
+#include "ddmesh/surface/extraction.hpp"
+#include "ddmesh/surface/fans.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+// Surface edges of every material with more than two faces, as (low vertex, high vertex).
+std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh) {
+  std::vector<std::array<uint32_t, 3>> edges;  // low, high, material
+  for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& corners, Label) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = corners[k], b = corners[(k + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
+    }
+  });
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<uint32_t, uint32_t>> out;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i > 2) out.emplace_back(edges[i][0], edges[i][1]);
+    i = j;
+  }
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The cells around edge (a, b) in cyclic order, starting from `first` (which has both); -1
+// stands for the outside where the ring reaches the hull (then the ring starts there).
+std::vector<int32_t> edge_ring(const TetMesh& mesh, uint32_t a, uint32_t b, int32_t first) {
+  // The two faces of cell c around the edge are opposite its two other vertices.
+  auto others = [&](int32_t c) {
+    std::array<int, 2> o{};
+    int k = 0;
+    for (int i = 0; i < 4; ++i)
+      if (mesh.cells[c][i] != a && mesh.cells[c][i] != b) o[k++] = i;
+    return o;
+  };
+  auto walk = [&](int32_t from, int side, std::vector<int32_t>& ring) {
+    int32_t prev = from, cur = mesh.neighbors[from][others(from)[side]];
+    for (size_t steps = 0; cur >= 0 && cur != from && steps < mesh.size(); ++steps) {
+      ring.push_back(cur);
+      const auto o = others(cur);
+      const int32_t next0 = mesh.neighbors[cur][o[0]], next1 = mesh.neighbors[cur][o[1]];
+      const int32_t next = next0 == prev ? next1 : next0;
+      prev = cur;
+      cur = next;
+    }
+    return cur;  // `from` when the ring closed, -1 at the hull
+  };
+  std::vector<int32_t> ring{first};
+  if (walk(first, 0, ring) >= 0) return ring;
+  std::vector<int32_t> back;  // the hull was reached: the other way round from `first`
+  walk(first, 1, back);
+  std::vector<int32_t> out{-1};
+  out.insert(out.end(), back.rbegin(), back.rend());
+  out.insert(out.end(), ring.begin(), ring.end());
+  return out;
+}
+
+// Relabels the cheapest run around one edge so that material m's cells there form fewer fans.
+// A cell is relabeled at most once (`touched`), so that two edges cannot undo each other's
+// repair forever. Returns the number of cells relabeled (0 when m has one fan or none).
+size_t mend_ring(const std::vector<Vec3>& positions, TetMesh& mesh,
+                 const std::vector<int32_t>& ring, Label m, std::vector<uint8_t>& touched) {
+  const size_t n = ring.size();
+  auto label = [&](size_t i) { return ring[i % n] < 0 ? kAir : mesh.labels[ring[i % n]]; };
+  auto volume = [&](int32_t c) {
+    // The outside, and a cell relabeled before, cannot be relabeled.
+    if (c < 0 || touched[c]) return double(INFINITY);
+    const auto& v = mesh.cells[c];
+    return std::abs(
+        signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]}));
+  };
+  size_t start = 0;  // begin at a change from not-m to m, so that runs do not wrap
+  while (start < n && !(label(start) == m && label(start + n - 1) != m)) ++start;
+  if (start == n) return 0;
+  struct Run {
+    size_t begin, length;
+    bool is_m;
+    double volume;
+  };
+  std::vector<Run> runs;
+  for (size_t i = 0; i < n; ++i) {
+    const bool is_m = label(start + i) == m;
+    if (runs.empty() || runs.back().is_m != is_m) runs.push_back({start + i, 0, is_m, 0.0});
+    runs.back().length++;
+    runs.back().volume += volume(ring[(start + i) % n]);
+  }
+  size_t fans = 0;
+  for (const Run& r : runs) fans += r.is_m;
+  if (fans < 2) return 0;
+  const Run* cheapest = &runs[0];
+  for (const Run& r : runs)
+    if (r.volume < cheapest->volume) cheapest = &r;
+  if (!std::isfinite(cheapest->volume)) return 0;
+  const Label to = cheapest->is_m ? label(cheapest->begin + n - 1) : m;
+  for (size_t i = 0; i < cheapest->length; ++i) {
+    const int32_t c = ring[(cheapest->begin + i) % n];
+    mesh.labels[c] = to;
+    touched[c] = 1;
+  }
+  return cheapest->length;
+}
+
+}  // namespace
+
+size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
+  size_t changed = 0;
+  std::vector<uint8_t> touched(mesh.size(), 0);
+  for (int round = 0; round < max_rounds; ++round) {
+    const auto edges = nonmanifold_edges(mesh);
+    if (edges.empty()) break;
+    // A cell of each edge, found in one pass over the cells.
+    std::vector<int32_t> first(edges.size(), -1);
+    for (size_t c = 0; c < mesh.size(); ++c) {
+      const auto& v = mesh.cells[c];
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          const std::pair<uint32_t, uint32_t> e{std::min(v[i], v[j]), std::max(v[i], v[j])};
+          const auto it = std::lower_bound(edges.begin(), edges.end(), e);
+          if (it != edges.end() && *it == e && first[it - edges.begin()] < 0)
+            first[it - edges.begin()] = int32_t(c);
+        }
+    }
+    size_t round_changed = 0;
+    for (size_t e = 0; e < edges.size(); ++e) {
+      const auto ring = edge_ring(mesh, edges[e].first, edges[e].second, first[e]);
+      std::vector<Label> materials;
+      for (int32_t c : ring)
+        if (c >= 0 && mesh.labels[c] != kAir) materials.push_back(mesh.labels[c]);
+      std::sort(materials.begin(), materials.end());
+      materials.erase(std::unique(materials.begin(), materials.end()), materials.end());
+      for (Label m : materials) round_changed += mend_ring(positions, mesh, ring, m, touched);
+    }
+    changed += round_changed;
+    if (!round_changed) break;
+  }
+  return changed;
+}
+
+namespace {
+
+// Where material m pinches at vertex v, relabels the piece of least volume of v's star (its
+// cells, `star`), so that the pieces around it merge: an m piece takes the label across from
+// it, any other piece becomes m. The star's cells are in pieces joined across the faces at v
+// when both are m or both are not. Leaves a star on the hull alone, and a cell relabeled
+// before (`touched`). Returns the number of cells relabeled.
+size_t mend_star(const std::vector<Vec3>& positions, TetMesh& mesh,
+                 const std::vector<int32_t>& star, uint32_t v, Label m,
+                 std::vector<uint8_t>& touched) {
+  auto index = [&](int32_t c) {
+    return uint32_t(std::find(star.begin(), star.end(), c) - star.begin());
+  };
+  std::vector<uint32_t> piece(star.size());
+  std::iota(piece.begin(), piece.end(), 0u);
+  bool on_hull = false;
+  for (size_t i = 0; i < star.size(); ++i)
+    for (int f = 0; f < 4; ++f) {
+      if (mesh.cells[star[i]][f] == v) continue;  // the face opposite v
+      const int32_t d = mesh.neighbors[star[i]][f];
+      if (d < 0) {
+        on_hull = true;
+        continue;
+      }
+      if ((mesh.labels[star[i]] == m) == (mesh.labels[d] == m))
+        piece[find_root(piece, index(d))] = find_root(piece, uint32_t(i));
+    }
+  if (on_hull) return 0;  // the outside is part of the star: left alone
+  std::vector<double> volume(star.size(), 0.0);
+  size_t m_pieces = 0, other_pieces = 0;
+  for (size_t i = 0; i < star.size(); ++i) {
+    const auto& c = mesh.cells[star[i]];
+    const uint32_t r = find_root(piece, uint32_t(i));
+    volume[r] += touched[star[i]] ? INFINITY
+                                  : std::abs(signed_volume({positions[c[0]], positions[c[1]],
+                                                            positions[c[2]], positions[c[3]]}));
+    if (r == i) (mesh.labels[star[i]] == m ? m_pieces : other_pieces)++;
+  }
+  if (m_pieces < 2 && other_pieces < 2) return 0;  // mended by an earlier relabeling
+  size_t cheapest = star.size();
+  for (size_t i = 0; i < star.size(); ++i)
+    if (find_root(piece, uint32_t(i)) == i && std::isfinite(volume[i]) &&
+        (cheapest == star.size() || volume[i] < volume[cheapest]))
+      cheapest = i;
+  if (cheapest == star.size()) return 0;
+  Label to = m;  // an m piece takes the label of a cell next to it
+  for (size_t i = 0; i < star.size() && to == m && mesh.labels[star[cheapest]] == m; ++i)
+    if (find_root(piece, uint32_t(i)) == cheapest)
+      for (int f = 0; f < 4; ++f) {
+        const int32_t d = mesh.neighbors[star[i]][f];
+        if (mesh.cells[star[i]][f] != v && mesh.labels[d] != m) to = mesh.labels[d];
+      }
+  size_t changed = 0;
+  for (size_t i = 0; i < star.size(); ++i)
+    if (find_root(piece, uint32_t(i)) == cheapest) {
+      mesh.labels[star[i]] = to;
+      touched[star[i]] = 1;
+      ++changed;
+    }
+  return changed;
+}
+
+}  // namespace
+
+size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
+  size_t changed = 0;
+  std::vector<uint8_t> touched(mesh.size(), 0);
+  for (int round = 0; round < max_rounds; ++round) {
+    std::vector<CornerLink> links;  // key: vertex << 32 | material
+    for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& t, Label) {
+      for (int k = 0; k < 3; ++k)
+        links.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
+    });
+    const std::vector<uint64_t> pinched = pinched_keys(links, positions.size());
+    if (pinched.empty()) break;
+    // The star of each pinched vertex (its cells), found in one pass over the cells.
+    std::vector<uint32_t> vertices;
+    for (uint64_t k : pinched) vertices.push_back(uint32_t(k >> 32));
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    std::vector<std::vector<int32_t>> stars(vertices.size());
+    for (size_t c = 0; c < mesh.size(); ++c)
+      for (uint32_t v : mesh.cells[c]) {
+        const auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
+        if (it != vertices.end() && *it == v) stars[it - vertices.begin()].push_back(int32_t(c));
+      }
+    size_t round_changed = 0;
+    for (uint64_t key : pinched) {
+      const uint32_t v = uint32_t(key >> 32);
+      const auto& star =
+          stars[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()];
+      round_changed += mend_star(positions, mesh, star, v, Label(uint32_t(key)), touched);
+    }
+    changed += round_changed;
+    if (!round_changed) break;
+  }
+  return changed;
+}
+
+size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh) {
+  size_t changed = repair_nonmanifold_edges(positions, mesh);
+  if (const size_t pinches = repair_pinched_vertices(positions, mesh))
+    changed += pinches + repair_nonmanifold_edges(positions, mesh);
+  return changed;
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,37 @@
+// ddmesh: label repairs that keep every material surface a 2-manifold after relabeling.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "ddmesh/mesh.hpp"
+
+namespace ddmesh {
+
+// Where relabeling leaves the cells of one material meeting around a mesh edge in two or more
+// separate fans (a surface edge shared by 4, 6, ... faces: the surface is not a manifold
+// there), relabels the cheapest run of cells around that edge, by volume: either a run of
+// other cells between two fans becomes the material, or a fan takes the label of the cell
+// before it, whichever changes less volume; no cell is relabeled twice. Repeats while edges
+// are left, at most `max_rounds` times. Returns the number of cells relabeled.
+//   positions  #V positions
+//   mesh       labeled cells with neighbors; labels are changed in place
+size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh,
+                                int max_rounds = 8);
+
+// Where a material's surface pinches at a vertex (its faces there form two or more fans: two
+// parts touching at a point, or a tunnel closing to one), relabels the piece of the vertex's
+// star of least volume, where the star's cells are in pieces joined across the faces at the
+// vertex when both are the material or both are not: a piece of the material takes the label
+// across from it, any other piece the material. No cell is relabeled twice; vertices of the
+// hull are left alone. Repeats while vertices are left, at most `max_rounds` times. Returns
+// the number of cells relabeled.
+//   positions  #V positions
+//   mesh       labeled cells with neighbors; labels are changed in place
+size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh,
+                               int max_rounds = 8);
+
+// Both repairs: edges, then vertices, then edges again where mending a vertex broke one.
+size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh);
+
+}  // namespace ddmesh

@@ -1,0 +1,54 @@
+#include "ddmesh/surface/extraction.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace ddmesh {
+
+std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
+  std::map<Label, MaterialSurface> by_material;
+  for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& corners, Label across) {
+    MaterialSurface& s = by_material[m];
+    s.faces.push_back(corners);
+    s.across.push_back(across);
+  });
+  std::vector<MaterialSurface> out;
+  for (auto& [m, s] : by_material) {
+    s.material = m;
+    // Renumber the frame's vertex indices into the surface's own 0..#SV-1.
+    for (const auto& f : s.faces) s.vertices.insert(s.vertices.end(), f.begin(), f.end());
+    std::sort(s.vertices.begin(), s.vertices.end());
+    s.vertices.erase(std::unique(s.vertices.begin(), s.vertices.end()), s.vertices.end());
+    for (auto& f : s.faces)
+      for (auto& v : f)
+        v = uint32_t(std::lower_bound(s.vertices.begin(), s.vertices.end(), v) -
+                     s.vertices.begin());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<VertexClass> classify_vertices(const TetMesh& mesh, size_t vertex_count) {
+  constexpr Label kUnseen = -1;
+  std::vector<Label> first(vertex_count, kUnseen);
+  std::vector<uint8_t> mixed(vertex_count, 0);
+  auto see = [&](uint32_t v, Label l) {
+    if (first[v] == kUnseen)
+      first[v] = l;
+    else if (first[v] != l)
+      mixed[v] = 1;
+  };
+  for (size_t c = 0; c < mesh.size(); ++c)
+    for (int i = 0; i < 4; ++i) {
+      see(mesh.cells[c][i], mesh.labels[c]);
+      if (mesh.neighbors[c][i] < 0)  // a hull face: its vertices also touch the outside air
+        for (int k : kOutwardFace[i]) see(mesh.cells[c][k], kAir);
+    }
+  std::vector<VertexClass> out(vertex_count, VertexClass::kAirOnly);
+  for (size_t v = 0; v < vertex_count; ++v)
+    out[v] = mixed[v] ? VertexClass::kBorder
+                      : (first[v] > kAir ? VertexClass::kFloater : VertexClass::kAirOnly);
+  return out;
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,60 @@
+// ddmesh: the surface of a labeled mesh (the faces between cells of different labels) and the
+// classes of its vertices.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ddmesh/geometry.hpp"
+#include "ddmesh/mesh.hpp"
+
+namespace ddmesh {
+
+// The surface of one material as an indexed triangle mesh.
+//   vertices  #SV frame vertex index of each surface vertex
+//   faces     #SF by 3 indices into `vertices`, oriented outwards from the material
+//   across    #SF label of the cell on the other side of each face (air for the hull)
+struct MaterialSurface {
+  Label material = kAir;
+  std::vector<uint32_t> vertices;
+  std::vector<std::array<uint32_t, 3>> faces;
+  std::vector<Label> across;
+};
+
+// Surfaces of every non-air material present in the mesh, by increasing material id. A face
+// of a material cell is on the surface when the cell across it has another label or there is
+// none (the hull counts as air). A face between two materials is in both surfaces, once
+// each way round.
+std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh);
+
+// Calls face(m, corners, across) for every surface face of every material cell, cell by cell:
+//   m        the cell's material
+//   corners  the face's three frame vertices, oriented outwards from the cell
+//   across   the label across the face (air for the hull)
+template <typename Face>
+void for_each_surface_face(const TetMesh& mesh, Face face) {
+  for (size_t c = 0; c < mesh.size(); ++c) {
+    const Label m = mesh.labels[c];
+    if (m == kAir) continue;
+    for (int i = 0; i < 4; ++i) {
+      const int32_t n = mesh.neighbors[c][i];
+      if (n >= 0 && mesh.labels[n] == m) continue;
+      const auto& v = mesh.cells[c];
+      const auto& f = kOutwardFace[i];
+      face(m, std::array<uint32_t, 3>{v[f[0]], v[f[1]], v[f[2]]}, n >= 0 ? mesh.labels[n] : kAir);
+    }
+  }
+}
+
+// Vertex classes of the thesis (chapter 3.1).
+enum class VertexClass : uint8_t {
+  kAirOnly,  // every incident cell is air
+  kBorder,   // on the boundary between two labels (air included; the hull counts as air)
+  kFloater,  // inside one object: every incident cell has the same non-air label
+};
+
+// Class of each of the #V vertices.
+std::vector<VertexClass> classify_vertices(const TetMesh& mesh, size_t vertex_count);
+
+}  // namespace ddmesh

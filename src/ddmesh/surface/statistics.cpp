@@ -1,0 +1,69 @@
+#include "ddmesh/surface/statistics.hpp"
+
+#include <algorithm>
+#include <array>
+#include <numeric>
+
+#include "ddmesh/geometry.hpp"
+#include "ddmesh/surface/fans.hpp"
+
+namespace ddmesh {
+
+std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
+                                              const TetMesh& mesh,
+                                              const std::vector<MaterialSurface>& surfaces) {
+  std::map<Label, MaterialStats> stats;
+  for (size_t c = 0; c < mesh.size(); ++c) {
+    if (mesh.labels[c] == kAir) continue;
+    const auto& v = mesh.cells[c];
+    stats[mesh.labels[c]].volume +=
+        signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]});
+  }
+  for (const MaterialSurface& s : surfaces) {
+    MaterialStats& st = stats[s.material];
+    st.faces = int64_t(s.faces.size());
+    st.vertices = int64_t(s.vertices.size());
+    // Edges as (low vertex, high vertex, face), sorted so that a run shares one edge.
+    std::vector<std::array<uint32_t, 3>> edges;
+    edges.reserve(3 * s.faces.size());
+    for (uint32_t f = 0; f < s.faces.size(); ++f) {
+      const auto& t = s.faces[f];
+      const Vec3 a = positions[s.vertices[t[0]]], b = positions[s.vertices[t[1]]],
+                 c = positions[s.vertices[t[2]]];
+      st.area += 0.5 * norm(cross(b - a, c - a));
+      for (int k = 0; k < 3; ++k)
+        edges.push_back({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]), f});
+    }
+    std::sort(edges.begin(), edges.end());
+    std::vector<uint32_t> parent(s.faces.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    int64_t unique_edges = 0;
+    bool closed = true;
+    for (size_t i = 0; i < edges.size();) {
+      size_t j = i;
+      while (j < edges.size() && edges[j][0] == edges[i][0] && edges[j][1] == edges[i][1]) {
+        parent[find_root(parent, edges[j][2])] = find_root(parent, edges[i][2]);
+        ++j;
+      }
+      if (j - i != 2 && closed) {
+        closed = false;  // the first edge not shared by exactly two faces: where to look
+        st.defect = 0.5 * (positions[s.vertices[edges[i][0]]] + positions[s.vertices[edges[i][1]]]);
+        st.defect_faces = int64_t(j - i);
+      }
+      ++unique_edges;
+      i = j;
+    }
+    st.closed = closed && !s.faces.empty();
+    std::vector<CornerLink> links;  // key: the surface's vertex
+    links.reserve(3 * s.faces.size());
+    for (const auto& t : s.faces)
+      for (int k = 0; k < 3; ++k)
+        links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
+    st.pinched_vertices = int64_t(pinched_keys(links, s.vertices.size()).size());
+    st.euler_characteristic = st.vertices - unique_edges + st.faces;
+    for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
+  }
+  return stats;
+}
+
+}  // namespace ddmesh

@@ -1,0 +1,37 @@
+// ddmesh: what a frame measures of each material: volume, area, and the topology of its
+// surface (components, Euler characteristic, closedness, pinches).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "ddmesh/mesh.hpp"
+#include "ddmesh/surface/extraction.hpp"
+
+namespace ddmesh {
+
+struct MaterialStats {
+  double volume = 0;                 // total volume of the material's cells
+  double area = 0;                   // total area of its surface faces
+  int64_t components = 0;            // connected pieces of its surface (faces sharing edges)
+  int64_t euler_characteristic = 0;  // V - E + F of its surface
+  bool closed = false;               // every edge of its surface shared by exactly two faces
+  int64_t pinched_vertices = 0;      // vertices where its faces meet in two or more fans
+  Vec3 defect;                       // when not closed: the middle of an edge that is not,
+  int64_t defect_faces = 0;          // and how many of the surface's faces share it
+  int64_t faces = 0, vertices = 0;
+
+  // A closed surface without pinched vertices: a 2-manifold.
+  bool manifold() const { return closed && pinched_vertices == 0; }
+};
+
+// Stats of each material of the mesh, keyed by material id (air not included).
+//   positions  #V frame positions
+//   mesh       labeled cells
+//   surfaces   material_surfaces(mesh)
+std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
+                                              const TetMesh& mesh,
+                                              const std::vector<MaterialSurface>& surfaces);
+
+}  // namespace ddmesh
