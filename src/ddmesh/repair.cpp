@@ -154,13 +154,13 @@ namespace {
 // cells, `star`), so that the pieces around it merge: an m piece takes the label across from
 // it, any other piece becomes m. The star's cells are in pieces joined across the faces at v
 // when both are m or both are not. Leaves a star on the hull alone, and a cell relabeled
-// before (`touched`). Returns the number of cells relabeled.
+// before (`touched`). `local` (#cells) is scratch: it maps the star's cells to their index in
+// `star`. Returns the number of cells relabeled.
 size_t mend_star(const std::vector<Vec3>& positions, TetMesh& mesh,
                  const std::vector<int32_t>& star, uint32_t v, Label m,
-                 std::vector<uint8_t>& touched) {
-  auto index = [&](int32_t c) {
-    return uint32_t(std::find(star.begin(), star.end(), c) - star.begin());
-  };
+                 std::vector<uint32_t>& local, std::vector<uint8_t>& touched) {
+  // A cell across a face at v has v, so it is in the star: `local` has its index.
+  for (size_t i = 0; i < star.size(); ++i) local[star[i]] = uint32_t(i);
   std::vector<uint32_t> piece(star.size());
   std::iota(piece.begin(), piece.end(), 0u);
   bool on_hull = false;
@@ -173,7 +173,7 @@ size_t mend_star(const std::vector<Vec3>& positions, TetMesh& mesh,
         continue;
       }
       if ((mesh.labels[star[i]] == m) == (mesh.labels[d] == m))
-        piece[find_root(piece, index(d))] = find_root(piece, uint32_t(i));
+        piece[find_root(piece, local[d])] = find_root(piece, uint32_t(i));
     }
   if (on_hull) return 0;  // the outside is part of the star: left alone
   std::vector<double> volume(star.size(), 0.0);
@@ -215,6 +215,7 @@ size_t mend_star(const std::vector<Vec3>& positions, TetMesh& mesh,
 size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
   size_t changed = 0;
   std::vector<uint8_t> touched(mesh.size(), 0);
+  std::vector<uint32_t> local;  // mend_star's scratch, allocated at the first pinch
   for (int round = 0; round < max_rounds; ++round) {
     std::vector<CornerLink> links;  // key: vertex << 32 | material
     for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& t, Label) {
@@ -223,6 +224,7 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
     });
     const std::vector<uint64_t> pinched = pinched_keys(links, positions.size());
     if (pinched.empty()) break;
+    local.resize(mesh.size());
     // The star of each pinched vertex (its cells), found in one pass over the cells.
     std::vector<uint32_t> vertices;
     for (uint64_t k : pinched) vertices.push_back(uint32_t(k >> 32));
@@ -238,7 +240,7 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
       const uint32_t v = uint32_t(key >> 32);
       const auto& star =
           stars[std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin()];
-      round_changed += mend_star(positions, mesh, star, v, Label(uint32_t(key)), touched);
+      round_changed += mend_star(positions, mesh, star, v, Label(uint32_t(key)), local, touched);
     }
     changed += round_changed;
     if (!round_changed) break;
