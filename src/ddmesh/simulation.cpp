@@ -11,6 +11,7 @@
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/relabel.hpp"
+#include "ddmesh/repair.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 
 namespace ddmesh {
