@@ -7,7 +7,8 @@
 
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/scene.hpp"
-#include "ddmesh/surface.hpp"
+#include "ddmesh/surface/extraction.hpp"
+#include "ddmesh/surface/statistics.hpp"
 
 namespace ddmesh {
 

@@ -10,7 +10,7 @@
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/scene.hpp"
-#include "ddmesh/surface.hpp"
+#include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {
 
