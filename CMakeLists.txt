@@ -39,9 +39,17 @@ add_custom_command(
   DEPENDS ${DDMESH_SCENE_FILES} ${PROJECT_SOURCE_DIR}/cmake/builtin_scenes.cmake
   COMMENT "Embedding the built-in scenes")
 
-add_library(ddmesh_lib
+# The library in layers, each a static library over the one below it; CGAL, TBB, OpenMP and
+# libpng are private to the layers whose files use them (no public header includes them).
+function(ddmesh_layer name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC src)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+# Flat arrays, exact predicates, file formats, surfaces and their repair.
+ddmesh_layer(ddmesh_core
   src/ddmesh/checkpoint.cpp
-  src/ddmesh/delaunay.cpp
   src/ddmesh/geometry.cpp
   src/ddmesh/io/atomic_file.cpp
   src/ddmesh/io/json_reader.cpp
@@ -49,43 +57,65 @@ add_library(ddmesh_lib
   src/ddmesh/io/ply.cpp
   src/ddmesh/io/png.cpp
   src/ddmesh/io/vtu.cpp
+  src/ddmesh/repair.cpp
+  src/ddmesh/surface/curvature.cpp
+  src/ddmesh/surface/extraction.cpp
+  src/ddmesh/surface/fans.cpp
+  src/ddmesh/surface/statistics.cpp)
+target_link_libraries(ddmesh_core PUBLIC nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PNG::PNG)
+
+# CGAL's Delaunay triangulation: the remesh, and the hierarchy the `cgal` locator walks.
+ddmesh_layer(ddmesh_delaunay
+  src/ddmesh/delaunay.cpp
+  src/ddmesh/locate/cgal_hierarchy.cpp)
+target_link_libraries(ddmesh_delaunay PUBLIC ddmesh_core PRIVATE CGAL::CGAL CGAL::TBB_support)
+
+# The point locators and the relabel step.
+ddmesh_layer(ddmesh_locate
   src/ddmesh/locate/brute_force.cpp
-  src/ddmesh/locate/cgal_hierarchy.cpp
   src/ddmesh/locate/compact_grid.cpp
   src/ddmesh/locate/fast_grid.cpp
   src/ddmesh/locate/locator.cpp
   src/ddmesh/locate/material_regions.cpp
   src/ddmesh/locate/region_grid.cpp
   src/ddmesh/locate/walk.cpp
+  src/ddmesh/relabel.cpp)
+target_link_libraries(ddmesh_locate PUBLIC ddmesh_delaunay PRIVATE OpenMP::OpenMP_CXX)
+
+# Scenes: solids, surface sampling, motions, and the built-in scenes.
+ddmesh_layer(ddmesh_scene
   src/ddmesh/motion/collision.cpp
   src/ddmesh/motion/motion.cpp
   src/ddmesh/motion/rigid.cpp
   src/ddmesh/motion/weathering.cpp
-  src/ddmesh/relabel.cpp
-  src/ddmesh/repair.cpp
-  src/ddmesh/resample.cpp
-  src/ddmesh/run/diagnosis.cpp
-  src/ddmesh/run/frame_writers.cpp
-  src/ddmesh/run/output_folder.cpp
-  src/ddmesh/run/run.cpp
   src/ddmesh/scene.cpp
   src/ddmesh/shapes/delaunay_refinement.cpp
   src/ddmesh/shapes/mesh_solid.cpp
   src/ddmesh/shapes/sampling.cpp
   src/ddmesh/shapes/solid.cpp
-  src/ddmesh/simulation.cpp
-  src/ddmesh/surface/curvature.cpp
-  src/ddmesh/surface/extraction.cpp
-  src/ddmesh/surface/fans.cpp
-  src/ddmesh/surface/statistics.cpp
   ${DDMESH_SCENES_CPP})
-set_target_properties(ddmesh_lib PROPERTIES OUTPUT_NAME ddmesh)
-target_include_directories(ddmesh_lib PUBLIC src)
-target_compile_definitions(ddmesh_lib PRIVATE DDMESH_VERSION="${PROJECT_VERSION}"
+target_compile_definitions(ddmesh_scene PRIVATE
                            DDMESH_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
-target_compile_options(ddmesh_lib PRIVATE -Wall -Wextra)
-target_link_libraries(ddmesh_lib PUBLIC CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX
-                                        nlohmann_json::nlohmann_json PNG::PNG)
+target_link_libraries(ddmesh_scene PUBLIC ddmesh_core PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
+
+# The frame loop: resampling and the Simulation's stages.
+ddmesh_layer(ddmesh_frame
+  src/ddmesh/resample.cpp
+  src/ddmesh/simulation.cpp)
+target_link_libraries(ddmesh_frame PUBLIC ddmesh_scene ddmesh_locate)
+
+# A run into an output folder: what `ddmesh run` does.
+ddmesh_layer(ddmesh_run
+  src/ddmesh/run/diagnosis.cpp
+  src/ddmesh/run/frame_writers.cpp
+  src/ddmesh/run/output_folder.cpp
+  src/ddmesh/run/run.cpp)
+target_compile_definitions(ddmesh_run PRIVATE DDMESH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(ddmesh_run PUBLIC ddmesh_frame)
+
+# All of it, for programs that use the library.
+add_library(ddmesh_lib INTERFACE)
+target_link_libraries(ddmesh_lib INTERFACE ddmesh_run)
 
 # The side-by-side benchmarks behind `ddmesh bench`.
 add_library(ddmesh_bench STATIC bench/side_by_side.cpp)

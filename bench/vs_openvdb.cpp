@@ -9,7 +9,6 @@
 //
 //   ddmesh_vs_openvdb [--h 0.03,0.02,0.015] [--threads 1,2] [--target 0.97] [--rate 0.5]
 //                     [--json FILE]
-#include <omp.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetFilter.h>
 #include <openvdb/tools/LevelSetMeasure.h>
