@@ -129,7 +129,7 @@ int bench_relabel(const BenchOptions& o) {
       auto locator = make_locator(name, o.grid_density);
       for (int r = 0; r < o.repeat; ++r) {
         auto t0 = Clock::now();
-        locator->build(old.points.positions, old.mesh);
+        locator->build(old.points.positions, old.mesh, t);
         build_runs.push_back(name == "cgal" ? hierarchy_extra : seconds_since(t0));
         stats = RelabelStats{};
         t0 = Clock::now();

@@ -76,8 +76,8 @@ int32_t near_vertex_for(const TestMesh& t, size_t i) {
 void expect_matches_oracle(const TestMesh& t, const std::vector<Vec3>& queries, double s,
                            PointLocator& locator, const std::string& name) {
   BruteForceLocator brute;
-  brute.build(t.points, t.mesh);
-  locator.build(t.points, t.mesh);
+  brute.build(t.points, t.mesh, 1);
+  locator.build(t.points, t.mesh, 2);
   size_t found = 0;
   LocateCounters counters;
   for (size_t i = 0; i < queries.size(); ++i) {
@@ -143,8 +143,8 @@ TEST(FastGrid, ListsAreShorterThanTheLiteralGrids) {
   t.mesh = delaunay_tetrahedralize(t.points).mesh;
   CompactGrid grid(1.0);
   FastGrid fast(1.0);
-  grid.build(t.points, t.mesh);
-  fast.build(t.points, t.mesh);
+  grid.build(t.points, t.mesh, 1);
+  fast.build(t.points, t.mesh, 2);
   EXPECT_LT(fast.list_entries(), grid.list_entries() / 2)
       << fast.list_entries() << " vs " << grid.list_entries();
 }
@@ -153,7 +153,7 @@ TEST(CompactGrid, ThesisLayoutOfArrays) {
   // M = rho N grid cells within rounding, and every tetrahedron in one list at least.
   const TestMesh t = random_mesh(2000, 10, false);
   CompactGrid grid(1.0);
-  grid.build(t.points, t.mesh);
+  grid.build(t.points, t.mesh, 1);
   const auto r = grid.resolution();
   const double M = double(r[0] * r[1] * r[2]);
   EXPECT_GT(M, 0.6 * double(t.mesh.size()));
@@ -166,7 +166,7 @@ TEST(Locators, RefuseAGridThatWouldNotFitInMemory) {
   for (const std::string name : {"grid", "grid+", "walk", "region"}) {
     auto locator = make_locator(name, 1e12);
     try {
-      locator->build(t.points, t.mesh);
+      locator->build(t.points, t.mesh, 2);
       FAIL() << name << ": expected an InputError";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("memory"), std::string::npos) << e.what();
@@ -186,20 +186,25 @@ TEST(Relabel, EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount) {
     near.push_back(near_vertex_for(t, size_t(i)));
   }
   BruteForceLocator brute;
-  brute.build(t.points, t.mesh);
+  brute.build(t.points, t.mesh, 1);
   RelabelStats sb;
   const auto expected = relabel(brute, labels, q, near, 1, &sb);
   EXPECT_GT(sb.outside, 0u);
   for (const std::string name : {"grid", "grid+", "walk", "walk-lagrange", "region", "cgal"}) {
     auto locator = make_locator(name);
-    locator->build(t.points, t.mesh);
-    RelabelStats s1, s2, s4;
-    EXPECT_EQ(relabel(*locator, labels, q, near, 1, &s1), expected) << name;
-    EXPECT_EQ(relabel(*locator, labels, q, near, 2, &s2), expected) << name << ", 2 threads";
-    EXPECT_EQ(relabel(*locator, labels, q, near, 4, &s4), expected) << name << ", 4 threads";
-    EXPECT_EQ(s1.outside, sb.outside) << name;
-    EXPECT_EQ(s1.inside_tests, s2.inside_tests) << name;
-    EXPECT_EQ(s1.inside_tests, s4.inside_tests) << name;
+    RelabelStats s1;
+    // Built and queried on 1, 2 and 4 threads: the same labels after the same work.
+    for (int threads : {1, 2, 4}) {
+      locator->build(t.points, t.mesh, threads);
+      RelabelStats st;
+      EXPECT_EQ(relabel(*locator, labels, q, near, threads, &st), expected)
+          << name << ", " << threads << " threads";
+      if (threads == 1) s1 = st;
+      EXPECT_EQ(st.outside, sb.outside) << name << ", " << threads << " threads";
+      EXPECT_EQ(st.inside_tests, s1.inside_tests) << name << ", " << threads << " threads";
+      EXPECT_EQ(st.walk_steps, s1.walk_steps) << name << ", " << threads << " threads";
+      EXPECT_EQ(st.by_region, s1.by_region) << name << ", " << threads << " threads";
+    }
   }
 }
 
@@ -257,7 +262,7 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
     const auto labels = region_labels(t, s);
     const auto q = region_queries(t, labels, s);
     BruteForceLocator brute;
-    brute.build(t.points, t.mesh);
+    brute.build(t.points, t.mesh, 1);
     RelabelStats sb;
     const auto expected = relabel(brute, labels, q, {}, 1, &sb);
     TetMesh labeled = t.mesh;
@@ -267,8 +272,8 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
       FastGrid fast(density);
       for (PointLocator* locator : std::initializer_list<PointLocator*>{&region, &fast}) {
         const std::string name = locator == &region ? "region" : "grid+";
-        locator->build(t.points, labeled);
         for (int threads : {1, 2, 4}) {
+          locator->build(t.points, labeled, threads);
           RelabelStats st;
           EXPECT_EQ(relabel(*locator, labels, q, {}, threads, &st), expected)
               << name << ", density " << density << ", " << threads << " threads, integer "
@@ -281,7 +286,7 @@ TEST(RegionGrid, LabelsMatchBruteForceWhereMaterialsFormRegions) {
     }
     // Of the random queries (the first 3000, inside the hull), most are labeled from the grid.
     RegionGrid region;
-    region.build(t.points, labeled);
+    region.build(t.points, labeled, 2);
     RelabelStats st;
     const std::vector<Vec3> random(q.begin(), q.begin() + 3000);
     relabel(region, labels, random, {}, 1, &st);
@@ -294,9 +299,9 @@ TEST(RegionGrid, AnUnlabeledMeshWalksEveryQuery) {
   const auto labels = region_labels(t, 1);  // given to relabel, not to the mesh
   const auto q = queries_for(t, 22, 1);
   BruteForceLocator brute;
-  brute.build(t.points, t.mesh);
+  brute.build(t.points, t.mesh, 1);
   RegionGrid region;
-  region.build(t.points, t.mesh);
+  region.build(t.points, t.mesh, 2);
   EXPECT_EQ(region.known_fraction(), 0.0);
   RelabelStats st;
   EXPECT_EQ(relabel(region, labels, q, {}, 2, &st), relabel(brute, labels, q, {}, 1, nullptr));

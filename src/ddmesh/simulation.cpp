@@ -260,7 +260,7 @@ FrameMetrics Simulation::measure() {
 
 double Simulation::identity_drift() {
   const auto& P = frame_.points.positions;
-  locator_->build(P, frame_.mesh);
+  locator_->build(P, frame_.mesh, threads_);
   const auto queries = reverse_advected_circumcenters(P, P, frame_.mesh, threads_);
   std::vector<int32_t> near;
   if (locator_->uses_near_vertex()) {
@@ -277,7 +277,7 @@ double Simulation::identity_drift() {
 FrameMetrics Simulation::step() {
   Stopwatch clock;
   StepTimings t;
-  locator_->build(frame_.points.positions, frame_.mesh);
+  locator_->build(frame_.points.positions, frame_.mesh, threads_);
   t.locator_build = clock.lap();
 
   MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1});
@@ -559,7 +559,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
     // A locator that cannot be built (a grid too large for memory) fails here, before the
     // output folder exists; every step builds it again over its own frame.
     try {
-      locator->build(first.points.positions, first.mesh);
+      locator->build(first.points.positions, first.mesh, options.threads);
     } catch (const InputError& e) {
       std::ostringstream what;
       what << "--locator " << options.locator;

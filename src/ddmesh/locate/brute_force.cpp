@@ -4,7 +4,7 @@
 
 namespace ddmesh {
 
-void BruteForceLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void BruteForceLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int) {
   positions_ = &positions;
   mesh_ = &mesh;
   boxes_.resize(mesh.size());

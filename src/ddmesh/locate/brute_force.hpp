@@ -9,7 +9,7 @@ namespace ddmesh {
 
 class BruteForceLocator final : public PointLocator {
  public:
-  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   size_t memory_bytes() const override { return boxes_.capacity() * sizeof(boxes_[0]); }
 

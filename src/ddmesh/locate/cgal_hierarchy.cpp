@@ -7,7 +7,7 @@
 
 namespace ddmesh {
 
-void CgalHierarchyLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void CgalHierarchyLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int) {
   if (!mesh.triangulation)
     throw std::logic_error("the cgal locator needs the mesh's CGAL triangulation");
   positions_ = &positions;

@@ -14,7 +14,7 @@ namespace ddmesh {
 // Its own orientation tests are not counted: inside_tests counts only the tie-breaks.
 class CgalHierarchyLocator final : public PointLocator {
  public:
-  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   size_t memory_bytes() const override { return 0; }  // the triangulation is the mesh's
   bool needs_triangulation() const override { return true; }

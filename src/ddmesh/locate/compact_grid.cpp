@@ -21,7 +21,7 @@ void CompactGrid::check_memory(double bytes, double grid_cells, uint64_t entries
   check_locator_memory(bytes, what.str());
 }
 
-void CompactGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void CompactGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int) {
   positions_ = &positions;
   mesh_ = &mesh;
   const size_t N = mesh.size();

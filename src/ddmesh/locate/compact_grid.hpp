@@ -18,7 +18,7 @@ class CompactGrid final : public PointLocator {
  public:
   explicit CompactGrid(double density = 1.0);
 
-  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   size_t memory_bytes() const override;
 

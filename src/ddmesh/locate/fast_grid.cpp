@@ -75,7 +75,7 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
       }
 }
 
-void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) {
   positions_ = &positions;
   mesh_ = &mesh;
   const int64_t N = int64_t(mesh.size());
@@ -87,9 +87,9 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   // The material regions first: a grid cell that lies in one region needs no list, and only
   // the tetrahedra that reach a mixed grid cell go into lists (for a large one: by a corner
   // or its centroid, as for_each_overlapped).
-  regions_.build(positions, mesh, grid_);
+  regions_.build(positions, mesh, grid_, threads);
   std::vector<uint8_t> listed_tet(static_cast<size_t>(N));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int64_t t = 0; t < N; ++t) {
     const auto& v = mesh.cells[t];
     const std::array<Vec3, 4> p = {positions[v[0]], positions[v[1]], positions[v[2]],
@@ -115,14 +115,14 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
     if (listed_tet[t]) tets_.push_back(uint32_t(t));
   const int64_t T = int64_t(tets_.size());
   corners_.resize(size_t(T));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int64_t j = 0; j < T; ++j) {
     const auto& v = mesh.cells[tets_[j]];
     corners_[j] = {positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]};
   }
 
   C_.assign(M + 1, 0);
-#pragma omp parallel for schedule(dynamic, 8192)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 8192)
   for (int64_t t = 0; t < T; ++t)
     for_each_overlapped(size_t(t), [&](uint64_t j) {
       std::atomic_ref<uint64_t>(C_[j]).fetch_add(1, std::memory_order_relaxed);
@@ -131,14 +131,14 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   check_locator_memory(double(C_[M]) * 4 + double(M) * 16 + double(T) * sizeof(corners_[0]),
                        "grid+ lists over " + std::to_string(N) + " tetrahedra");
   L_.resize(C_[M]);
-#pragma omp parallel for schedule(dynamic, 8192)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 8192)
   for (int64_t t = 0; t < T; ++t)
     for_each_overlapped(size_t(t), [&](uint64_t j) {
       const uint64_t at = std::atomic_ref<uint64_t>(C_[j]).fetch_sub(1, std::memory_order_relaxed);
       L_[at - 1] = uint32_t(t);
     });
     // C[i] is now the start of list i; sort each list so the grid does not depend on threads.
-#pragma omp parallel for schedule(dynamic, 4096)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096)
   for (int64_t i = 0; i < int64_t(M); ++i)
     if (C_[i + 1] - C_[i] > 1)
       std::sort(L_.begin() + int64_t(C_[i]), L_.begin() + int64_t(C_[i + 1]));

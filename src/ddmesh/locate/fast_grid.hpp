@@ -30,7 +30,7 @@ class FastGrid final : public PointLocator {
  public:
   explicit FastGrid(double density = 1.5);
 
-  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   // A query in a grid cell that lies in one material region gets its label, with no test.
   std::vector<Label> label_all(const std::vector<Vec3>& queries, const std::vector<int32_t>& near,

@@ -25,8 +25,9 @@ class PointLocator {
  public:
   virtual ~PointLocator() = default;
 
-  // Index the mesh. positions and mesh must outlive the locator (it keeps references).
-  virtual void build(const std::vector<Vec3>& positions, const TetMesh& mesh) = 0;
+  // Index the mesh on `threads` threads (at least 1); the index does not depend on their
+  // number. positions and mesh must outlive the locator (it keeps references).
+  virtual void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) = 0;
 
   // Index of the cell containing q, or -1 when q is outside every cell. near_vertex is a
   // vertex of the mesh close to q, or -1: relabeling passes a vertex of the query's new cell

@@ -9,7 +9,7 @@
 namespace ddmesh {
 
 void MaterialRegions::build(const std::vector<Vec3>& P, const TetMesh& mesh,
-                            const UniformGrid& grid) {
+                            const UniformGrid& grid, int threads) {
   seeds_.clear();
   region_.clear();
   if (mesh.size() == 0) return;
@@ -17,26 +17,26 @@ void MaterialRegions::build(const std::vector<Vec3>& P, const TetMesh& mesh,
   // Sized, then filled in parallel (resizing to the size of the last build writes nothing).
   seeds_.resize(m);
   region_.resize(m);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (uint64_t k = 0; k < m; ++k) {
     seeds_[k] = -1;
     region_[k] = kUnknown;
   }
-  mark_surface_faces(P, mesh, grid);
+  mark_surface_faces(P, mesh, grid, threads);
   if (mesh.labels.size() != mesh.size()) region_.assign(m, kMixed);
-  fill(P, mesh, grid);
+  fill(P, mesh, grid, threads);
 }
 
 void MaterialRegions::mark_surface_faces(const std::vector<Vec3>& P, const TetMesh& mesh,
-                                         const UniformGrid& grid) {
+                                         const UniformGrid& grid, int threads) {
   const int64_t n = int64_t(mesh.size());
   // In an unlabeled mesh every face counts (for the seeds; build() then marks every grid cell
   // mixed).
   const bool labeled = mesh.labels.size() == mesh.size();
   const Label* labels = mesh.labels.data();
   // The grid coordinates of each surface or hull face's bounding box, with the face's cell.
-  std::vector<std::vector<FaceBox>> found(omp_get_max_threads());
-#pragma omp parallel
+  std::vector<std::vector<FaceBox>> found(static_cast<size_t>(threads));
+#pragma omp parallel num_threads(threads)
   {
     std::vector<FaceBox>& boxes = found[size_t(omp_get_thread_num())];
 #pragma omp for schedule(static)
@@ -70,10 +70,10 @@ void MaterialRegions::mark_surface_faces(const std::vector<Vec3>& P, const TetMe
   // such a face (the highest, so that the seeds do not depend on the threads). Each thread
   // marks the faces' parts in its own z range.
   const int64_t layers = grid.res[2];
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
   {
-    const int64_t t = omp_get_thread_num(), threads = omp_get_num_threads();
-    const int64_t from = layers * t / threads, to = layers * (t + 1) / threads;
+    const int64_t t = omp_get_thread_num(), team = omp_get_num_threads();
+    const int64_t from = layers * t / team, to = layers * (t + 1) / team;
     for (const auto& boxes : found)
       for (const FaceBox& box : boxes) {
         const int64_t z0 = std::max<int64_t>(box.lo[2], from);
@@ -89,8 +89,8 @@ void MaterialRegions::mark_surface_faces(const std::vector<Vec3>& P, const TetMe
   }
 }
 
-void MaterialRegions::fill(const std::vector<Vec3>& P, const TetMesh& mesh,
-                           const UniformGrid& grid) {
+void MaterialRegions::fill(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid,
+                           int threads) {
   // Slabs of a fixed number of z layers, in parallel; within a slab in index order, each grid
   // cell takes what its x, y or z predecessor in the slab has: a seed where it has none of its
   // own, a region where both are unmarked. A region no predecessor gives is found by walking
@@ -98,7 +98,7 @@ void MaterialRegions::fill(const std::vector<Vec3>& P, const TetMesh& mesh,
   const auto& res = grid.res;
   const int64_t row = res[0], plane = res[0] * res[1];
   constexpr int64_t kSlab = 4;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int64_t z0 = 0; z0 < res[2]; z0 += kSlab) {
     const int64_t z1 = std::min(res[2], z0 + kSlab);
     const uint64_t begin = grid.index(0, 0, z0), end = grid.index(0, 0, z1);

@@ -30,9 +30,10 @@ class MaterialRegions {
  public:
   static constexpr int32_t kOutside = -1, kMixed = -2;
 
-  // The regions and seeds of `grid`'s cells over the mesh (positions P). An unlabeled mesh,
-  // or a negative label, gives mixed grid cells.
-  void build(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid);
+  // The regions and seeds of `grid`'s cells over the mesh (positions P), on `threads`
+  // threads (at least 1; they do not change the result). An unlabeled mesh, or a negative
+  // label, gives mixed grid cells.
+  void build(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid, int threads);
 
   int32_t region(uint64_t k) const { return region_[k]; }  // a label (>= 0), kOutside, kMixed
   int32_t seed(uint64_t k) const { return seeds_[k]; }
@@ -46,8 +47,9 @@ class MaterialRegions {
     int32_t cell;
     std::array<int32_t, 3> lo, hi;
   };
-  void mark_surface_faces(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid);
-  void fill(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid);
+  void mark_surface_faces(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid,
+                          int threads);
+  void fill(const std::vector<Vec3>& P, const TetMesh& mesh, const UniformGrid& grid, int threads);
 
   std::vector<int32_t> seeds_;   // per grid cell
   std::vector<int32_t> region_;  // per grid cell

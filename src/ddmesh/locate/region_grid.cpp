@@ -13,14 +13,14 @@ RegionGrid::RegionGrid(double density) : density_(density) {
     throw InputError("the region grid's density must be a positive number");
 }
 
-void RegionGrid::build(const std::vector<Vec3>& P, const TetMesh& mesh) {
+void RegionGrid::build(const std::vector<Vec3>& P, const TetMesh& mesh, int threads) {
   positions_ = &P;
   mesh_ = &mesh;
   grid_ = UniformGrid::around(P, density_ * double(mesh.size()));
   const uint64_t m = mesh.size() ? grid_.cell_count() : 0;
   check_locator_memory(double(m) * 2 * sizeof(int32_t),
                        "the region grid of " + std::to_string(m) + " cells");
-  regions_.build(P, mesh, grid_);
+  regions_.build(P, mesh, grid_, threads);
 }
 
 int32_t RegionGrid::locate(Vec3 q, int32_t, LocateCounters& counters) const {

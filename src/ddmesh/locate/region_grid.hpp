@@ -20,7 +20,7 @@ class RegionGrid final : public PointLocator {
  public:
   explicit RegionGrid(double density = 2);
 
-  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   std::vector<int32_t> locate_all(const std::vector<Vec3>& queries,
                                   const std::vector<int32_t>& near, int threads,

@@ -40,7 +40,7 @@ WalkResult visibility_walk(const std::vector<Vec3>& P, const TetMesh& mesh, Vec3
   return {-1, cell};
 }
 
-void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) {
   positions_ = &positions;
   mesh_ = &mesh;
   const int64_t n = int64_t(mesh.size());
@@ -70,7 +70,7 @@ void WalkLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh)
           visibility_walk(positions, mesh, grid_.center(0, y, z), at, ignored).last;
   const int64_t rows = res[1] * res[2];
   if (res[0] == 1) return;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int64_t first = 0; first < rows; first += walk::kLanes) {
     LocateCounters c;
     std::array<int64_t, walk::kLanes> x{}, y{}, z{};

@@ -22,7 +22,7 @@ class WalkLocator final : public PointLocator {
   enum class Start { kJump, kLagrangian };
   explicit WalkLocator(Start start = Start::kJump, double density = 0.125);
 
-  void build(const std::vector<Vec3>& positions, const TetMesh& mesh) override;
+  void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) override;
   int32_t locate(Vec3 q, int32_t near_vertex, LocateCounters& counters) const override;
   // Walks kLanes (16) queries at once, one step each in turn, prefetching the next cell of each
   // walk: the cache misses of different walks overlap instead of adding up.
