@@ -7,6 +7,7 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/query_chunks.hpp"
 #include "ddmesh/locate/walk.hpp"
 
 namespace ddmesh {
@@ -163,36 +164,27 @@ std::vector<Label> FastGrid::label_all(const std::vector<Vec3>& queries,
                                        LocateCounters& counters) const {
   const int64_t n = int64_t(queries.size());
   std::vector<Label> labels(n, kAir);
-  uint64_t tests = 0, steps = 0, outside = 0, by_region = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside, by_region)
-  {
-    LocateCounters local;
-#pragma omp for schedule(dynamic, 4096)
-    for (int64_t i = 0; i < n; ++i) {
+  auto label_chunk = [&](int64_t begin, int64_t end, LocateCounters& local) {
+    for (int64_t i = begin; i < end; ++i) {
       const Vec3 q = queries[i];
       const int32_t r = is_finite(q) && !regions_.empty() ? regions_.region(grid_.index(q))
                                                           : MaterialRegions::kOutside;
       if (r != MaterialRegions::kMixed) {
         // A region's label, no inside test (also outside the bounding box: the grid's cells
         // at its border reach beyond it).
-        ++by_region;
+        ++local.by_region;
         if (r >= 0) labels[i] = r;
-        outside += r < 0;
+        local.outside += r < 0;
         continue;
       }
       const int32_t cell = locate(q, near.empty() ? -1 : near[i], local);
       if (cell >= 0)
         labels[i] = old_labels[cell];
       else
-        ++outside;
+        ++local.outside;
     }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
-  }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
-  counters.outside += outside;
-  counters.by_region += by_region;
+  };
+  for_each_query_chunk(n, threads, counters, label_chunk);
   return labels;
 }
 

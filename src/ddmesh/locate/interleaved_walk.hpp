@@ -2,13 +2,13 @@
 // overlap. Shared by the walking locators (walk.cpp, region_grid.cpp).
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
 
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/locate/locator.hpp"
+#include "ddmesh/locate/query_chunks.hpp"
 
 namespace ddmesh {
 
@@ -131,31 +131,20 @@ std::vector<int32_t> locate_by_walks(const std::vector<Vec3>& P, const TetMesh& 
                                      LocateCounters& counters, Start&& start_cell) {
   const int64_t n = int64_t(queries.size());
   std::vector<int32_t> cells(n, -1);
-  constexpr int64_t kChunk = 4096;
-  uint64_t tests = 0, steps = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
-  {
-    LocateCounters local;
-#pragma omp for schedule(dynamic, 1)
-    for (int64_t begin = 0; begin < n; begin += kChunk) {
-      const int64_t end = std::min(n, begin + kChunk);
-      int64_t i = begin;
-      // Gives a lane its next finite query, if any is left.
-      auto next = [&](int, Lane& lane) {
-        lane.query = -1;
-        while (i < end && !is_finite(queries[i])) ++i;
-        if (i == end) return;
-        start(lane, i, queries[i], start_cell(queries[i], i), mesh);
-        ++i;
-      };
-      auto done = [&](int, const Lane& lane, int32_t cell) { cells[lane.query] = cell; };
-      interleave(P, mesh, next, done, local);
-    }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
-  }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
+  auto walk_chunk = [&](int64_t begin, int64_t end, LocateCounters& local) {
+    int64_t i = begin;
+    // Gives a lane its next finite query, if any is left.
+    auto next = [&](int, Lane& lane) {
+      lane.query = -1;
+      while (i < end && !is_finite(queries[i])) ++i;
+      if (i == end) return;
+      start(lane, i, queries[i], start_cell(queries[i], i), mesh);
+      ++i;
+    };
+    auto done = [&](int, const Lane& lane, int32_t cell) { cells[lane.query] = cell; };
+    interleave(P, mesh, next, done, local);
+  };
+  for_each_query_chunk(n, threads, counters, walk_chunk);
   return cells;
 }
 

@@ -10,6 +10,7 @@
 #include "ddmesh/locate/cgal_hierarchy.hpp"
 #include "ddmesh/locate/compact_grid.hpp"
 #include "ddmesh/locate/fast_grid.hpp"
+#include "ddmesh/locate/query_chunks.hpp"
 #include "ddmesh/locate/region_grid.hpp"
 #include "ddmesh/locate/walk.hpp"
 
@@ -20,18 +21,11 @@ std::vector<int32_t> PointLocator::locate_all(const std::vector<Vec3>& queries,
                                               LocateCounters& counters) const {
   const int64_t n = int64_t(queries.size());
   std::vector<int32_t> cells(n);
-  uint64_t tests = 0, steps = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps)
-  {
-    LocateCounters local;
-#pragma omp for schedule(dynamic, 4096)
-    for (int64_t q = 0; q < n; ++q)
+  auto locate_chunk = [&](int64_t begin, int64_t end, LocateCounters& local) {
+    for (int64_t q = begin; q < end; ++q)
       cells[q] = locate(queries[q], near.empty() ? -1 : near[q], local);
-    tests += local.inside_tests;
-    steps += local.walk_steps;
-  }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
+  };
+  for_each_query_chunk(n, threads, counters, locate_chunk);
   return cells;
 }
 

@@ -19,7 +19,20 @@ struct LocateCounters {
   uint64_t walk_steps = 0;    // moves from a cell to a neighbor, for walking locators
   uint64_t outside = 0;       // label_all: queries that no cell contains (labeled air)
   uint64_t by_region = 0;     // label_all: queries labeled without locating their cell
+
+  LocateCounters& operator+=(const LocateCounters& o) {
+    inside_tests += o.inside_tests;
+    walk_steps += o.walk_steps;
+    outside += o.outside;
+    by_region += o.by_region;
+    return *this;
+  }
 };
+
+// `reduction(+ : counters)` in an OpenMP construct: each thread counts into its own zeroed
+// LocateCounters, added into counters at the end (a sum, so independent of the threads).
+#pragma omp declare reduction(+ : LocateCounters : omp_out += omp_in) \
+    initializer(omp_priv = LocateCounters{})
 
 class PointLocator {
  public:

@@ -1,10 +1,10 @@
 #include "ddmesh/locate/region_grid.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/locate/interleaved_walk.hpp"
+#include "ddmesh/locate/query_chunks.hpp"
 
 namespace ddmesh {
 
@@ -46,55 +46,40 @@ std::vector<Label> RegionGrid::label_all(const std::vector<Vec3>& queries,
   std::vector<Label> labels(n, kAir);
   const auto& P = *positions_;
   const auto& mesh = *mesh_;
-  constexpr int64_t kChunk = 4096;
-  uint64_t tests = 0, steps = 0, outside = 0, by_region = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside, by_region)
-  {
-    LocateCounters local;
-#pragma omp for schedule(dynamic, 1)
-    for (int64_t begin = 0; begin < n; begin += kChunk) {
-      const int64_t end = std::min(n, begin + kChunk);
-      int64_t i = begin;
-      // Labels the queries whose grid cell knows its region, up to one that must walk, which
-      // the lane takes.
-      auto next = [&](int, walk::Lane& lane) {
-        lane.query = -1;
-        for (; i < end; ++i) {
-          const Vec3 q = queries[i];
-          if (!is_finite(q)) {
-            ++local.outside;
-            continue;
-          }
-          const uint64_t k = grid_.index(q);
-          const int32_t r = regions_.region(k);
-          if (r == MaterialRegions::kMixed) {
-            walk::start(lane, i++, q, regions_.seed(k), mesh);
-            return;
-          }
-          ++local.by_region;
-          if (r == MaterialRegions::kOutside)
-            ++local.outside;
-          else
-            labels[i] = r;
+  auto label_chunk = [&](int64_t begin, int64_t end, LocateCounters& local) {
+    int64_t i = begin;
+    // Labels the queries whose grid cell knows its region, up to one that must walk, which
+    // the lane takes.
+    auto next = [&](int, walk::Lane& lane) {
+      lane.query = -1;
+      for (; i < end; ++i) {
+        const Vec3 q = queries[i];
+        if (!is_finite(q)) {
+          ++local.outside;
+          continue;
         }
-      };
-      auto done = [&](int, const walk::Lane& lane, int32_t cell) {
-        if (cell < 0)
+        const uint64_t k = grid_.index(q);
+        const int32_t r = regions_.region(k);
+        if (r == MaterialRegions::kMixed) {
+          walk::start(lane, i++, q, regions_.seed(k), mesh);
+          return;
+        }
+        ++local.by_region;
+        if (r == MaterialRegions::kOutside)
           ++local.outside;
         else
-          labels[lane.query] = old_labels[cell];
-      };
-      walk::interleave(P, mesh, next, done, local);
-    }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
-    outside += local.outside;
-    by_region += local.by_region;
-  }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
-  counters.outside += outside;
-  counters.by_region += by_region;
+          labels[i] = r;
+      }
+    };
+    auto done = [&](int, const walk::Lane& lane, int32_t cell) {
+      if (cell < 0)
+        ++local.outside;
+      else
+        labels[lane.query] = old_labels[cell];
+    };
+    walk::interleave(P, mesh, next, done, local);
+  };
+  for_each_query_chunk(n, threads, counters, label_chunk);
   return labels;
 }
 
