@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(ddmesh::locator_names()));
   run_cmd
       ->add_option("--grid-density", run.grid_density,
-                   "the grids' density rho (default 1 for grid, 2 for grid+)")
+                   "the grids' density rho (default 1 for grid, 1.5 for grid+, 2 for region, 1/8 "
+                   "for the walks' seed grid)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet", run.quiet, "no progress lines");
   std::vector<std::string> formats{"ply"};
