@@ -350,7 +350,7 @@ TEST(Relabel, IdentityDriftIsSmallAndReported) {
   // some circumcenters leave their cell's material, so the drift is not 0.
   const Frame& f = sim.frame();
   auto walk = make_locator("walk");
-  walk->build(f.points.positions, f.mesh);
+  walk->build(f.points.positions, f.mesh, 2);
   LocateCounters counters;
   size_t differ = 0;
   for (size_t c = 0; c < f.mesh.size(); ++c) {

@@ -145,7 +145,7 @@ Frame scene_frame_zero(const Scene& scene, const std::string& origin, const Simu
 // named by its settings.
 void build_first(PointLocator& locator, const SimulationSettings& s, const Frame& frame) {
   try {
-    locator.build(frame.points.positions, frame.mesh);
+    locator.build(frame.points.positions, frame.mesh, s.threads);
   } catch (const InputError& e) {
     std::ostringstream what;
     what << "--locator " << s.locator;
@@ -248,7 +248,7 @@ Checkpoint Simulation::checkpoint(uint64_t scene_hash, std::vector<double> total
 void Simulation::build_locator(StepTimings& timings) {
   if (located_ == &frame_) return;
   Stopwatch clock;
-  locator_->build(frame_.points.positions, frame_.mesh);
+  locator_->build(frame_.points.positions, frame_.mesh, threads_);
   located_ = &frame_;
   timings.locator_build += clock.lap();
 }

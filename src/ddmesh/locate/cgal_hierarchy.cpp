@@ -7,9 +7,10 @@
 
 namespace ddmesh {
 
-void CgalHierarchyLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void CgalHierarchyLocator::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int) {
   if (!mesh.triangulation)
-    throw std::logic_error("the cgal locator needs the mesh's CGAL triangulation");
+    throw std::logic_error(
+        "the cgal locator needs the mesh's CGAL triangulation: remesh keeping the hierarchy");
   positions_ = &positions;
   mesh_ = &mesh;
 }

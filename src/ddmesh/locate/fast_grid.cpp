@@ -7,6 +7,7 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/locate/query_chunks.hpp"
 #include "ddmesh/locate/walk.hpp"
 
 namespace ddmesh {
@@ -75,7 +76,7 @@ void FastGrid::for_each_overlapped(size_t t, Visit&& visit) const {
       }
 }
 
-void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
+void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) {
   positions_ = &positions;
   mesh_ = &mesh;
   const int64_t N = int64_t(mesh.size());
@@ -87,9 +88,9 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   // The material regions first: a grid cell that lies in one region needs no list, and only
   // the tetrahedra that reach a mixed grid cell go into lists (for a large one: by a corner
   // or its centroid, as for_each_overlapped).
-  regions_.build(positions, mesh, grid_);
+  regions_.build(positions, mesh, grid_, threads);
   std::vector<uint8_t> listed_tet(static_cast<size_t>(N));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int64_t t = 0; t < N; ++t) {
     const auto& v = mesh.cells[t];
     const std::array<Vec3, 4> p = {positions[v[0]], positions[v[1]], positions[v[2]],
@@ -115,14 +116,14 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
     if (listed_tet[t]) tets_.push_back(uint32_t(t));
   const int64_t T = int64_t(tets_.size());
   corners_.resize(size_t(T));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (int64_t j = 0; j < T; ++j) {
     const auto& v = mesh.cells[tets_[j]];
     corners_[j] = {positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]};
   }
 
   C_.assign(M + 1, 0);
-#pragma omp parallel for schedule(dynamic, 8192)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 8192)
   for (int64_t t = 0; t < T; ++t)
     for_each_overlapped(size_t(t), [&](uint64_t j) {
       std::atomic_ref<uint64_t>(C_[j]).fetch_add(1, std::memory_order_relaxed);
@@ -131,14 +132,14 @@ void FastGrid::build(const std::vector<Vec3>& positions, const TetMesh& mesh) {
   check_locator_memory(double(C_[M]) * 4 + double(M) * 16 + double(T) * sizeof(corners_[0]),
                        "grid+ lists over " + std::to_string(N) + " tetrahedra");
   L_.resize(C_[M]);
-#pragma omp parallel for schedule(dynamic, 8192)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 8192)
   for (int64_t t = 0; t < T; ++t)
     for_each_overlapped(size_t(t), [&](uint64_t j) {
       const uint64_t at = std::atomic_ref<uint64_t>(C_[j]).fetch_sub(1, std::memory_order_relaxed);
       L_[at - 1] = uint32_t(t);
     });
     // C[i] is now the start of list i; sort each list so the grid does not depend on threads.
-#pragma omp parallel for schedule(dynamic, 4096)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096)
   for (int64_t i = 0; i < int64_t(M); ++i)
     if (C_[i + 1] - C_[i] > 1)
       std::sort(L_.begin() + int64_t(C_[i]), L_.begin() + int64_t(C_[i + 1]));
@@ -163,36 +164,27 @@ std::vector<Label> FastGrid::label_all(const std::vector<Vec3>& queries,
                                        LocateCounters& counters) const {
   const int64_t n = int64_t(queries.size());
   std::vector<Label> labels(n, kAir);
-  uint64_t tests = 0, steps = 0, outside = 0, by_region = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : tests, steps, outside, by_region)
-  {
-    LocateCounters local;
-#pragma omp for schedule(dynamic, 4096)
-    for (int64_t i = 0; i < n; ++i) {
+  auto label_chunk = [&](int64_t begin, int64_t end, LocateCounters& local) {
+    for (int64_t i = begin; i < end; ++i) {
       const Vec3 q = queries[i];
       const int32_t r = is_finite(q) && !regions_.empty() ? regions_.region(grid_.index(q))
                                                           : MaterialRegions::kOutside;
       if (r != MaterialRegions::kMixed) {
         // A region's label, no inside test (also outside the bounding box: the grid's cells
         // at its border reach beyond it).
-        ++by_region;
+        ++local.by_region;
         if (r >= 0) labels[i] = r;
-        outside += r < 0;
+        local.outside += r < 0;
         continue;
       }
       const int32_t cell = locate(q, near.empty() ? -1 : near[i], local);
       if (cell >= 0)
         labels[i] = old_labels[cell];
       else
-        ++outside;
+        ++local.outside;
     }
-    tests += local.inside_tests;
-    steps += local.walk_steps;
-  }
-  counters.inside_tests += tests;
-  counters.walk_steps += steps;
-  counters.outside += outside;
-  counters.by_region += by_region;
+  };
+  for_each_query_chunk(n, threads, counters, label_chunk);
   return labels;
 }
 

@@ -21,18 +21,26 @@ struct LocateCounters {
   uint64_t by_region = 0;     // label_all: queries labeled without locating their cell
 
   LocateCounters& operator+=(const LocateCounters& o) {
-    inside_tests += o.inside_tests, walk_steps += o.walk_steps;
-    outside += o.outside, by_region += o.by_region;
+    inside_tests += o.inside_tests;
+    walk_steps += o.walk_steps;
+    outside += o.outside;
+    by_region += o.by_region;
     return *this;
   }
 };
+
+// `reduction(+ : counters)` in an OpenMP construct: each thread counts into its own zeroed
+// LocateCounters, added into counters at the end (a sum, so independent of the threads).
+#pragma omp declare reduction(+ : LocateCounters : omp_out += omp_in) \
+    initializer(omp_priv = LocateCounters{})
 
 class PointLocator {
  public:
   virtual ~PointLocator() = default;
 
-  // Index the mesh. positions and mesh must outlive the locator (it keeps references).
-  virtual void build(const std::vector<Vec3>& positions, const TetMesh& mesh) = 0;
+  // Index the mesh on `threads` threads (at least 1); the index does not depend on their
+  // number. positions and mesh must outlive the locator (it keeps references).
+  virtual void build(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads) = 0;
 
   // Index of the cell containing q, or -1 when q is outside every cell. near_vertex is a
   // vertex of the mesh close to q, or -1: relabeling passes a vertex of the query's new cell
@@ -59,9 +67,6 @@ class PointLocator {
 
   // Bytes held by the locator's own index (not counting the mesh).
   virtual size_t memory_bytes() const = 0;
-
-  // Whether build() needs the mesh's CGAL triangulation (TetMesh::triangulation).
-  virtual bool needs_triangulation() const { return false; }
 
   // Whether locate() uses near_vertex (otherwise relabeling need not compute it).
   virtual bool uses_near_vertex() const { return false; }
