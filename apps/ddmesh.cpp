@@ -178,60 +178,55 @@ int check(const std::string& path) {
   return 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"ddmesh: deformable objects as labeled Delaunay tetrahedral meshes"};
-  app.require_subcommand(1);
-
+// `ddmesh run`'s arguments.
+struct RunArgs {
   ddmesh::RunOptions run;
   bool quiet = false;
-  std::string scene_arg;
+  std::string scene;
+  std::vector<std::string> formats{"ply"};
+};
+
+CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
   auto* run_cmd = app.add_subcommand("run", "run a scene's frame loop and write its frames");
-  run_cmd->add_option("SCENE", scene_arg, "scene JSON file or built-in scene name")->required();
-  run_cmd->add_option("--frames", run.frames, "frames after the initial one (default: the scene's)")
+  run_cmd->add_option("SCENE", a.scene, "scene JSON file or built-in scene name")->required();
+  run_cmd
+      ->add_option("--frames", a.run.frames, "frames after the initial one (default: the scene's)")
       ->check(CLI::Range(0, 1000000));
-  run_cmd->add_option("--out", run.out_dir, "output folder (default: out/<scene name>)");
-  run_cmd->add_option("--threads", run.simulation.threads, "threads of every parallel step")
+  run_cmd->add_option("--out", a.run.out_dir, "output folder (default: out/<scene name>)");
+  run_cmd->add_option("--threads", a.run.simulation.threads, "threads of every parallel step")
       ->check(CLI::Range(1, 1024));
-  run_cmd->add_option("--locator", run.simulation.locator, "point locator for relabeling")
+  run_cmd->add_option("--locator", a.run.simulation.locator, "point locator for relabeling")
       ->check(CLI::IsMember(ddmesh::locator_names()));
   run_cmd
-      ->add_option("--grid-density", run.simulation.grid_density,
+      ->add_option("--grid-density", a.run.simulation.grid_density,
                    "the grids' density rho (default 1 for grid, 1.5 for grid+, 2 for region, 1/8 "
                    "for the walks' seed grid)")
       ->check(CLI::PositiveNumber);
-  run_cmd->add_flag("--quiet", quiet, "no progress lines");
-  std::vector<std::string> formats{"ply"};
-  run_cmd->add_option("--format", formats, "files per frame: ply, obj, vtu, png (default ply)")
+  run_cmd->add_flag("--quiet", a.quiet, "no progress lines");
+  run_cmd->add_option("--format", a.formats, "files per frame: ply, obj, vtu, png (default ply)")
       ->delimiter(',')
       ->check(CLI::IsMember({"ply", "obj", "vtu", "png"}));
-  run_cmd->add_flag("--cutaway", run.formats.cutaway,
+  run_cmd->add_flag("--cutaway", a.run.formats.cutaway,
                     "PNG pictures cut the objects open by a vertical plane through the middle, "
                     "the tetrahedra on the cut outlined (with --format png)");
-  run_cmd->add_option("--every", run.every, "write every k-th frame (and the last)")
+  run_cmd->add_option("--every", a.run.every, "write every k-th frame (and the last)")
       ->check(CLI::Range(1, 1000000));
   run_cmd
-      ->add_option("--checkpoint-every", run.checkpoint_every,
+      ->add_option("--checkpoint-every", a.run.checkpoint_every,
                    "frames between checkpoints, 0 for none (default: the scene's, 10)")
       ->check(CLI::Range(0, 1000000));
-  run_cmd->add_flag("--force", run.force, "overwrite a folder that holds a previous run");
-  run_cmd->add_flag("--resume", run.resume, "go on from the folder's last checkpoint");
+  run_cmd->add_flag("--force", a.run.force, "overwrite a folder that holds a previous run");
+  run_cmd->add_flag("--resume", a.run.resume, "go on from the folder's last checkpoint");
 
-  app.add_subcommand("scenes", "list the built-in scenes");
-  std::string movie_dir;
-  auto* movie_cmd = app.add_subcommand(
-      "movie", "a contact sheet of a run's pictures, and an MP4 when ffmpeg is installed");
-  movie_cmd->add_option("DIR", movie_dir, "a run folder written with --format png")->required();
-  std::vector<int> movie_frames;
-  movie_cmd
-      ->add_option("--frames", movie_frames, "the frames on the contact sheet (default: 12 evenly)")
-      ->delimiter(',');
-  std::string mesh_path;
-  auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
-  check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
+  return run_cmd;
+}
 
-  ddmesh::BenchOptions bench;
+// `ddmesh bench relabel|frame|remesh`.
+struct BenchCommands {
+  CLI::App *relabel, *frame, *remesh;
+};
+
+BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench) {
   auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks of the locators");
   bench_cmd->require_subcommand(1);
   auto* bench_relabel = bench_cmd->add_subcommand(
@@ -260,6 +255,34 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   bench_frame->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
 
+  return {bench_relabel, bench_frame, bench_remesh};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ddmesh: deformable objects as labeled Delaunay tetrahedral meshes"};
+  app.require_subcommand(1);
+
+  RunArgs args;
+  add_run_command(app, args);
+
+  app.add_subcommand("scenes", "list the built-in scenes");
+  std::string movie_dir;
+  auto* movie_cmd = app.add_subcommand(
+      "movie", "a contact sheet of a run's pictures, and an MP4 when ffmpeg is installed");
+  movie_cmd->add_option("DIR", movie_dir, "a run folder written with --format png")->required();
+  std::vector<int> movie_frames;
+  movie_cmd
+      ->add_option("--frames", movie_frames, "the frames on the contact sheet (default: 12 evenly)")
+      ->delimiter(',');
+  std::string mesh_path;
+  auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
+  check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
+
+  ddmesh::BenchOptions bench;
+  const BenchCommands benches = add_bench_commands(app, bench);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -273,17 +296,18 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("scenes")) return list_scenes();
     if (check_cmd->parsed()) return check(mesh_path);
     if (movie_cmd->parsed()) return movie(movie_dir, movie_frames);
-    if (bench_relabel->parsed()) return ddmesh::bench_relabel(bench);
-    if (bench_frame->parsed()) return ddmesh::bench_frame(bench);
-    if (bench_remesh->parsed()) return ddmesh::bench_remesh(bench);
+    if (benches.relabel->parsed()) return ddmesh::bench_relabel(bench);
+    if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
+    if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
     auto chosen = [&](const char* f) {
-      return std::find(formats.begin(), formats.end(), f) != formats.end();
+      return std::find(args.formats.begin(), args.formats.end(), f) != args.formats.end();
     };
-    run.formats.ply = chosen("ply"), run.formats.obj = chosen("obj");
-    run.formats.vtu = chosen("vtu"), run.formats.png = chosen("png");
-    if (run.formats.cutaway && !run.formats.png)
+    ddmesh::FrameFormats& formats = args.run.formats;
+    formats.ply = chosen("ply"), formats.obj = chosen("obj");
+    formats.vtu = chosen("vtu"), formats.png = chosen("png");
+    if (formats.cutaway && !formats.png)
       throw ddmesh::InputError("--cutaway draws PNG pictures: add png to --format");
-    return run_scene(scene_arg, run, quiet);
+    return run_scene(args.scene, args.run, args.quiet);
   } catch (const ddmesh::InputError& e) {
     std::fprintf(stderr, "ddmesh: error: %s\n", e.what());
     return 2;

@@ -50,6 +50,89 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 
 }  // namespace
 
+namespace {
+
+// The median seconds of triangulating the points without and with CGAL's Delaunay hierarchy.
+std::pair<double, double> remesh_seconds(const std::vector<Vec3>& positions, int repeat) {
+  std::vector<double> compact_s, hierarchy_s;
+  for (int r = 0; r < repeat; ++r) {
+    auto t0 = Clock::now();
+    delaunay_tetrahedralize(positions, false);
+    compact_s.push_back(seconds_since(t0));
+    t0 = Clock::now();
+    delaunay_tetrahedralize(positions, true);
+    hierarchy_s.push_back(seconds_since(t0));
+  }
+  return {median(compact_s), median(hierarchy_s)};
+}
+
+// What every locator relabels: the old frame, the new frame's queries and near vertices.
+struct RelabelWork {
+  const Frame& old;
+  const std::vector<Vec3>& queries;
+  const std::vector<int32_t>& near;
+  double hierarchy_extra;  // what the hierarchy adds to the remesh: the cgal locator's build
+  double floor_s;          // the queries alone
+};
+
+// One locator on t threads, R runs (median): its row of the table, printed and as JSON.
+// `reference` and `cgal_total` are the cgal row's, set when name is "cgal".
+nlohmann::json locator_row(const std::string& name, int t, const RelabelWork& w,
+                           const BenchOptions& o, std::vector<Label>& reference,
+                           double& cgal_total) {
+  std::vector<double> build_runs, query_runs;
+  LocateCounters stats;
+  std::vector<Label> labels;
+  size_t memory = 0;
+  // One locator rebuilt every run, as in the frame loop (its arrays keep their memory).
+  auto locator = make_locator(name, o.grid_density);
+  for (int r = 0; r < o.repeat; ++r) {
+    auto t0 = Clock::now();
+    locator->build(w.old.points.positions, w.old.mesh, t);
+    build_runs.push_back(name == "cgal" ? w.hierarchy_extra : seconds_since(t0));
+    stats = LocateCounters{};
+    t0 = Clock::now();
+    labels = relabel(*locator, w.old.mesh.labels, w.queries, w.near, t, &stats);
+    query_runs.push_back(seconds_since(t0));
+    memory = locator->memory_bytes();
+  }
+  const double build = median(build_runs), query = median(query_runs), total = build + query;
+  if (name == "cgal") {
+    reference = labels;
+    cgal_total = total;
+  }
+  size_t differ = 0;
+  for (size_t c = 0; c < labels.size(); ++c) differ += labels[c] != reference[c];
+  const double per_q = double(w.queries.size());
+  nlohmann::json r = {{"locator", name},
+                      {"threads", t},
+                      {"build_s", build},
+                      {"query_s", query},
+                      {"total_s", total},
+                      {"ns_per_query", 1e9 * total / per_q},
+                      {"memory_bytes", memory},
+                      {"speedup_vs_cgal", cgal_total / total},
+                      {"multiple_of_floor", total / w.floor_s},
+                      {"labels_differing_from_cgal", differ}};
+  // CGAL's own orientation tests are not counted.
+  r["inside_tests_per_query"] =
+      name == "cgal" ? nlohmann::json(nullptr) : nlohmann::json(double(stats.inside_tests) / per_q);
+  const bool walks = name == "walk" || name == "region";
+  if (walks) r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
+  r["labeled_by_region_fraction"] = double(stats.by_region) / per_q;
+  std::printf("%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %7.1f%% %9.1f %8.2fx %7.2fx %6zu\n",
+              name.c_str(), build, query, total, 1e9 * total / per_q,
+              name == "cgal"
+                  ? "-"
+                  : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
+              walks ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str() : "-",
+              100.0 * double(stats.by_region) / per_q, double(memory) / 1e6, cgal_total / total,
+              total / w.floor_s, differ);
+  return r;
+}
+
+}  // namespace
+
 int bench_relabel(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
   std::printf("scene %s, spacing %.5g: frame 0 and %d warm-up frame%s...\n", scene.name.c_str(),
@@ -66,19 +149,9 @@ int bench_relabel(const BenchOptions& o) {
   NextFrame next = warm.move();
   warm.remesh(next);
   const PointSet& points = next.frame.points;
-
-  // The new frame, triangulated both ways: the hierarchy is what the cgal pipeline pays for.
-  std::vector<double> compact_s, hierarchy_s;
-  for (int r = 0; r < o.repeat; ++r) {
-    auto t0 = Clock::now();
-    delaunay_tetrahedralize(points.positions, false);
-    compact_s.push_back(seconds_since(t0));
-    t0 = Clock::now();
-    delaunay_tetrahedralize(points.positions, true);
-    hierarchy_s.push_back(seconds_since(t0));
-  }
-  const double hierarchy_extra = std::max(0.0, median(hierarchy_s) - median(compact_s));
   const TetMesh& mesh = next.frame.mesh;
+  const auto [compact_s, hierarchy_s] = remesh_seconds(points.positions, o.repeat);
+  const double hierarchy_extra = std::max(0.0, hierarchy_s - compact_s);
   const size_t queries = mesh.size();
   const auto near =
       near_old_vertices(mesh, old_indices(old.points, points), 2);  // for walk-lagrange
@@ -97,7 +170,7 @@ int bench_relabel(const BenchOptions& o) {
   std::printf(
       "old frame %zu cells, new frame %zu cells; remesh %.3f s compact, %.3f s with "
       "hierarchy (median of %d)\n",
-      old.mesh.size(), queries, median(compact_s), median(hierarchy_s), o.repeat);
+      old.mesh.size(), queries, compact_s, hierarchy_s, o.repeat);
   for (int t : o.threads) {
     std::vector<double> floor_runs;
     std::vector<Vec3> q;
@@ -117,58 +190,9 @@ int bench_relabel(const BenchOptions& o) {
                 "vs_cgal", "x_floor", "differ");
     std::vector<Label> reference;
     double cgal_total = 0;
-    for (const std::string& name : names) {
-      std::vector<double> build_runs, query_runs;
-      LocateCounters stats;
-      std::vector<Label> labels;
-      size_t memory = 0;
-      // One locator rebuilt every run, as in the frame loop (its arrays keep their memory).
-      auto locator = make_locator(name, o.grid_density);
-      for (int r = 0; r < o.repeat; ++r) {
-        auto t0 = Clock::now();
-        locator->build(old.points.positions, old.mesh, t);
-        build_runs.push_back(name == "cgal" ? hierarchy_extra : seconds_since(t0));
-        stats = LocateCounters{};
-        t0 = Clock::now();
-        labels = relabel(*locator, old.mesh.labels, q, near, t, &stats);
-        query_runs.push_back(seconds_since(t0));
-        memory = locator->memory_bytes();
-      }
-      const double build = median(build_runs), query = median(query_runs), total = build + query;
-      if (name == "cgal") {
-        reference = labels;
-        cgal_total = total;
-      }
-      size_t differ = 0;
-      for (size_t c = 0; c < labels.size(); ++c) differ += labels[c] != reference[c];
-      const double per_q = double(queries);
-      nlohmann::json r = {{"locator", name},
-                          {"threads", t},
-                          {"build_s", build},
-                          {"query_s", query},
-                          {"total_s", total},
-                          {"ns_per_query", 1e9 * total / per_q},
-                          {"memory_bytes", memory},
-                          {"speedup_vs_cgal", cgal_total / total},
-                          {"multiple_of_floor", total / floor_s},
-                          {"labels_differing_from_cgal", differ}};
-      // CGAL's own orientation tests are not counted.
-      r["inside_tests_per_query"] = name == "cgal"
-                                        ? nlohmann::json(nullptr)
-                                        : nlohmann::json(double(stats.inside_tests) / per_q);
-      const bool walks = name == "walk" || name == "region";
-      if (walks) r["walk_steps_per_query"] = double(stats.walk_steps) / per_q;
-      r["labeled_by_region_fraction"] = double(stats.by_region) / per_q;
-      std::printf(
-          "%-7s %9.4f %9.4f %9.4f %8.1f %8s %7s %7.1f%% %9.1f %8.2fx %7.2fx %6zu\n", name.c_str(),
-          build, query, total, 1e9 * total / per_q,
-          name == "cgal" ? "-"
-                         : std::to_string(double(stats.inside_tests) / per_q).substr(0, 6).c_str(),
-          walks ? std::to_string(double(stats.walk_steps) / per_q).substr(0, 5).c_str() : "-",
-          100.0 * double(stats.by_region) / per_q, double(memory) / 1e6, cgal_total / total,
-          total / floor_s, differ);
-      results.push_back(r);
-    }
+    const RelabelWork work{old, q, near, hierarchy_extra, floor_s};
+    for (const std::string& name : names)
+      results.push_back(locator_row(name, t, work, o, reference, cgal_total));
   }
   std::printf("\ncgal build_s: the extra remesh time the Delaunay hierarchy costs (%.3f s).\n",
               hierarchy_extra);
@@ -179,8 +203,8 @@ int bench_relabel(const BenchOptions& o) {
                         {"queries", queries},
                         {"points", points.size()},
                         {"repeat", o.repeat},
-                        {"remesh_compact_s", median(compact_s)},
-                        {"remesh_hierarchy_s", median(hierarchy_s)},
+                        {"remesh_compact_s", compact_s},
+                        {"remesh_hierarchy_s", hierarchy_s},
                         {"floor_s", floor_by_threads.begin()->second},
                         {"results", results}};
   for (const auto& [t, f] : floor_by_threads) out["floor_s_by_threads"][std::to_string(t)] = f;
