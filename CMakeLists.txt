@@ -61,6 +61,7 @@ add_library(ddmesh_lib
   src/ddmesh/motion/rigid.cpp
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/relabel.cpp
+  src/ddmesh/remesh/canonical.cpp
   src/ddmesh/resample.cpp
   src/ddmesh/run/diagnosis.cpp
   src/ddmesh/run/frame_writers.cpp

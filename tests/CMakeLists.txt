@@ -5,7 +5,8 @@ add_executable(ddmesh_tests
   test_pipeline.cpp
   test_meshes.cpp
   test_motions.cpp
-  test_cli.cpp)
+  test_cli.cpp
+  test_remesh.cpp)
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE
   DDMESH_EXE="$<TARGET_FILE:ddmesh>"

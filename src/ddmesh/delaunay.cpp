@@ -4,6 +4,7 @@
 #include <array>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
@@ -11,15 +12,42 @@
 
 #include "ddmesh/cgal_triangulation.hpp"
 #include "ddmesh/error.hpp"
+#include "ddmesh/remesh/canonical.hpp"
 
 namespace ddmesh {
 
 namespace {
 
+// CGAL keeps one vertex for points with equal coordinates, its info the index of the last one
+// inserted: gives each such vertex the lowest index among its points instead, so that which
+// point is kept does not depend on the insertion order.
+template <typename Delaunay>
+void keep_lowest_duplicate(Delaunay& dt, const std::vector<Vec3>& positions) {
+  std::vector<uint8_t> present(positions.size(), 0);
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    present[v->info()] = 1;
+  struct Hash {
+    size_t operator()(const Vec3& p) const {
+      const std::hash<double> h;  // + 0.0: -0 and 0 are the same coordinate
+      return h(p.x + 0.0) ^ (h(p.y + 0.0) * 31) ^ (h(p.z + 0.0) * 1000003);
+    }
+  };
+  struct Equal {
+    bool operator()(const Vec3& a, const Vec3& b) const {
+      return a.x == b.x && a.y == b.y && a.z == b.z;
+    }
+  };
+  std::unordered_map<Vec3, uint32_t, Hash, Equal> lowest_merged;
+  for (uint32_t i = 0; i < positions.size(); ++i)
+    if (!present[i]) lowest_merged.try_emplace(positions[i], i);  // the first is the lowest
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (const auto it = lowest_merged.find(positions[v->info()]); it != lowest_merged.end())
+      v->info() = std::min(v->info(), it->second);
+}
+
 // Inserts the points (spatially sorted, each with its index as info) and extracts the
-// finite cells, numbering them by their lowest vertex (and CGAL's order among those), so
-// that cells close in space are close in memory when the points are (spatially_ordered).
-// With keep_infos, the cells' infos are renumbered to match.
+// finite cells in canonical order (canonicalize). With keep_infos, the cells' infos are
+// renumbered to match.
 template <typename Delaunay>
 Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions, bool keep_infos) {
   std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
@@ -38,6 +66,7 @@ Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions,
   }
 
   Tetrahedralization out;
+  if (dt.number_of_vertices() < positions.size()) keep_lowest_duplicate(dt, positions);
   out.kept.reserve(dt.number_of_vertices());
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
     out.kept.push_back(v->info());
@@ -52,34 +81,20 @@ Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions,
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
     c->info() = dt.is_infinite(c) ? -1 : n++;
 
-  std::vector<std::array<uint32_t, 4>> cells(n);
-  std::vector<std::array<int32_t, 4>> neighbors(n);
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
-    const int32_t id = c->info();
-    for (int i = 0; i < 4; ++i) {
-      cells[id][i] = c->vertex(i)->info();
-      neighbors[id][i] = c->neighbor(i)->info();
-    }
-  }
-  // Counting sort by lowest vertex: renumbered[c] is cell c's place.
-  std::vector<int32_t> start(out.kept.size() + 1, 0);
-  for (const auto& t : cells) ++start[*std::min_element(t.begin(), t.end()) + 1];
-  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
-  std::vector<int32_t> renumbered(n);
-  for (int32_t c = 0; c < n; ++c)
-    renumbered[c] = start[*std::min_element(cells[c].begin(), cells[c].end())]++;
   TetMesh& mesh = out.mesh;
   mesh.cells.resize(n);
   mesh.neighbors.resize(n);
-  for (int32_t c = 0; c < n; ++c) {
-    const int32_t to = renumbered[c];
-    mesh.cells[to] = cells[c];
-    for (int i = 0; i < 4; ++i)
-      mesh.neighbors[to][i] = neighbors[c][i] < 0 ? -1 : renumbered[neighbors[c][i]];
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    const int32_t id = c->info();
+    for (int i = 0; i < 4; ++i) {
+      mesh.cells[id][i] = c->vertex(i)->info();
+      mesh.neighbors[id][i] = c->neighbor(i)->info();
+    }
   }
+  const std::vector<int32_t> place = canonicalize(mesh, out.kept.size());
   if (keep_infos)
     for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
-      c->info() = renumbered[c->info()];
+      c->info() = place[c->info()];
   return out;
 }
 

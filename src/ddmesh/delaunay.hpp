@@ -15,10 +15,13 @@ struct Tetrahedralization {
 };
 
 // Delaunay tetrahedralization of the positions (CGAL Delaunay_triangulation_3 over
-// Exact_predicates_inexact_constructions_kernel). Only finite cells are returned, positively
-// oriented, with their face neighbors, numbered by their lowest vertex (CGAL's order among
-// cells of the same one): with spatially ordered points, cells close in space are close in
-// memory, which makes every locator's walks and lookups cheaper. Labels are left empty. With
+// Exact_predicates_inexact_constructions_kernel, its symbolic perturbation breaking the ties of
+// cospherical points, so the cells depend on the positions alone). Only finite cells are
+// returned, positively oriented, with their face neighbors, in canonical order (canonicalize:
+// numbered by their lowest vertex, so that with spatially ordered points, cells close in space
+// are close in memory, which makes every locator's walks and lookups cheaper): the arrays do
+// not depend on the insertion order or the thread count. Of points with equal coordinates the
+// lowest index is kept. Labels are left empty. With
 // keep_triangulation, the triangulation is built with CGAL's Delaunay hierarchy (Fast_location) and
 // kept in mesh.triangulation, its vertex and cell infos holding the mesh's indices. Throws
 // InputError when the points do not span 3D (fewer than 4 points, or all coplanar).
@@ -26,10 +29,8 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
                                            bool keep_triangulation = false);
 
 // The same with CGAL's parallel insertion (Parallel_tag) on `threads` TBB threads and a
-// lock grid of lock_grid^3 cells over the points' bounding box. The cells are the same
-// Delaunay cells, but their order varies from run to run: ddmesh measures it (bench
-// remesh) and does not remesh with it, as its outputs must not depend on scheduling.
-// Throws std::runtime_error when ddmesh was built without TBB.
+// lock grid of lock_grid^3 cells over the points' bounding box: the same arrays as
+// delaunay_tetrahedralize. Throws std::runtime_error when ddmesh was built without TBB.
 Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& positions, int threads,
                                                     int lock_grid = 50);
 

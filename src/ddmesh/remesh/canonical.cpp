@@ -1,0 +1,74 @@
+#include "ddmesh/remesh/canonical.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ddmesh {
+
+void canonical_rotation(std::array<uint32_t, 4>& cell, std::array<int32_t, 4>& neighbors) {
+  // Selection sort by swaps, counting them: the parity of the sorting permutation.
+  std::array<int, 4> at{0, 1, 2, 3};
+  bool odd = false;
+  for (int i = 0; i < 3; ++i) {
+    int lowest = i;
+    for (int j = i + 1; j < 4; ++j)
+      if (cell[at[j]] < cell[at[lowest]]) lowest = j;
+    if (lowest != i) {
+      std::swap(at[i], at[lowest]);
+      odd = !odd;
+    }
+  }
+  if (odd) std::swap(at[2], at[3]);  // an even permutation keeps the orientation
+  const std::array<uint32_t, 4> c = cell;
+  const std::array<int32_t, 4> n = neighbors;
+  for (int i = 0; i < 4; ++i) {
+    cell[i] = c[at[i]];
+    neighbors[i] = n[at[i]];
+  }
+}
+
+namespace {
+
+// The cell's vertices sorted (cell is canonically rotated: only the last two may be out of order).
+std::array<uint32_t, 4> sorted_tuple(const std::array<uint32_t, 4>& c) {
+  return {c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
+}
+
+}  // namespace
+
+std::vector<int32_t> canonicalize(TetMesh& mesh, size_t vertices) {
+  if (!mesh.labels.empty()) throw std::logic_error("canonicalize: the mesh is labeled");
+  const size_t n = mesh.size();
+  for (size_t c = 0; c < n; ++c) canonical_rotation(mesh.cells[c], mesh.neighbors[c]);
+  // Counting sort by lowest vertex, then each vertex's few cells sorted by the rest.
+  std::vector<int32_t> start(vertices + 1, 0);
+  for (const auto& t : mesh.cells) ++start[t[0] + 1];
+  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<int32_t> order(n);  // order[k]: the cell at place k
+  {
+    std::vector<int32_t> next(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < n; ++c) order[next[mesh.cells[c][0]]++] = int32_t(c);
+  }
+  const auto& cells = mesh.cells;
+  for (size_t v = 0; v < vertices; ++v)
+    if (start[v + 1] - start[v] > 1)
+      std::sort(order.begin() + start[v], order.begin() + start[v + 1], [&](int32_t a, int32_t b) {
+        return sorted_tuple(cells[a]) < sorted_tuple(cells[b]);
+      });
+  std::vector<int32_t> place(n);
+  for (size_t k = 0; k < n; ++k) place[order[k]] = int32_t(k);
+  std::vector<std::array<uint32_t, 4>> sorted_cells(n);
+  std::vector<std::array<int32_t, 4>> sorted_neighbors(n);
+  for (size_t k = 0; k < n; ++k) {
+    sorted_cells[k] = cells[order[k]];
+    for (int i = 0; i < 4; ++i) {
+      const int32_t m = mesh.neighbors[order[k]][i];
+      sorted_neighbors[k][i] = m < 0 ? -1 : place[m];
+    }
+  }
+  mesh.cells = std::move(sorted_cells);
+  mesh.neighbors = std::move(sorted_neighbors);
+  return place;
+}
+
+}  // namespace ddmesh
