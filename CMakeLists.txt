@@ -62,6 +62,8 @@ add_library(ddmesh_lib
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/relabel.cpp
   src/ddmesh/remesh/canonical.cpp
+  src/ddmesh/remesh/local_update.cpp
+  src/ddmesh/remesh/predicates.cpp
   src/ddmesh/resample.cpp
   src/ddmesh/run/diagnosis.cpp
   src/ddmesh/run/frame_writers.cpp

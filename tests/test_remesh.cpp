@@ -3,11 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
 #include "ddmesh/delaunay.hpp"
+#include "ddmesh/error.hpp"
+#include "ddmesh/relabel.hpp"
 #include "ddmesh/remesh/canonical.hpp"
+#include "ddmesh/remesh/local_update.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/simulation.hpp"
 
 using namespace ddmesh;
 
@@ -98,3 +105,171 @@ TEST(Canonical, ParallelRebuildGivesTheSerialArraysAndKeepsTheLowestDuplicate) {
   }
 }
 
+namespace {
+
+// The local update of `old` (the tetrahedralization of old_positions) to `positions`, compared
+// with a full rebuild. Returns whether the update succeeded (it may give up, never differ).
+bool expect_update_is_rebuild(const std::vector<Vec3>& old_positions, const TetMesh& old,
+                              const std::vector<Vec3>& positions,
+                              const std::vector<int32_t>& old_index, double max_share = 1.0) {
+  auto locator = make_locator("region");
+  locator->build(old_positions, old);
+  LocalUpdateStats stats;
+  const auto local =
+      local_delaunay_update(old_positions, old, positions, old_index, *locator, max_share, stats);
+  if (!local) {
+    EXPECT_FALSE(stats.fallback.empty());
+    std::printf("the local update gave up: %s\n", stats.fallback.c_str());
+    return false;
+  }
+  expect_same_mesh(*local, delaunay_tetrahedralize(positions));
+  return true;
+}
+
+std::vector<int32_t> identity_index(size_t n) {
+  std::vector<int32_t> index(n);
+  std::iota(index.begin(), index.end(), 0);
+  return index;
+}
+
+// An integer lattice 0..side-1 (the hull) with random points strictly inside.
+std::vector<Vec3> integer_lattice_and_random(int side, int random, uint32_t seed) {
+  std::vector<Vec3> p = lattice_and_random(side, 0, 0);
+  for (Vec3& q : p) q = {std::round(q.x * 10), std::round(q.y * 10), std::round(q.z * 10)};
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.5, side - 1.5);
+  for (int i = 0; i < random; ++i) p.push_back({u(rng), u(rng), u(rng)});
+  return p;
+}
+
+}  // namespace
+
+TEST(LocalUpdate, NoPointMoved) {
+  const auto p = integer_lattice_and_random(6, 200, 1);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, p, identity_index(p.size())));
+}
+
+TEST(LocalUpdate, MovedInsertedAndRemovedPointsAmongCosphericalLatticePoints) {
+  const int side = 8;
+  auto p = integer_lattice_and_random(side, 600, 2);
+  const size_t lattice = size_t(side) * side * side;
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> jitter(0, 0.05);
+  std::uniform_real_distribution<double> u(0.5, side - 1.5);
+  int succeeded = 0;
+  for (int round = 0; round < 10; ++round) {
+    std::vector<Vec3> q;
+    std::vector<int32_t> index;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (i >= lattice && rng() % 20 == 0) continue;  // removed
+      Vec3 v = p[i];
+      if (i >= lattice && rng() % 3 == 0) v = v + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+      if (i < lattice && rng() % 50 == 0 && v.x > 0 && v.x < side - 1 && v.y > 0 &&
+          v.y < side - 1 && v.z > 0 && v.z < side - 1)
+        continue;  // an interior lattice point removed
+      q.push_back(v);
+      index.push_back(int32_t(i));
+    }
+    for (int k = 0; k < 20; ++k) q.push_back({u(rng), u(rng), u(rng)}), index.push_back(-1);
+    succeeded += expect_update_is_rebuild(p, t.mesh, q, index);
+  }
+  EXPECT_GE(succeeded, 8);
+}
+
+TEST(LocalUpdate, PointMovedOntoTheCircumsphereOfLatticePoints) {
+  // The sphere through the square (1..2, 1..2, 1) has its center at (1.5, 1.5, 1.25) and
+  // radius 0.75: (1.5, 1.5, 2) is on it (and in the plane of the square above).
+  auto p = integer_lattice_and_random(5, 40, 3);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  for (Vec3 target : {Vec3{1.5, 1.5, 2}, Vec3{1.5, 1.5, 0.5}, Vec3{2.5, 1.5, 2}}) {
+    auto q = p;
+    q.back() = target;
+    EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
+  }
+}
+
+TEST(LocalUpdate, PointMovedOntoAnotherGivesUp) {
+  auto p = integer_lattice_and_random(5, 40, 4);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  for (size_t onto : {size_t(31), p.size() - 2}) {  // a lattice point, a random one
+    auto q = p;
+    q.back() = p[onto];
+    EXPECT_FALSE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
+  }
+}
+
+TEST(LocalUpdate, EveryPointMoved) {
+  auto p = integer_lattice_and_random(6, 300, 5);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> jitter(0, 0.02);
+  auto q = p;
+  for (Vec3& v : q) v = v + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+  EXPECT_FALSE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));  // the hull moved
+  const size_t lattice = 6 * 6 * 6;
+  for (size_t i = 0; i < p.size(); ++i)  // all but the hull's
+    if (i < lattice) {
+      const Vec3 v = p[i];
+      const bool hull = v.x == 0 || v.y == 0 || v.z == 0 || v.x == 5 || v.y == 5 || v.z == 5;
+      q[i] = hull ? v : v + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+    }
+  EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
+}
+
+namespace {
+
+// A built-in scene at about `cells` cells.
+Scene small_scene(const std::string& name, double cells) {
+  nlohmann::json json = load_scene(name).source;
+  json.erase("spacing");
+  json["target_cells"] = cells;
+  return parse_scene(json, name);
+}
+
+}  // namespace
+
+// Every built-in scene over 20 frames with resampling: each frame's local update (forced, the
+// cavity of any size) is the full rebuild, and a simulation remeshing locally makes the same
+// frames as one rebuilding, on 1 and 2 threads.
+TEST(LocalUpdate, BuiltinScenesMakeTheFramesOfAFullRebuild) {
+  for (const auto& [name, text] : builtin_scenes()) {
+    SCOPED_TRACE(name);
+    Scene scene;
+    try {
+      scene = small_scene(name, 12000);
+    } catch (const InputError& e) {  // the scenes of CGAL's sample meshes (setup.sh --data)
+      std::printf("%s skipped: %s\n", name.c_str(), e.what());
+      continue;
+    }
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(threads);
+      SimulationSettings rebuild{threads, "region", 0, "rebuild"}, local = rebuild;
+      local.remesh = "local";
+      Simulation a(scene, name, rebuild), b(scene, name, local);
+      int forced = 0, local_frames = 0;
+      for (int k = 0; k < 20; ++k) {
+        NextFrame next = a.move();
+        const auto index = old_indices(a.frame().points, next.frame.points);
+        forced += expect_update_is_rebuild(a.frame().points.positions, a.frame().mesh,
+                                           next.frame.points.positions, index);
+        a.remesh(next);
+        a.relabel(next);
+        a.repair(next);
+        a.advance(std::move(next));
+        const FrameMetrics m = b.step();
+        local_frames += m.remesh_mode == "local";
+        ASSERT_TRUE(a.frame().mesh.cells == b.frame().mesh.cells) << "frame " << k + 1;
+        ASSERT_TRUE(a.frame().mesh.neighbors == b.frame().mesh.neighbors);
+        ASSERT_TRUE(a.frame().mesh.labels == b.frame().mesh.labels);
+        ASSERT_TRUE(a.frame().points.ids == b.frame().points.ids);
+      }
+      std::printf(
+          "%s, %d thread%s: the forced local update made %d of 20 frames, the "
+          "simulation %d\n",
+          name.c_str(), threads, threads == 1 ? "" : "s", forced, local_frames);
+      EXPECT_GT(forced, 0);
+    }
+  }
+}

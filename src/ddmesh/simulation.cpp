@@ -11,6 +11,7 @@
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/relabel.hpp"
+#include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 
 namespace ddmesh {
@@ -58,6 +59,17 @@ size_t resident_bytes() {
 // The `cgal` locator (the Tychonievich & Jones pipeline) locates in the Delaunay hierarchy
 // that its remesh keeps; every other locator indexes the flat arrays alone.
 bool remesh_keeps_hierarchy(const std::string& locator) { return locator == "cgal"; }
+
+// SimulationSettings::remesh: whether it asks for local updates.
+bool local_remesh(const std::string& remesh) {
+  if (remesh != "local" && remesh != "rebuild")
+    throw InputError("remesh \"" + remesh + "\": expected \"local\" or \"rebuild\"");
+  return remesh == "local";
+}
+
+// A local update gives up beyond this share of the old cells in its cavity: a full rebuild
+// is then about as fast (measured with bench remesh).
+constexpr double kLocalRemeshMaxShare = 0.3;
 
 }  // namespace
 
@@ -112,8 +124,11 @@ nlohmann::json FrameMetrics::to_json() const {
                       {"border_vertices", border_vertices},
                       {"floaters", floaters},
                       {"shared", shared},
+                      {"remesh_mode", remesh_mode},
+                      {"cells_kept", cells_kept},
                       {"resident_bytes", resident_bytes},
                       {"materials", mats}};
+  if (!remesh_fallback.empty()) j["remesh_fallback"] = remesh_fallback;
   if (identity_drift >= 0) j["identity_drift"] = identity_drift;
   return j;
 }
@@ -175,6 +190,7 @@ Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSet
     : Simulation(std::move(parts.frame), std::move(parts.motion), std::move(parts.locator),
                  settings.threads,
                  Resampler(scene.resample, scene.spacing, lattice_clearance(scene)), true) {
+  local_remesh_ = local_remesh(settings.remesh);
   build_first(*locator_, settings, frame_);
   located_ = &frame_;
 }
@@ -223,6 +239,7 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
   Simulation sim(std::move(f), std::move(motion),
                  make_locator(settings.locator, settings.grid_density), settings.threads,
                  std::move(resampler), false);
+  sim.local_remesh_ = local_remesh(settings.remesh);
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);
@@ -297,7 +314,20 @@ NextFrame Simulation::move_to(std::vector<Vec3> positions) {
 void Simulation::remesh(NextFrame& next) const {
   Stopwatch clock;
   PointSet& points = next.frame.points;
-  Tetrahedralization tet = delaunay_tetrahedralize(points.positions, hierarchy_);
+  std::optional<Tetrahedralization> local;
+  if (local_remesh_ && !hierarchy_ && located_ == &frame_) {
+    LocalUpdateStats stats;
+    local = local_delaunay_update(frame_.points.positions, frame_.mesh, points.positions,
+                                  old_indices(frame_.points, points), *locator_,
+                                  kLocalRemeshMaxShare, stats);
+    next.metrics.remesh_fallback = stats.fallback;
+    if (local) next.metrics.cells_kept = double(stats.kept_cells) / double(stats.new_cells);
+  }
+  next.metrics.remesh_mode = local ? "local" : "rebuild";
+  Tetrahedralization tet = local ? std::move(*local)
+                           : hierarchy_ || threads_ <= 1
+                               ? delaunay_tetrahedralize(points.positions, hierarchy_)
+                               : delaunay_tetrahedralize_parallel(points.positions, threads_);
   next.metrics.merged_points = points.size() - tet.kept.size();
   if (next.metrics.merged_points) {
     points.keep_only(tet.kept);
@@ -338,6 +368,9 @@ FrameMetrics Simulation::advance(NextFrame next) {
   m.merged_points = next.metrics.merged_points;
   m.resample = next.metrics.resample;
   m.repaired_cells = next.metrics.repaired_cells;
+  m.remesh_mode = next.metrics.remesh_mode;
+  m.cells_kept = next.metrics.cells_kept;
+  m.remesh_fallback = next.metrics.remesh_fallback;
   return m;
 }
 

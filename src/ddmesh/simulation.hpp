@@ -55,8 +55,11 @@ struct FrameMetrics {
   size_t border_vertices = 0, floaters = 0, shared = 0;
   size_t resident_bytes = 0;  // the process's resident memory after the frame (0: unknown)
   std::map<Label, MaterialStats> materials;
-  double identity_drift = -1;  // frame 0: share of cells relabeled differently by the
-                               // identity motion; -1 elsewhere (not measured)
+  std::string remesh_mode;      // "local" (local_delaunay_update) or "rebuild"
+  double cells_kept = 0;        // share of the cells a local update carried over (rebuild: 0)
+  std::string remesh_fallback;  // why a local update gave up and rebuilt, if it did
+  double identity_drift = -1;   // frame 0: share of cells relabeled differently by the
+                                // identity motion; -1 elsewhere (not measured)
   nlohmann::json to_json() const;
 };
 
@@ -70,6 +73,9 @@ struct SimulationSettings {
   int threads = 1;                 // threads of every parallel stage; results do not depend on it
   std::string locator = "region";  // the point locator of the relabel step (make_locator)
   double grid_density = 0;         // the locator's grid density, 0 for its default
+  std::string remesh = "local";    // "local": update the previous mesh where it changed
+                                   // (local_delaunay_update); "rebuild": triangulate anew. The
+                                   // same cells either way; the `cgal` locator always rebuilds
 };
 
 // The frame being made from the current one, handed from stage to stage by step().
@@ -122,7 +128,9 @@ class Simulation {
   // unchanged.
   NextFrame move_to(std::vector<Vec3> positions);
   // Remesh: the Delaunay tetrahedralization of next's points; a point that landed exactly on
-  // another is dropped (counted in merged_points).
+  // another is dropped (counted in merged_points). With remesh "local", the current mesh is
+  // updated where it stopped being Delaunay (local_delaunay_update), else (or when that gives
+  // up) rebuilt, with CGAL's parallel insertion on more than one thread: the same arrays.
   void remesh(NextFrame& next) const;
   // Relabel: each new cell's label from the current frame (relabel_cells).
   void relabel(NextFrame& next) const;
@@ -157,7 +165,8 @@ class Simulation {
   std::unique_ptr<PointLocator> locator_;
   const Frame* located_ = nullptr;  // the frame the locator was built over, if still current
   int threads_;
-  bool hierarchy_;  // remesh with CGAL's Delaunay hierarchy kept (for the `cgal` locator)
+  bool hierarchy_;            // remesh with CGAL's Delaunay hierarchy kept (for the `cgal` locator)
+  bool local_remesh_ = true;  // SimulationSettings::remesh is "local"
   std::optional<Resampler> resampler_;
   int index_ = 0;
   uint64_t next_id_ = 0;
