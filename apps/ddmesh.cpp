@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
   auto* bench_frame = bench_cmd->add_subcommand(
       "frame", "time whole frames with the cgal pipeline and with the other locators");
   auto* bench_remesh = bench_cmd->add_subcommand(
-      "remesh", "triangulate the same points serially and with CGAL's Parallel_tag");
+      "remesh", "remesh consecutive frames: serial and parallel rebuilds, local update");
   for (auto* cmd : {bench_relabel, bench_frame, bench_remesh}) {
     cmd->add_option("--scene", bench.scene, "scene file or built-in name (torus, cube, ...)");
     cmd->add_option("--cells", bench.cells, "target cell count (the spacing is scaled)")
@@ -257,7 +257,8 @@ int main(int argc, char** argv) {
   }
   bench_relabel->add_option("--warmup", bench.warmup, "frames run before the measured one")
       ->check(CLI::Range(0, 1000));
-  bench_frame->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
+  for (auto* cmd : {bench_frame, bench_remesh})
+    cmd->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
 
   try {
     app.parse(argc, argv);

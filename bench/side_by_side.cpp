@@ -9,10 +9,12 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/relabel.hpp"
+#include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/simulation.hpp"
 
@@ -248,45 +250,100 @@ int bench_frame(const BenchOptions& o) {
   return 0;
 }
 
+namespace {
+
+struct RemeshTimes {
+  double serial = 0, local = 0;
+  std::map<int, double> parallel;  // by thread count
+  LocalUpdateStats stats;
+  bool identical = false;  // the local update's arrays are the serial rebuild's
+};
+
+// The next frame's points triangulated by a serial and a parallel rebuild and by the local
+// update of the current frame (forced: the cavity may be any size), R times each.
+RemeshTimes time_remesh(const Frame& old, const NextFrame& next, const PointLocator& locator,
+                        const BenchOptions& o) {
+  const auto& P = next.frame.points.positions;
+  RemeshTimes t;
+  std::vector<double> serial, local;
+  Tetrahedralization rebuilt;
+  std::optional<Tetrahedralization> updated;
+  for (int r = 0; r < o.repeat; ++r) {
+    auto t0 = Clock::now();
+    rebuilt = delaunay_tetrahedralize(P);
+    serial.push_back(seconds_since(t0));
+    t0 = Clock::now();
+    updated =
+        local_delaunay_update(old.points.positions, old.mesh, P,
+                              old_indices(old.points, next.frame.points), locator, 1.0, t.stats);
+    local.push_back(seconds_since(t0));
+  }
+  t.serial = median(serial);
+  t.local = median(local);
+  t.identical = updated && updated->kept == rebuilt.kept &&
+                updated->mesh.cells == rebuilt.mesh.cells &&
+                updated->mesh.neighbors == rebuilt.mesh.neighbors;
+  for (int threads : o.threads) {
+    std::vector<double> runs;
+    for (int r = 0; r < o.repeat; ++r) {
+      const auto t0 = Clock::now();
+      delaunay_tetrahedralize_parallel(P, threads);
+      runs.push_back(seconds_since(t0));
+    }
+    t.parallel[threads] = median(runs);
+  }
+  return t;
+}
+
+}  // namespace
+
 int bench_remesh(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells);
-  Simulation sim(scene, o.scene, SimulationSettings{});
-  const NextFrame next = sim.move();  // the points the first step remeshes
-  const auto& P = next.frame.points.positions;
-  std::vector<double> serial;
-  size_t cells = 0;
-  for (int r = 0; r < o.repeat; ++r) {
-    const auto t0 = Clock::now();
-    cells = delaunay_tetrahedralize(P).mesh.size();
-    serial.push_back(seconds_since(t0));
-  }
-  std::printf("scene %s: %zu points, %zu cells; serial remesh %.3f s (median of %d)\n",
-              scene.name.c_str(), P.size(), cells, median(serial), o.repeat);
+  SimulationSettings settings;
+  settings.threads = 2;
+  Simulation sim(scene, o.scene, settings);
+  auto locator = make_locator("region");
+  std::printf("scene %s, spacing %.5g: %d consecutive frames, medians of %d runs\n",
+              scene.name.c_str(), scene.spacing, o.frames, o.repeat);
+  std::printf("%5s %9s %9s %9s", "frame", "points", "cells", "serial_s");
+  for (int t : o.threads) std::printf("   par%d_s  x", t);
+  std::printf(" %9s %7s %7s %6s %6s %s\n", "local_s", "x", "kept", "dead%", "rounds", "identical");
   nlohmann::json results = nlohmann::json::array();
-  for (int t : o.threads)
-    for (int grid : {10, 50, 100}) {
-      std::vector<double> runs;
-      size_t parallel_cells = 0;
-      for (int r = 0; r < o.repeat; ++r) {
-        const auto t0 = Clock::now();
-        parallel_cells = delaunay_tetrahedralize_parallel(P, t, grid).mesh.size();
-        runs.push_back(seconds_since(t0));
-      }
-      const double s = median(runs);
-      std::printf("Parallel_tag, %d thread%s, lock grid %3d: %.3f s, %.2fx serial%s\n", t,
-                  t == 1 ? " " : "s", grid, s, median(serial) / s,
-                  parallel_cells == cells ? "" : " (cell count differs!)");
-      results.push_back({{"threads", t},
-                         {"lock_grid", grid},
-                         {"seconds", s},
-                         {"speedup_vs_serial", median(serial) / s},
-                         {"cells", parallel_cells}});
+  for (int f = 0; f < o.frames; ++f) {
+    NextFrame next = sim.move();
+    locator->build(sim.frame().points.positions, sim.frame().mesh);
+    const RemeshTimes t = time_remesh(sim.frame(), next, *locator, o);
+    const double dead = double(t.stats.dead_cells) / double(sim.frame().mesh.size());
+    const double kept = t.stats.new_cells ? double(t.stats.kept_cells) / t.stats.new_cells : 0;
+    std::printf("%5d %9zu %9zu %9.3f", sim.index() + 1, next.frame.points.size(), t.stats.new_cells,
+                t.serial);
+    nlohmann::json parallel = nlohmann::json::object();
+    for (const auto& [threads, s] : t.parallel) {
+      std::printf(" %8.3f %4.2f", s, t.serial / s);
+      parallel[std::to_string(threads)] = s;
     }
-  write_json(o.json, {{"scene", scene.name},
-                      {"points", P.size()},
-                      {"cells", cells},
-                      {"serial_s", median(serial)},
-                      {"results", results}});
+    std::printf(" %9.3f %7.2f %7.4f %6.2f %6d %s%s\n", t.local, t.serial / t.local, kept,
+                100 * dead, t.stats.rounds, t.identical ? "yes" : "NO",
+                t.stats.fallback.empty() ? "" : (" (" + t.stats.fallback + ")").c_str());
+    std::fflush(stdout);
+    results.push_back({{"frame", sim.index() + 1},
+                       {"points", next.frame.points.size()},
+                       {"cells", t.stats.new_cells},
+                       {"serial_s", t.serial},
+                       {"parallel_s", parallel},
+                       {"local_s", t.local},
+                       {"local_speedup", t.serial / t.local},
+                       {"cells_kept", kept},
+                       {"dead_share", dead},
+                       {"rounds", t.stats.rounds},
+                       {"fallback", t.stats.fallback},
+                       {"identical", t.identical}});
+    sim.remesh(next);
+    sim.relabel(next);
+    sim.repair(next);
+    sim.advance(std::move(next));
+  }
+  write_json(o.json, {{"scene", scene.name}, {"spacing", scene.spacing}, {"results", results}});
   return 0;
 }
 

@@ -13,7 +13,7 @@ struct BenchOptions {
   int repeat = 3;                     // runs per measurement; the median is reported
   std::string json;                   // write the results here too, if not empty
   std::vector<std::string> locators;  // empty: every locator (brute only on small meshes)
-  int frames = 3;                     // bench frame: frames to run
+  int frames = 3;                     // bench frame, bench remesh: frames to run
   int warmup = 2;                     // bench relabel: frames run before the measured one
   double grid_density = 0;            // the grids' rho; 0: each grid's default
 };
@@ -26,7 +26,9 @@ int bench_relabel(const BenchOptions& options);
 // locators, and reports the median time of each step and the relabel step's share.
 int bench_frame(const BenchOptions& options);
 
-// Triangulates the same moved points serially and with CGAL's parallel insertion.
+// Over consecutive frames of the scene's simulation, triangulates each frame's points with a
+// serial rebuild, CGAL's parallel insertion, and the local update of the previous frame, and
+// reports the times, the cells kept, and whether the local update's arrays are the rebuild's.
 int bench_remesh(const BenchOptions& options);
 
 }  // namespace ddmesh

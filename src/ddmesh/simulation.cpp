@@ -68,8 +68,9 @@ bool local_remesh(const std::string& remesh) {
 }
 
 // A local update gives up beyond this share of the old cells in its cavity: a full rebuild
-// is then about as fast (measured with bench remesh).
-constexpr double kLocalRemeshMaxShare = 0.3;
+// is then about as fast (bench remesh: 10-12x faster than the serial rebuild at 0.17% of the
+// cells, 2.9x at 1.6%, 1.3-1.7x at 4%, 0.3-0.4x at 19-32%).
+constexpr double kLocalRemeshMaxShare = 0.06;
 
 }  // namespace
 

@@ -94,8 +94,9 @@ class LocalUpdate {
 
   bool map_points();
   bool mark_changed_cells();
-  bool kill_conflicts(const Vec3& p);
+  void kill_conflicts(int32_t start, const Vec3& p, int64_t star, int slack);
   bool mark_conflicts();
+  void mark_moved_conflicts(int slack);
   Round triangulate_cavity();
   void collect_cavity_points();
   void find_boundary();
@@ -117,6 +118,8 @@ class LocalUpdate {
   std::vector<uint32_t> inserted_;  // the points without an old index
   std::vector<uint8_t> dead_;       // #C_old whether the cell is in the cavity
   std::vector<int32_t> dead_list_;  // the cavity's cells
+  std::vector<uint32_t> seen_;      // #C_old the last search that saw each cell
+  uint32_t stamp_ = 0;
 
   // The last round: the cavity's points, their triangulation, its boundary.
   std::vector<uint32_t> local_points_;  // each local vertex's index now
@@ -160,6 +163,7 @@ bool LocalUpdate::map_points() {
       moved_[o] = p.x != q.x || p.y != q.y || p.z != q.z;
     }
   dead_.assign(old_.size(), 0);
+  seen_.assign(old_.size(), 0);
   return true;
 }
 
@@ -190,28 +194,49 @@ bool LocalUpdate::mark_changed_cells() {
   return true;
 }
 
-// The cells whose circumsphere holds p: from the old cell that contains it, the connected
-// cells in conflict with it (Bowyer-Watson). False when p is outside the old mesh.
-bool LocalUpdate::kill_conflicts(const Vec3& p) {
+// Kills the cells whose circumsphere holds p, searched from `start` across the faces of the
+// cells that hold it (Bowyer-Watson), of the cells of old vertex `star` (p's own, if any), and
+// of every cell fewer than `slack` steps from the start.
+void LocalUpdate::kill_conflicts(int32_t start, const Vec3& p, int64_t star, int slack) {
+  if (++stamp_ == 0) std::fill(seen_.begin(), seen_.end(), 0), stamp_ = 1;
+  std::vector<std::pair<int32_t, int>> queue{{start, 0}};
+  seen_[start] = stamp_;
+  for (size_t k = 0; k < queue.size(); ++k) {
+    const auto [x, depth] = queue[k];
+    for (int32_t u : old_.neighbors[x]) {
+      if (u < 0 || seen_[u] == stamp_) continue;
+      seen_[u] = stamp_;
+      const Cell& t = old_.cells[u];
+      const bool own = std::find(t.begin(), t.end(), uint32_t(star)) != t.end();
+      const bool conflict = !own && holds(u, p);
+      if (conflict) kill(u);
+      if (own || conflict || depth + 1 < slack) queue.push_back({u, depth + 1});
+    }
+  }
+}
+
+// The old cells in conflict with each inserted point, from the old cell that contains it.
+bool LocalUpdate::mark_conflicts() {
   LocateCounters counters;
-  const int32_t start = locator_.locate(p, -1, counters);
-  if (start < 0) return false;
-  std::vector<int32_t> stack{start};
-  std::unordered_set<int32_t> seen{start};
-  kill(start);
-  while (!stack.empty()) {
-    const int32_t x = stack.back();
-    stack.pop_back();
-    for (int32_t u : old_.neighbors[x])
-      if (u >= 0 && seen.insert(u).second && holds(u, p)) kill(u), stack.push_back(u);
+  for (uint32_t i : inserted_) {
+    const int32_t start = locator_.locate(positions_[i], -1, counters);
+    if (start < 0) return fail("an inserted point is outside the old mesh");
+    kill(start);
+    kill_conflicts(start, positions_[i], -1, 0);
   }
   return true;
 }
 
-bool LocalUpdate::mark_conflicts() {
-  for (uint32_t i : inserted_)
-    if (!kill_conflicts(positions_[i])) return fail("an inserted point is outside the old mesh");
-  return true;
+// The cells in conflict with each moved vertex of the cavity, from its cells.
+void LocalUpdate::mark_moved_conflicts(int slack) {
+  std::vector<uint8_t> done(old_positions_.size(), 0);
+  const std::vector<int32_t> cavity = dead_list_;
+  for (int32_t d : cavity)
+    for (uint32_t o : old_.cells[d])
+      if (moved_[o] && !done[o]) {
+        done[o] = 1;
+        kill_conflicts(d, at(o), o, slack);
+      }
 }
 
 void LocalUpdate::collect_cavity_points() {
@@ -296,14 +321,25 @@ LocalUpdate::Round LocalUpdate::cover_points() {
     if (b.kept >= 0)
       for (uint32_t o : old_.cells[b.kept])
         if (!removed(o) && local_of_[new_index_[o]] >= 0) covered[local_of_[new_index_[o]]] = 1;
+  // Points that left their cavity: the cells in conflict with them near where they are now
+  // (the old cell there) and near their old cells.
   const size_t dead = dead_list_.size();
-  for (size_t v = 0; v < covered.size(); ++v)
-    if (!covered[v] && !kill_conflicts(positions_[local_points_[v]]))
-      return fail("a point moved out of the old mesh"), Round::kFailed;
+  LocateCounters counters;
+  for (size_t v = 0; v < covered.size(); ++v) {
+    if (covered[v]) continue;
+    const Vec3& p = positions_[local_points_[v]];
+    const int32_t o = old_index_[local_points_[v]];
+    if (const int32_t here = locator_.locate(p, -1, counters); here >= 0)
+      kill(here), kill_conflicts(here, p, o, 3);
+    if (o >= 0)
+      for (int32_t d : dead_list_)
+        if (std::count(old_.cells[d].begin(), old_.cells[d].end(), uint32_t(o))) {
+          kill_conflicts(d, p, o, 3);
+          break;
+        }
+  }
   if (dead_list_.size() > dead) return Round::kGrown;
-  return covered == std::vector<uint8_t>(covered.size(), 1)
-             ? Round::kDone
-             : (fail("a point lies outside its cavity"), Round::kFailed);
+  return fail("a point lies outside its cavity"), Round::kFailed;
 }
 
 // The local Delaunay test across each boundary face; a kept cell failing it joins the cavity.
@@ -382,6 +418,8 @@ Tetrahedralization LocalUpdate::splice() const {
 
 std::optional<Tetrahedralization> LocalUpdate::run() {
   if (!map_points() || !mark_changed_cells() || !mark_conflicts()) return std::nullopt;
+  if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), std::nullopt;
+  mark_moved_conflicts(0);
   local_of_.assign(positions_.size(), -1);
   Round r = Round::kDone;
   for (stats_.rounds = 0; !dead_list_.empty() && stats_.rounds < kMaxRounds;) {
