@@ -323,8 +323,11 @@ int bench_remesh(const BenchOptions& o) {
       parallel[std::to_string(threads)] = s;
     }
     std::printf(" %9.3f %7.2f %7.4f %6.2f %6d %s%s\n", t.local, t.serial / t.local, kept,
-                100 * dead, t.stats.rounds, t.identical ? "yes" : "NO",
-                t.stats.fallback.empty() ? "" : (" (" + t.stats.fallback + ")").c_str());
+                100 * dead, t.stats.rounds,
+                !t.stats.fallback.empty() ? "gave up: "
+                : t.identical             ? "yes"
+                                          : "NO",
+                t.stats.fallback.c_str());
     std::fflush(stdout);
     results.push_back({{"frame", sim.index() + 1},
                        {"points", next.frame.points.size()},
