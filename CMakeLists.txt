@@ -64,11 +64,15 @@ ddmesh_layer(ddmesh_core
   src/ddmesh/surface/statistics.cpp)
 target_link_libraries(ddmesh_core PUBLIC nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PNG::PNG)
 
-# CGAL's Delaunay triangulation: the remesh, and the hierarchy the `cgal` locator walks.
-ddmesh_layer(ddmesh_delaunay
+# The remesh: CGAL's Delaunay triangulation (full, parallel, or updated where it changed), the
+# canonical cell order, and the hierarchy the `cgal` locator walks.
+ddmesh_layer(ddmesh_remesh
   src/ddmesh/delaunay.cpp
-  src/ddmesh/locate/cgal_hierarchy.cpp)
-target_link_libraries(ddmesh_delaunay PUBLIC ddmesh_core PRIVATE CGAL::CGAL CGAL::TBB_support)
+  src/ddmesh/locate/cgal_hierarchy.cpp
+  src/ddmesh/remesh/canonical.cpp
+  src/ddmesh/remesh/local_update.cpp
+  src/ddmesh/remesh/predicates.cpp)
+target_link_libraries(ddmesh_remesh PUBLIC ddmesh_core PRIVATE CGAL::CGAL CGAL::TBB_support)
 
 # The point locators and the relabel step.
 ddmesh_layer(ddmesh_locate
@@ -80,7 +84,7 @@ ddmesh_layer(ddmesh_locate
   src/ddmesh/locate/region_grid.cpp
   src/ddmesh/locate/walk.cpp
   src/ddmesh/relabel.cpp)
-target_link_libraries(ddmesh_locate PUBLIC ddmesh_delaunay PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(ddmesh_locate PUBLIC ddmesh_remesh PRIVATE OpenMP::OpenMP_CXX)
 
 # Scenes: solids, surface sampling, motions, and the built-in scenes.
 ddmesh_layer(ddmesh_scene

@@ -234,7 +234,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench) {
   auto* bench_frame = bench_cmd->add_subcommand(
       "frame", "time whole frames with the cgal pipeline and with the other locators");
   auto* bench_remesh = bench_cmd->add_subcommand(
-      "remesh", "triangulate the same points serially and with CGAL's Parallel_tag");
+      "remesh", "remesh consecutive frames: serial and parallel rebuilds, local update");
   for (auto* cmd : {bench_relabel, bench_frame, bench_remesh}) {
     cmd->add_option("--scene", bench.scene, "scene file or built-in name (torus, cube, ...)");
     cmd->add_option("--cells", bench.cells, "target cell count (the spacing is scaled)")
@@ -253,7 +253,8 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench) {
   }
   bench_relabel->add_option("--warmup", bench.warmup, "frames run before the measured one")
       ->check(CLI::Range(0, 1000));
-  bench_frame->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
+  for (auto* cmd : {bench_frame, bench_remesh})
+    cmd->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
 
   return {bench_relabel, bench_frame, bench_remesh};
 }

@@ -1,0 +1,275 @@
+// Remeshing: canonical cell arrays (whatever the insertion order or thread count), the
+// parallel rebuild, and the local update against a full rebuild.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+
+#include "ddmesh/delaunay.hpp"
+#include "ddmesh/error.hpp"
+#include "ddmesh/relabel.hpp"
+#include "ddmesh/remesh/canonical.hpp"
+#include "ddmesh/remesh/local_update.hpp"
+#include "ddmesh/scene.hpp"
+#include "ddmesh/simulation.hpp"
+
+using namespace ddmesh;
+
+namespace {
+
+// An exact lattice (many cospherical points) with random points among its nodes.
+std::vector<Vec3> lattice_and_random(int side, int random, uint32_t seed) {
+  std::vector<Vec3> p;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) p.push_back({0.1 * i, 0.1 * j, 0.1 * k});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.05, 0.1 * (side - 1) - 0.05);
+  for (int i = 0; i < random; ++i) p.push_back({u(rng), u(rng), u(rng)});
+  return p;
+}
+
+void expect_same_mesh(const Tetrahedralization& a, const Tetrahedralization& b) {
+  EXPECT_EQ(a.kept, b.kept);
+  ASSERT_EQ(a.mesh.size(), b.mesh.size());
+  EXPECT_TRUE(a.mesh.cells == b.mesh.cells);
+  EXPECT_TRUE(a.mesh.neighbors == b.mesh.neighbors);
+}
+
+}  // namespace
+
+TEST(Canonical, SameArraysWhateverTheInsertionOrder) {
+  const std::vector<Vec3> p = lattice_and_random(9, 1500, 7);
+  const Tetrahedralization direct = delaunay_tetrahedralize(p);
+  ASSERT_EQ(direct.kept.size(), p.size());
+  std::vector<uint32_t> perm(p.size());
+  std::iota(perm.begin(), perm.end(), 0u);
+  std::mt19937 rng(3);
+  for (int round = 0; round < 3; ++round) {
+    std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<Vec3> shuffled;
+    for (uint32_t i : perm) shuffled.push_back(p[i]);
+    Tetrahedralization t = delaunay_tetrahedralize(shuffled);
+    ASSERT_EQ(t.kept.size(), p.size());
+    for (auto& c : t.mesh.cells)
+      for (uint32_t& v : c) v = perm[t.kept[v]];  // back to the original indices
+    canonicalize(t.mesh, p.size());
+    t.kept = direct.kept;
+    expect_same_mesh(t, direct);
+  }
+}
+
+TEST(Canonical, CellsRotatedAndSorted) {
+  const Tetrahedralization t = delaunay_tetrahedralize(lattice_and_random(6, 300, 1));
+  for (size_t c = 0; c < t.mesh.size(); ++c) {
+    const auto& v = t.mesh.cells[c];
+    EXPECT_LT(v[0], v[1]);
+    EXPECT_LT(v[1], std::min(v[2], v[3]));
+    if (c > 0) {
+      const auto& u = t.mesh.cells[c - 1];
+      EXPECT_LT(std::make_tuple(u[0], u[1], std::min(u[2], u[3]), std::max(u[2], u[3])),
+                std::make_tuple(v[0], v[1], std::min(v[2], v[3]), std::max(v[2], v[3])));
+    }
+    for (int i = 0; i < 4; ++i) {  // neighbors opposite vertex i share the other three
+      const int32_t n = t.mesh.neighbors[c][i];
+      if (n < 0) continue;
+      int shared = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != i) shared += std::count(t.mesh.cells[n].begin(), t.mesh.cells[n].end(), v[j]);
+      EXPECT_EQ(shared, 3);
+    }
+  }
+}
+
+TEST(Canonical, ParallelRebuildGivesTheSerialArraysAndKeepsTheLowestDuplicate) {
+  std::vector<Vec3> p = lattice_and_random(12, 4000, 11);
+  std::mt19937 rng(5);
+  // Copies of points put at random places, some before their original.
+  for (int i = 0; i < 300; ++i) {
+    const size_t from = rng() % p.size(), to = rng() % p.size();
+    p.insert(p.begin() + to, p[from]);
+  }
+  const Tetrahedralization serial = delaunay_tetrahedralize(p);
+  ASSERT_LT(serial.kept.size(), p.size());
+  // The kept point of each position is its first occurrence.
+  for (uint32_t k : serial.kept)
+    for (uint32_t i = 0; i < k; ++i)
+      ASSERT_FALSE(p[i].x == p[k].x && p[i].y == p[k].y && p[i].z == p[k].z) << k;
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    expect_same_mesh(delaunay_tetrahedralize_parallel(p, threads), serial);
+    expect_same_mesh(delaunay_tetrahedralize(p, true), serial);
+  }
+}
+
+namespace {
+
+// The local update of `old` (the tetrahedralization of old_positions) to `positions`, compared
+// with a full rebuild. Returns whether the update succeeded (it may give up, never differ).
+bool expect_update_is_rebuild(const std::vector<Vec3>& old_positions, const TetMesh& old,
+                              const std::vector<Vec3>& positions,
+                              const std::vector<int32_t>& old_index, double max_share = 1.0) {
+  auto locator = make_locator("region");
+  locator->build(old_positions, old, 2);
+  LocalUpdateStats stats;
+  const auto local =
+      local_delaunay_update(old_positions, old, positions, old_index, *locator, max_share, stats);
+  if (!local) {
+    EXPECT_FALSE(stats.fallback.empty());
+    std::printf("the local update gave up: %s\n", stats.fallback.c_str());
+    return false;
+  }
+  expect_same_mesh(*local, delaunay_tetrahedralize(positions));
+  return true;
+}
+
+std::vector<int32_t> identity_index(size_t n) {
+  std::vector<int32_t> index(n);
+  std::iota(index.begin(), index.end(), 0);
+  return index;
+}
+
+// An integer lattice 0..side-1 (the hull) with random points strictly inside.
+std::vector<Vec3> integer_lattice_and_random(int side, int random, uint32_t seed) {
+  std::vector<Vec3> p = lattice_and_random(side, 0, 0);
+  for (Vec3& q : p) q = {std::round(q.x * 10), std::round(q.y * 10), std::round(q.z * 10)};
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.5, side - 1.5);
+  for (int i = 0; i < random; ++i) p.push_back({u(rng), u(rng), u(rng)});
+  return p;
+}
+
+}  // namespace
+
+TEST(LocalUpdate, NoPointMoved) {
+  const auto p = integer_lattice_and_random(6, 200, 1);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, p, identity_index(p.size())));
+}
+
+TEST(LocalUpdate, MovedInsertedAndRemovedPointsAmongCosphericalLatticePoints) {
+  const int side = 8;
+  auto p = integer_lattice_and_random(side, 600, 2);
+  const size_t lattice = size_t(side) * side * side;
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> jitter(0, 0.05);
+  std::uniform_real_distribution<double> u(0.5, side - 1.5);
+  int succeeded = 0;
+  for (int round = 0; round < 10; ++round) {
+    std::vector<Vec3> q;
+    std::vector<int32_t> index;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (i >= lattice && rng() % 20 == 0) continue;  // removed
+      Vec3 v = p[i];
+      if (i >= lattice && rng() % 3 == 0) v = v + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+      if (i < lattice && rng() % 50 == 0 && v.x > 0 && v.x < side - 1 && v.y > 0 &&
+          v.y < side - 1 && v.z > 0 && v.z < side - 1)
+        continue;  // an interior lattice point removed
+      q.push_back(v);
+      index.push_back(int32_t(i));
+    }
+    for (int k = 0; k < 20; ++k) q.push_back({u(rng), u(rng), u(rng)}), index.push_back(-1);
+    succeeded += expect_update_is_rebuild(p, t.mesh, q, index);
+  }
+  EXPECT_GE(succeeded, 8);
+}
+
+TEST(LocalUpdate, PointMovedOntoTheCircumsphereOfLatticePoints) {
+  // The sphere through the square (1..2, 1..2, 1) has its center at (1.5, 1.5, 1.25) and
+  // radius 0.75: (1.5, 1.5, 2) is on it (and in the plane of the square above).
+  auto p = integer_lattice_and_random(5, 40, 3);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  for (Vec3 target : {Vec3{1.5, 1.5, 2}, Vec3{1.5, 1.5, 0.5}, Vec3{2.5, 1.5, 2}}) {
+    auto q = p;
+    q.back() = target;
+    EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
+  }
+}
+
+TEST(LocalUpdate, PointMovedOntoAnotherGivesUp) {
+  auto p = integer_lattice_and_random(5, 40, 4);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  for (size_t onto : {size_t(31), p.size() - 2}) {  // a lattice point, a random one
+    auto q = p;
+    q.back() = p[onto];
+    EXPECT_FALSE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
+  }
+}
+
+TEST(LocalUpdate, EveryPointMoved) {
+  auto p = integer_lattice_and_random(6, 300, 5);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> jitter(0, 0.02);
+  auto q = p;
+  for (Vec3& v : q) v = v + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+  EXPECT_FALSE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));  // the hull moved
+  const size_t lattice = 6 * 6 * 6;
+  for (size_t i = 0; i < p.size(); ++i)  // all but the hull's
+    if (i < lattice) {
+      const Vec3 v = p[i];
+      const bool hull = v.x == 0 || v.y == 0 || v.z == 0 || v.x == 5 || v.y == 5 || v.z == 5;
+      q[i] = hull ? v : v + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+    }
+  EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
+}
+
+namespace {
+
+// A built-in scene at about `cells` cells.
+Scene small_scene(const std::string& name, double cells) {
+  nlohmann::json json = load_scene(name).source;
+  json.erase("spacing");
+  json["target_cells"] = cells;
+  return parse_scene(json, name);
+}
+
+}  // namespace
+
+// Every built-in scene over 20 frames with resampling: each frame's local update (forced, the
+// cavity of any size) is the full rebuild, and a simulation remeshing locally makes the same
+// frames as one rebuilding, on 1 and 2 threads.
+TEST(LocalUpdate, BuiltinScenesMakeTheFramesOfAFullRebuild) {
+  for (const auto& [name, text] : builtin_scenes()) {
+    SCOPED_TRACE(name);
+    Scene scene;
+    try {
+      scene = small_scene(name, 12000);
+    } catch (const InputError& e) {  // the scenes of CGAL's sample meshes (setup.sh --data)
+      std::printf("%s skipped: %s\n", name.c_str(), e.what());
+      continue;
+    }
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(threads);
+      SimulationSettings rebuild{threads, "region", 0, "rebuild"}, local = rebuild;
+      local.remesh = "local";
+      Simulation a(scene, name, rebuild), b(scene, name, local);
+      int forced = 0, local_frames = 0;
+      for (int k = 0; k < 20; ++k) {
+        NextFrame next = a.move();
+        const auto index = old_indices(a.frame().points, next.frame.points);
+        forced += expect_update_is_rebuild(a.frame().points.positions, a.frame().mesh,
+                                           next.frame.points.positions, index);
+        a.remesh(next);
+        a.relabel(next);
+        a.repair(next);
+        a.advance(std::move(next));
+        const FrameMetrics m = b.step();
+        local_frames += m.remesh_mode == "local";
+        ASSERT_TRUE(a.frame().mesh.cells == b.frame().mesh.cells) << "frame " << k + 1;
+        ASSERT_TRUE(a.frame().mesh.neighbors == b.frame().mesh.neighbors);
+        ASSERT_TRUE(a.frame().mesh.labels == b.frame().mesh.labels);
+        ASSERT_TRUE(a.frame().points.ids == b.frame().points.ids);
+      }
+      std::printf(
+          "%s, %d thread%s: the forced local update made %d of 20 frames, the "
+          "simulation %d\n",
+          name.c_str(), threads, threads == 1 ? "" : "s", forced, local_frames);
+      EXPECT_GT(forced, 0);
+    }
+  }
+}
