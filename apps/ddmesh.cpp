@@ -202,6 +202,11 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
                    "the grids' density rho (default 1 for grid, 1.5 for grid+, 2 for region, 1/8 "
                    "for the walks' seed grid)")
       ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--remesh", a.run.simulation.remesh,
+                   "local: update the previous frame's mesh where it changed; rebuild: "
+                   "triangulate anew (the same cells; default: the scene's, local)")
+      ->check(CLI::IsMember({"local", "rebuild"}));
   run_cmd->add_flag("--quiet", a.quiet, "no progress lines");
   run_cmd->add_option("--format", a.formats, "files per frame: ply, obj, vtu, png (default ply)")
       ->delimiter(',')

@@ -178,7 +178,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
                "interior_lattice", "frames", "seed", "objects", "motion", "resample",
-               "checkpoint_every"});
+               "checkpoint_every", "remesh"});
   Scene s;
   s.source = json;
   s.name = r.string("name", s.name);
@@ -198,6 +198,9 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   }
   s.frames = int(r.integer("frames", s.frames, 1, 1000000));
   s.checkpoint_every = int(r.integer("checkpoint_every", s.checkpoint_every, 0, 1000000));
+  s.remesh = r.string("remesh", s.remesh);
+  if (s.remesh != "local" && s.remesh != "rebuild")
+    r.fail("remesh", "must be \"local\" or \"rebuild\"");
   s.seed = uint64_t(r.integer("seed", int64_t(s.seed), 0, INT64_MAX));
   const auto& objects = r.at("objects");
   if (!objects.is_array() || objects.empty())

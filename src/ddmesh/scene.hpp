@@ -40,6 +40,7 @@ struct Scene {
   bool interior_lattice = false;              // the lattice also fills the objects' insides
   int frames = 30;                            // frames after the initial one
   int checkpoint_every = 10;                  // frames between checkpoints of a run, 0: none
+  std::string remesh = "local";  // how frames are remeshed (SimulationSettings::remesh)
   uint64_t seed = 1;
   std::vector<SceneObject> objects;
   ResampleSettings resample;

@@ -192,7 +192,7 @@ Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSet
     : Simulation(std::move(parts.frame), std::move(parts.motion), std::move(parts.locator),
                  settings.threads,
                  Resampler(scene.resample, scene.spacing, lattice_clearance(scene)), true) {
-  local_remesh_ = local_remesh(settings.remesh);
+  local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   build_first(*locator_, settings, frame_);
   located_ = &frame_;
 }
@@ -241,7 +241,7 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
   Simulation sim(std::move(f), std::move(motion),
                  make_locator(settings.locator, settings.grid_density), settings.threads,
                  std::move(resampler), false);
-  sim.local_remesh_ = local_remesh(settings.remesh);
+  sim.local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);

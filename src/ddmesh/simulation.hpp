@@ -74,9 +74,10 @@ struct SimulationSettings {
   int threads = 1;                 // threads of every parallel stage; results do not depend on it
   std::string locator = "region";  // the point locator of the relabel step (make_locator)
   double grid_density = 0;         // the locator's grid density, 0 for its default
-  std::string remesh = "local";    // "local": update the previous mesh where it changed
-                                   // (local_delaunay_update); "rebuild": triangulate anew. The
-                                   // same cells either way; the `cgal` locator always rebuilds
+  std::string remesh;              // "local": update the previous mesh where it changed
+                       // (local_delaunay_update); "rebuild": triangulate anew; empty: the
+                       // scene's (Scene::remesh). The same cells either way; the `cgal`
+                       // locator always rebuilds
 };
 
 // The frame being made from the current one, handed from stage to stage by step().

@@ -110,6 +110,7 @@ void Run::start(const std::string& origin) {
            {{"frames", frames_},
             {"threads", o_.simulation.threads},
             {"locator", o_.simulation.locator},
+            {"remesh", o_.simulation.remesh.empty() ? scene_.remesh : o_.simulation.remesh},
             {"grid_density", o_.simulation.grid_density},
             {"every", o_.every},
             {"checkpoint_every", checkpoint_every_},
