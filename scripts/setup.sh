@@ -12,6 +12,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libpng-dev
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-meshio
 )
 data=0
 for arg in "$@"; do

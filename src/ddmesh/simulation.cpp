@@ -166,8 +166,8 @@ struct Simulation::SceneParts {
 };
 
 Simulation::Simulation(const Scene& scene, const std::string& origin,
-                       const SimulationSettings& settings)
-    : Simulation(SceneParts{make_motion(scene, origin),
+                       const SimulationSettings& settings, std::unique_ptr<Motion> motion)
+    : Simulation(SceneParts{motion ? std::move(motion) : make_motion(scene, origin),
                             make_locator(settings.locator, settings.grid_density),
                             scene_frame_zero(scene, origin, settings)},
                  scene, settings) {}

@@ -87,7 +87,9 @@ class Simulation {
   // scene's motion, its resampling, and the locator built over frame 0 (so that one too large
   // for memory is refused here). The scene must outlive the simulation. Throws InputError,
   // naming `origin` (the scene file) or the locator's setting, on what cannot be run.
-  Simulation(const Scene& scene, const std::string& origin, const SimulationSettings& settings);
+  // `motion`, when given, replaces the scene's (the Python bindings' motion callables).
+  Simulation(const Scene& scene, const std::string& origin, const SimulationSettings& settings,
+             std::unique_ptr<Motion> motion = nullptr);
 
   // From parts, for programs and tests with frames or motions of their own: calls
   // motion->initialize on the initial points; without a resampler the motion's points are

@@ -1,0 +1,26 @@
+# The Python module `ddmesh`: build/python/ddmesh.*.so, imported with PYTHONPATH=build/python.
+pybind11_add_module(ddmesh_python NO_EXTRAS ddmesh_module.cpp)  # NO_EXTRAS: no LTO (quick links)
+set_target_properties(ddmesh_python PROPERTIES OUTPUT_NAME ddmesh
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_options(ddmesh_python PRIVATE -Wall -Wextra)
+target_link_libraries(ddmesh_python PRIVATE ddmesh_lib)
+
+# `cmake --install` puts it where /usr/bin/python3 imports it: its site-packages
+# (Debian: /usr/local/lib/python3.N/dist-packages), under the install prefix when it is there.
+set(site ${Python_SITEARCH})
+cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${site}" NORMALIZE under_prefix)
+if(under_prefix)
+  cmake_path(RELATIVE_PATH site BASE_DIRECTORY ${CMAKE_INSTALL_PREFIX})
+endif()
+set(DDMESH_PYTHON_INSTALL_DIR ${site} CACHE STRING "where `cmake --install` puts the Python module")
+install(TARGETS ddmesh_python LIBRARY DESTINATION ${DDMESH_PYTHON_INSTALL_DIR})
+
+# The Python tests, run by pytest from /usr/bin/python3 (Debian's python3-pytest).
+if(DDMESH_TESTS)
+  add_test(NAME Python.Tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(Python.Tests PROPERTIES
+    LABELS quick TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DDMESH_EXE=$<TARGET_FILE:ddmesh>;DDMESH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
