@@ -1,0 +1,40 @@
+# The GIL is released while the C++ stages run, and Ctrl-C stops a run between frames.
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import ddmesh
+from conftest import small_cube
+
+
+def finer_cube():
+    return dict(small_cube(), spacing=0.03)  # about 60 000 cells, 0.1 s a frame
+
+
+def test_other_python_threads_run_while_a_frame_is_made():
+    sim = ddmesh.Simulation(finer_cube())
+    stepper = threading.Thread(target=lambda: [sim.step() for _ in range(5)])
+    ticks = 0
+    stepper.start()
+    while stepper.is_alive():
+        ticks += 1
+        time.sleep(0.001)
+    stepper.join()
+    assert sim.index == 5
+    assert ticks > 20  # with the GIL held through each step, about one tick a step
+
+
+def test_ctrl_c_stops_a_run_between_frames():
+    sim = ddmesh.Simulation(finer_cube())
+    yielded = []
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        for frame in sim.run(frames=100):
+            yielded.append(frame.index)
+    timer.join()
+    assert sim.index < 100 and sim.frame.index == sim.index  # a whole frame, not half of one
+    sim.step()  # and it goes on from there
