@@ -5,9 +5,10 @@ set_target_properties(ddmesh_python PROPERTIES OUTPUT_NAME ddmesh
 target_compile_options(ddmesh_python PRIVATE -Wall -Wextra)
 target_link_libraries(ddmesh_python PRIVATE ddmesh_lib)
 
-# `cmake --install` puts it where /usr/bin/python3 imports it: its site-packages
-# (Debian: /usr/local/lib/python3.N/dist-packages), under the install prefix when it is there.
-set(site ${Python_SITEARCH})
+# `cmake --install` puts it where /usr/bin/python3 imports it: sysconfig's platlib (Debian:
+# /usr/local/lib/python3.N/dist-packages), relative to the install prefix when under it.
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE site OUTPUT_STRIP_TRAILING_WHITESPACE)
 cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${site}" NORMALIZE under_prefix)
 if(under_prefix)
   cmake_path(RELATIVE_PATH site BASE_DIRECTORY ${CMAKE_INSTALL_PREFIX})
