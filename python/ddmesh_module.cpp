@@ -178,6 +178,7 @@ class PySimulation {
 
   // The current frame's arrays, copied once per frame.
   py::object frame() {
+    check_idle();
     if (frame_.is_none() || frame_index_ != sim_->index()) {
       frame_ = py::cast(FrameArrays(sim_->index(), sim_->frame(), sim_->previous_positions()));
       frame_index_ = sim_->index();
@@ -185,23 +186,16 @@ class PySimulation {
     return frame_;
   }
   const ddmesh::Frame& cpp_frame() const { return sim_->frame(); }
-  int index() const { return sim_->index(); }
+  int index() const {
+    check_idle();
+    return sim_->index();
+  }
   py::object metrics() const { return to_python(metrics_); }
 
   // One frame, with the scene's motion or with `positions`; returns the new frame.
   py::object step(py::object positions) {
-    ddmesh::FrameMetrics m;
-    if (positions.is_none()) {
-      const Stepping stepping(this);
-      py::gil_scoped_release release;
-      m = sim_->step();
-    } else {
-      std::vector<ddmesh::Vec3> p =
-          positions_from(positions, sim_->frame().points.size(), "positions");
-      py::gil_scoped_release release;
-      m = sim_->step(std::move(p));
-    }
-    metrics_ = m.to_json();
+    if (busy_) throw std::runtime_error("ddmesh.Simulation: a step is running");
+    metrics_ = (positions.is_none() ? step_with_motion() : step_to(positions)).to_json();
     return frame();
   }
 
@@ -211,6 +205,31 @@ class PySimulation {
   int scene_frames() const { return scene_->frames; }
 
  private:
+  // While a step runs with the GIL released, another Python thread must not read or step the
+  // simulation: a RuntimeError instead of a race. (Its motion, on the stepping thread, reads.)
+  struct Busy {
+    bool& flag;
+    explicit Busy(bool& f) : flag(f) { flag = true; }
+    ~Busy() { flag = false; }
+  };
+  ddmesh::FrameMetrics step_with_motion() {
+    const Busy busy(busy_);
+    const Stepping stepping(this);
+    py::gil_scoped_release release;
+    return sim_->step();
+  }
+  ddmesh::FrameMetrics step_to(py::handle positions) {
+    std::vector<ddmesh::Vec3> p =
+        positions_from(positions, sim_->frame().points.size(), "positions");
+    const Busy busy(busy_);
+    py::gil_scoped_release release;
+    return sim_->step(std::move(p));
+  }
+  void check_idle() const {
+    if (busy_ && g_stepping != this)
+      throw std::runtime_error("ddmesh.Simulation: a step is running in another thread");
+  }
+
   std::unique_ptr<ddmesh::Scene> scene_;  // outlives sim_
   std::optional<ddmesh::Simulation> sim_;
   nlohmann::json metrics_;
@@ -218,6 +237,7 @@ class PySimulation {
   int frame_index_ = -1;
   std::optional<ddmesh::FrameWriters> writers_;  // write()'s, while its folder and formats stay
   std::string writers_key_;
+  bool busy_ = false;  // a step is running
 };
 
 ddmesh::MovedPoints PythonMotion::advance(const ddmesh::MotionInput& input) {
@@ -286,6 +306,7 @@ PySimulation::PySimulation(py::handle scene, int threads, const std::string& loc
 }
 
 py::list PySimulation::surfaces() const {
+  check_idle();
   const ddmesh::PointSet& p = sim_->frame().points;
   py::list out;
   for (const ddmesh::MaterialSurface& s : sim_->surfaces()) {
@@ -305,6 +326,7 @@ py::list PySimulation::surfaces() const {
 }
 
 py::tuple PySimulation::surface_mesh() const {
+  check_idle();
   const ddmesh::PointSet& p = sim_->frame().points;
   std::vector<ddmesh::Vec3> vertices;
   std::vector<std::array<uint32_t, 3>> faces;
@@ -323,6 +345,7 @@ py::tuple PySimulation::surface_mesh() const {
 
 void PySimulation::write(const std::filesystem::path& dir,
                          const std::vector<std::string>& formats) {
+  check_idle();
   ddmesh::FrameFormats f{false, false, false, false};
   for (const std::string& name : formats) {
     if (name == "ply")
@@ -427,7 +450,8 @@ when the simulation steps on. sim.frame is copied once per frame (the same objec
 next step).
 
 Threads: the C++ stages run with the GIL released; a Python motion is called once per frame,
-on the thread that called step(), with the GIL held.)";
+on the thread that called step(), with the GIL held. While a step runs, other threads that
+read or step the same Simulation get a RuntimeError.)";
 
   py::register_exception<ddmesh::InputError>(m, "InputError", PyExc_ValueError);
   m.attr("_motion_factories") = py::dict();

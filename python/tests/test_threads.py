@@ -27,6 +27,27 @@ def test_other_python_threads_run_while_a_frame_is_made():
     assert ticks > 20  # with the GIL held through each step, about one tick a step
 
 
+def test_reading_or_stepping_during_another_threads_step_raises():
+    sim = ddmesh.Simulation(finer_cube())
+    stepper = threading.Thread(target=sim.step)
+    stepper.start()
+    time.sleep(0.02)
+    with pytest.raises(RuntimeError, match="a step is running"):
+        sim.frame
+    with pytest.raises(RuntimeError, match="a step is running"):
+        sim.step()
+    stepper.join()
+    assert sim.frame.index == 1
+
+    def steps_again(frame, index):
+        return sim.step()
+
+    sim = ddmesh.Simulation(finer_cube(), motion=steps_again)
+    with pytest.raises(RuntimeError, match="a step is running"):
+        sim.step()
+    assert sim.index == 0
+
+
 def test_ctrl_c_stops_a_run_between_frames():
     sim = ddmesh.Simulation(finer_cube())
     yielded = []
