@@ -29,11 +29,6 @@ struct LocateCounters {
   }
 };
 
-// `reduction(+ : counters)` in an OpenMP construct: each thread counts into its own zeroed
-// LocateCounters, added into counters at the end (a sum, so independent of the threads).
-#pragma omp declare reduction(+ : LocateCounters : omp_out += omp_in) \
-    initializer(omp_priv = LocateCounters{})
-
 class PointLocator {
  public:
   virtual ~PointLocator() = default;
