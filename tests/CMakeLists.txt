@@ -36,7 +36,8 @@ set(DDMESH_LONG_TESTS
   Cli.ReportScriptPlotsBenchmarksAndRuns
   Cli.AKilledRunResumesToTheSameFrames
   Collision.TwoSpheresOfOneMaterialMergeAndSplit
-  Locators.MatchTheExactOracleOnRandomMesh)
+  Locators.MatchTheExactOracleOnRandomMesh
+  LocalUpdate.BuiltinScenesMakeTheFramesOfAFullRebuild)
 list(JOIN DDMESH_LONG_TESTS ":" long_tests)
 gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_tests}"
   PROPERTIES TIMEOUT 600 LABELS long)
