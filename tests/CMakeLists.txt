@@ -39,7 +39,11 @@ set(DDMESH_LONG_TESTS
   Locators.MatchTheExactOracleOnRandomMesh
   LocalUpdate.BuiltinScenesMakeTheFramesOfAFullRebuild)
 list(JOIN DDMESH_LONG_TESTS ":" long_tests)
+# ctest runs two tests at a time on 2 cores, each with 2 threads: OpenMP workers that spin
+# while they wait starve the other process (and CGAL's TBB workers in the same one; the soak
+# and the local update tests took 3-7x their time alone). Passive waiting, for the tests only.
+set(test_environment "OMP_WAIT_POLICY=passive")
 gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_tests}"
-  PROPERTIES TIMEOUT 600 LABELS long)
+  PROPERTIES TIMEOUT 600 LABELS long ENVIRONMENT "${test_environment}")
 gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long_tests}"
-  PROPERTIES TIMEOUT 600 LABELS quick)
+  PROPERTIES TIMEOUT 600 LABELS quick ENVIRONMENT "${test_environment}")
