@@ -19,6 +19,9 @@ class CgalHierarchyLocator final : public PointLocator {
   size_t memory_bytes() const override { return 0; }  // the triangulation is the mesh's
 
  private:
+  // The cell of the star of `vertex` (found from cell `start`, which holds it) containing q.
+  int32_t locate_in_star(Vec3 q, uint32_t vertex, int32_t start, LocateCounters& counters) const;
+
   const std::vector<Vec3>* positions_ = nullptr;
   const TetMesh* mesh_ = nullptr;
 };
