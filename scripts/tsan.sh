@@ -13,4 +13,4 @@ archer="$(dirname "$(dirname "$(clang++ -print-resource-dir)")")/libarcher.so"
 export OMP_TOOL_LIBRARIES="$archer"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
 build-tsan/tests/ddmesh_tests \
-  --gtest_filter='Locators.*:Relabel.EveryLocator*:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator'
+  --gtest_filter='Locators.*:Relabel.EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator'
