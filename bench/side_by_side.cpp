@@ -280,7 +280,8 @@ struct RemeshTimes {
   double serial = 0, local = 0;
   std::map<int, double> parallel;  // by thread count
   LocalUpdateStats stats;
-  bool identical = false;  // the local update's arrays are the serial rebuild's
+  RemeshParts local_parts;  // the last local update's time by part
+  bool identical = false;   // the local update's arrays are the serial rebuild's
 };
 
 // The next frame's points triangulated by a serial and a parallel rebuild and by the local
@@ -304,6 +305,7 @@ RemeshTimes time_remesh(const Frame& old, const NextFrame& next, const PointLoca
   }
   t.serial = median(serial);
   t.local = median(local);
+  if (updated) t.local_parts = updated->parts;
   t.identical = updated && updated->kept == rebuilt.kept &&
                 updated->mesh.cells == rebuilt.mesh.cells &&
                 updated->mesh.neighbors == rebuilt.mesh.neighbors;
@@ -331,7 +333,8 @@ int bench_remesh(const BenchOptions& o) {
               scene.name.c_str(), scene.spacing, o.frames, o.repeat);
   std::printf("%5s %9s %9s %9s", "frame", "points", "cells", "serial_s");
   for (int t : o.threads) std::printf("   par%d_s  x", t);
-  std::printf(" %9s %7s %7s %6s %6s %s\n", "local_s", "x", "kept", "dead%", "rounds", "identical");
+  std::printf(" %9s %7s %7s %6s %6s %27s %s\n", "local_s", "x", "kept", "dead%", "rounds",
+              "cavity/tri/splice/canon_s", "identical");
   nlohmann::json results = nlohmann::json::array();
   for (int f = 0; f < o.frames; ++f) {
     NextFrame next = sim.move();
@@ -346,8 +349,10 @@ int bench_remesh(const BenchOptions& o) {
       std::printf(" %8.3f %4.2f", s, t.serial / s);
       parallel[std::to_string(threads)] = s;
     }
-    std::printf(" %9.3f %7.2f %7.4f %6.2f %6d %s%s\n", t.local, t.serial / t.local, kept,
-                100 * dead, t.stats.rounds,
+    const RemeshParts& p = t.local_parts;
+    std::printf(" %9.3f %7.2f %7.4f %6.2f %6d  %6.3f/%6.3f/%6.3f/%6.3f %s%s\n", t.local,
+                t.serial / t.local, kept, 100 * dead, t.stats.rounds, p.cavity, p.triangulate,
+                p.splice, p.canonical,
                 !t.stats.fallback.empty() ? "gave up: "
                 : t.identical             ? "yes"
                                           : "NO",
@@ -363,6 +368,11 @@ int bench_remesh(const BenchOptions& o) {
                        {"cells_kept", kept},
                        {"dead_share", dead},
                        {"rounds", t.stats.rounds},
+                       {"local_parts_s",
+                        {{"cavity", p.cavity},
+                         {"triangulate", p.triangulate},
+                         {"splice", p.splice},
+                         {"canonical", p.canonical}}},
                        {"fallback", t.stats.fallback},
                        {"identical", t.identical}});
     sim.remesh(next);

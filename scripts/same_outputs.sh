@@ -18,7 +18,7 @@ import json, sys
 def drop(j):
     if isinstance(j, dict):
         return {k: drop(v) for k, v in j.items()
-                if k not in ("timings_s", "resident_bytes", "seconds", "relabel_share_of_frame",
+                if k not in ("timings_s", "remesh_parts_s", "resident_bytes", "seconds", "relabel_share_of_frame",
                              "relabel_share_of_steps", "out", "ddmesh_version")}
     return [drop(v) for v in j] if isinstance(j, list) else j
 path = sys.argv[1]

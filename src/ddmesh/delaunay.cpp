@@ -13,6 +13,7 @@
 #include "ddmesh/cgal_triangulation.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/remesh/canonical.hpp"
+#include "ddmesh/stopwatch.hpp"
 
 namespace ddmesh {
 
@@ -50,6 +51,7 @@ void keep_lowest_duplicate(Delaunay& dt, const std::vector<Vec3>& positions) {
 // renumbered to match.
 template <typename Delaunay>
 Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions, bool keep_infos) {
+  Stopwatch clock;
   std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
   input.reserve(positions.size());
   for (size_t i = 0; i < positions.size(); ++i)
@@ -66,6 +68,7 @@ Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions,
   }
 
   Tetrahedralization out;
+  out.parts.triangulate = clock.lap();
   if (dt.number_of_vertices() < positions.size()) keep_lowest_duplicate(dt, positions);
   out.kept.reserve(dt.number_of_vertices());
   for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
@@ -91,10 +94,12 @@ Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions,
       mesh.neighbors[id][i] = c->neighbor(i)->info();
     }
   }
+  out.parts.splice = clock.lap();
   const std::vector<int32_t> place = canonicalize(mesh, out.kept.size());
   if (keep_infos)
     for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
       c->info() = place[c->info()];
+  out.parts.canonical = clock.lap();
   return out;
 }
 

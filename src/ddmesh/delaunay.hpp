@@ -8,10 +8,20 @@
 
 namespace ddmesh {
 
+// Where a remesh's time went, in seconds.
+struct RemeshParts {
+  double cavity = 0;       // local update: finding the cells that changed and growing the cavity
+  double triangulate = 0;  // CGAL's insertion: of every point, or of the cavity's points
+  double splice = 0;       // the flat arrays: read out of CGAL, or the kept and new cells joined
+  double canonical = 0;    // canonicalize
+  double total() const { return cavity + triangulate + splice + canonical; }
+};
+
 struct Tetrahedralization {
   TetMesh mesh;                // cells index the kept points, in the order of `kept`
   std::vector<uint32_t> kept;  // indices of the input points that are vertices, increasing;
                                // a point equal to an earlier one is merged into it and left out
+  RemeshParts parts;           // how long each part of making it took
 };
 
 // Delaunay tetrahedralization of the positions (CGAL Delaunay_triangulation_3 over

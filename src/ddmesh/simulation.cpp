@@ -14,23 +14,11 @@
 #include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/repair.hpp"
 #include "ddmesh/shapes/sampling.hpp"
+#include "ddmesh/stopwatch.hpp"
 
 namespace ddmesh {
 
 namespace {
-
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 void check_moved(const MovedPoints& m) {
   const size_t n = m.points.size();
@@ -128,6 +116,11 @@ nlohmann::json FrameMetrics::to_json() const {
                       {"shared", shared},
                       {"remesh_mode", remesh_mode},
                       {"cells_kept", cells_kept},
+                      {"remesh_parts_s",
+                       {{"cavity", remesh_parts.cavity},
+                        {"triangulate", remesh_parts.triangulate},
+                        {"splice", remesh_parts.splice},
+                        {"canonical", remesh_parts.canonical}}},
                       {"resident_bytes", resident_bytes},
                       {"materials", mats}};
   if (!remesh_fallback.empty()) j["remesh_fallback"] = remesh_fallback;
@@ -325,18 +318,21 @@ void Simulation::remesh(NextFrame& next) const {
     next.metrics.remesh_fallback = stats.fallback;
     if (local) next.metrics.cells_kept = double(stats.kept_cells) / double(stats.new_cells);
   }
+  const double given_up = local ? 0 : clock.lap();  // a local update that fell back
   next.metrics.remesh_mode = local ? "local" : "rebuild";
   Tetrahedralization tet = local ? std::move(*local)
                            : hierarchy_ || threads_ <= 1
                                ? delaunay_tetrahedralize(points.positions, hierarchy_)
                                : delaunay_tetrahedralize_parallel(points.positions, threads_);
+  next.metrics.remesh_parts = tet.parts;
+  next.metrics.remesh_parts.cavity += given_up;
   next.metrics.merged_points = points.size() - tet.kept.size();
   if (next.metrics.merged_points) {
     points.keep_only(tet.kept);
     PointSet::KeepOnly{tet.kept}(next.previous);
   }
   next.frame.mesh = std::move(tet.mesh);
-  next.metrics.timings.remesh += clock.lap();
+  next.metrics.timings.remesh += given_up + clock.lap();
 }
 
 void Simulation::relabel(NextFrame& next) const {
@@ -372,6 +368,7 @@ FrameMetrics Simulation::advance(NextFrame next) {
   m.repaired_cells = next.metrics.repaired_cells;
   m.remesh_mode = next.metrics.remesh_mode;
   m.cells_kept = next.metrics.cells_kept;
+  m.remesh_parts = next.metrics.remesh_parts;
   m.remesh_fallback = next.metrics.remesh_fallback;
   return m;
 }

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "ddmesh/checkpoint.hpp"
+#include "ddmesh/delaunay.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/motion/motion.hpp"
@@ -58,6 +59,8 @@ struct FrameMetrics {
   std::map<Label, MaterialStats> materials;
   std::string remesh_mode;      // "local" (local_delaunay_update) or "rebuild"
   double cells_kept = 0;        // share of the cells a local update carried over (rebuild: 0)
+  RemeshParts remesh_parts;     // the remesh's time by part (with a failed local update's in
+                                // cavity)
   std::string remesh_fallback;  // why a local update gave up and rebuilt, if it did
   double identity_drift = -1;   // frame 0: share of cells relabeled differently by the
                                 // identity motion; -1 elsewhere (not measured)

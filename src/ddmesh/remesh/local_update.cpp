@@ -8,6 +8,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 #include "ddmesh/remesh/predicates.hpp"
+#include "ddmesh/stopwatch.hpp"
 
 namespace ddmesh {
 
@@ -103,7 +104,7 @@ class LocalUpdate {
   Round fill_cavity();
   Round cover_points();
   Round check_boundary();
-  Tetrahedralization splice() const;
+  void splice(Tetrahedralization& out) const;
 
   const std::vector<Vec3>& old_positions_;
   const TetMesh& old_;
@@ -112,6 +113,7 @@ class LocalUpdate {
   const PointLocator& locator_;
   const size_t max_dead_;
   LocalUpdateStats& stats_;
+  RemeshParts parts_;  // the cavity's local triangulations, summed
 
   std::vector<int32_t> new_index_;  // #V_old each old point's index now, -1 if removed
   std::vector<uint8_t> moved_;      // #V_old whether it moved
@@ -362,6 +364,7 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   for (uint32_t v : local_points_) points.push_back(positions_[v]);
   try {
     Tetrahedralization t = delaunay_tetrahedralize(points);
+    parts_.triangulate += t.parts.total();
     if (t.kept.size() < points.size()) return fail("two points coincide"), Round::kFailed;
     local_ = std::move(t.mesh);
   } catch (const InputError&) {
@@ -380,8 +383,8 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   return check_boundary();
 }
 
-Tetrahedralization LocalUpdate::splice() const {
-  Tetrahedralization out;
+void LocalUpdate::splice(Tetrahedralization& out) const {
+  Stopwatch clock;
   out.kept.resize(positions_.size());
   std::iota(out.kept.begin(), out.kept.end(), 0u);
   TetMesh& mesh = out.mesh;
@@ -412,11 +415,13 @@ Tetrahedralization LocalUpdate::splice() const {
                  : offset + in_cavity_[local_.neighbors[c][j]];
     }
   }
+  out.parts.splice = clock.lap();
   canonicalize(mesh, positions_.size());
-  return out;
+  out.parts.canonical = clock.lap();
 }
 
 std::optional<Tetrahedralization> LocalUpdate::run() {
+  Stopwatch clock;
   if (!map_points() || !mark_changed_cells() || !mark_conflicts()) return std::nullopt;
   if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), std::nullopt;
   mark_moved_conflicts(0);
@@ -431,7 +436,10 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
   if (r == Round::kGrown) return fail("the cavity kept growing"), std::nullopt;
   stats_.dead_cells = dead_list_.size();
   stats_.kept_cells = old_.size() - dead_list_.size();
-  Tetrahedralization out = splice();
+  Tetrahedralization out;
+  out.parts.triangulate = parts_.triangulate;
+  out.parts.cavity = clock.lap() - parts_.triangulate;
+  splice(out);
   stats_.new_cells = out.mesh.size();
   return out;
 }

@@ -1,0 +1,22 @@
+// ddmesh: wall-clock laps, for the stages' timings.
+#pragma once
+
+#include <chrono>
+
+namespace ddmesh {
+
+class Stopwatch {
+ public:
+  // Seconds since the last lap (or since construction).
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace ddmesh
