@@ -1,8 +1,8 @@
 #include "ddmesh/resample.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
-#include <unordered_set>
 
 #include "ddmesh/disk_grid.hpp"
 #include "ddmesh/relabel.hpp"
@@ -22,8 +22,26 @@ void compact(MovedPoints& m, const std::vector<uint8_t>& keep) {
 uint64_t position_key(Vec3 p) {
   uint64_t b[3];
   std::memcpy(b, &p, sizeof b);
-  return mix64(mix64(mix64(b[0]) ^ b[1]) ^ b[2]);
+  const uint64_t k = mix64(mix64(mix64(b[0]) ^ b[1]) ^ b[2]);
+  return k ? k : 1;  // 0 marks KeySet's empty slots
 }
+
+// A set of at most n position keys (never 0), open addressing with linear probing.
+class KeySet {
+ public:
+  explicit KeySet(size_t n) : slots_(std::bit_ceil(2 * n + 1), 0) {}
+  void insert(uint64_t k) { slots_[find(k)] = k; }
+  bool contains(uint64_t k) const { return slots_[find(k)] == k; }
+
+ private:
+  size_t find(uint64_t k) const {
+    const size_t mask = slots_.size() - 1;
+    size_t s = k & mask;
+    while (slots_[s] != 0 && slots_[s] != k) s = (s + 1) & mask;
+    return s;
+  }
+  std::vector<uint64_t> slots_;
+};
 
 constexpr uint8_t kAnyLattice = kLatticePoint | kInteriorLattice;
 
@@ -111,7 +129,8 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
   for (size_t i = 0; i < p.size(); ++i)
     if (!(p.flags[i] & kLatticePoint)) objects.insert(p.positions[i]);
   std::vector<uint8_t> keep(p.size(), 1);
-  std::unordered_set<uint64_t> present;
+  KeySet present(size_t(
+      std::count_if(p.flags.begin(), p.flags.end(), [](uint8_t f) { return f & kLatticePoint; })));
   for (size_t i = 0; i < p.size(); ++i)
     if (p.flags[i] & kLatticePoint) {
       present.insert(position_key(p.positions[i]));
@@ -123,7 +142,7 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
   if (stats.lattice_removed) compact(moved, keep);
   LocateCounters counters;
   for (const Vec3& home : lattice_home_) {
-    if (present.count(position_key(home)) || !objects.free(home)) continue;
+    if (present.contains(position_key(home)) || !objects.free(home)) continue;
     const int32_t cell = locator.locate(home, -1, counters);
     if (cell >= 0 && frame.mesh.labels[cell] != kAir) continue;  // still inside an object
     moved.points.push_back(home, kNewId, -1, kLatticePoint);
