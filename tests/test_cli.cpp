@@ -80,6 +80,11 @@ TEST(Cli, RunWritesFramesMetricsAndRunJson) {
     EXPECT_EQ(j.at("frame").get<int>(), lines);
     for (const char* k : {"motion", "remesh", "locator_build", "relabel", "surface", "output"})
       EXPECT_TRUE(j.at("timings_s").contains(k)) << k;
+    // The remesh's parts are inside the remesh step, and every remesh triangulates.
+    double parts = 0;
+    for (const auto& [part, s] : j.at("remesh_parts_s").items()) parts += s.get<double>();
+    EXPECT_LE(parts, j.at("timings_s").at("remesh").get<double>() + 1e-9);
+    if (lines > 0) EXPECT_GT(j.at("remesh_parts_s").at("triangulate").get<double>(), 0);
     // Frame 0 is not relabeled but measures its identity drift; every later frame locates a
     // query for each of its cells.
     EXPECT_EQ(j.contains("identity_drift"), lines == 0);

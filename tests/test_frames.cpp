@@ -176,6 +176,7 @@ TEST(Checkpoint, AResumedSimulationStepsToTheSameFrames) {
     auto ja = a.to_json(), jb = b.to_json();
     for (auto* j : {&ja, &jb}) {
       j->erase("timings_s");
+      j->erase("remesh_parts_s");
       j->erase("resident_bytes");
     }
     EXPECT_EQ(jb, ja) << "frame " << k;
