@@ -55,6 +55,7 @@ endfunction()
 ddmesh_layer(ddmesh_core
   src/ddmesh/checkpoint.cpp
   src/ddmesh/geometry.cpp
+  src/ddmesh/heap.cpp
   src/ddmesh/io/atomic_file.cpp
   src/ddmesh/io/json_reader.cpp
   src/ddmesh/io/mesh_file.cpp

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/heap.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/locate/locator.hpp"
@@ -267,6 +268,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ddmesh::keep_freed_memory_for_reuse();
   CLI::App app{"ddmesh: deformable objects as labeled Delaunay tetrahedral meshes"};
   app.require_subcommand(1);
 

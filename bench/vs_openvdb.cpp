@@ -24,6 +24,7 @@
 #include <numbers>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/heap.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 #include "ddmesh/simulation.hpp"
 
@@ -106,6 +107,7 @@ Result run_ddmesh(double h, int threads, const std::string& mode, double rate, d
 }  // namespace
 
 int main(int argc, char** argv) {
+  ddmesh::keep_freed_memory_for_reuse();  // as the ddmesh program does
   CLI::App app{
       "ddmesh versus OpenVDB: a unit cube weathering until its sphericity reaches a target"};
   std::vector<double> hs{0.03, 0.02, 0.015};

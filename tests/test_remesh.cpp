@@ -218,6 +218,32 @@ TEST(LocalUpdate, EveryPointMoved) {
   EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
 }
 
+TEST(LocalUpdate, AnOldMeshOutOfCanonicalOrderOrPermutedPointsGiveTheSameArrays) {
+  auto p = integer_lattice_and_random(6, 300, 6);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  std::mt19937 rng(2);
+  auto q = p;
+  for (size_t i = 6 * 6 * 6; i < q.size(); i += 7) q[i] = q[i] + Vec3{0.01, -0.02, 0.015};
+  // The old cells reversed, each rotated by an even permutation (vertices 0, 1, 2 cycled).
+  TetMesh shuffled;
+  const int32_t n = int32_t(t.mesh.size());
+  for (int32_t c = n - 1; c >= 0; --c) {
+    const auto& v = t.mesh.cells[c];
+    const auto& u = t.mesh.neighbors[c];
+    shuffled.cells.push_back({v[1], v[2], v[0], v[3]});
+    std::array<int32_t, 4> m{u[1], u[2], u[0], u[3]};
+    for (int32_t& k : m) k = k < 0 ? -1 : n - 1 - k;
+    shuffled.neighbors.push_back(m);
+  }
+  EXPECT_TRUE(expect_update_is_rebuild(p, shuffled, q, identity_index(p.size())));
+  // This frame's points in another order than the old ones.
+  std::vector<int32_t> index = identity_index(p.size());
+  std::shuffle(index.begin(), index.end(), rng);
+  std::vector<Vec3> permuted;
+  for (int32_t i : index) permuted.push_back(q[i]);
+  EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, permuted, index));
+}
+
 namespace {
 
 // A built-in scene at about `cells` cells.

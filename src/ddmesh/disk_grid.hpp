@@ -49,11 +49,14 @@ class DiskGrid {
     return mix64(uint64_t(c[0]) * 73856093u ^ uint64_t(c[1]) * 19349663u ^
                  uint64_t(c[2]) * 83492791u);
   }
+  static bool same(const Coord& a, const Coord& b) {  // not std::array's ==, a memcmp call
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+  }
   // The slot of cell c: where it is, or the empty slot where it would go.
   size_t find(const Coord& c) const {
     const size_t mask = keys_.size() - 1;
     size_t s = hash(c) & mask;
-    while (head_[s] >= 0 && keys_[s] != c) s = (s + 1) & mask;
+    while (head_[s] >= 0 && !same(keys_[s], c)) s = (s + 1) & mask;
     return s;
   }
   void grow() {

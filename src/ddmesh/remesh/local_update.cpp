@@ -383,40 +383,84 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   return check_boundary();
 }
 
+// The kept cells and the cavity's new ones, in canonical order (canonicalize). The old mesh is
+// canonical and the old points keep their order, so the kept cells stay canonically rotated
+// and sorted: only the cavity's cells are rotated and sorted, then merged with them. Should
+// the old mesh not be canonical, the whole mesh is canonicalized instead.
 void LocalUpdate::splice(Tetrahedralization& out) const {
   Stopwatch clock;
   out.kept.resize(positions_.size());
   std::iota(out.kept.begin(), out.kept.end(), 0u);
+  const auto tuple = [](const Cell& c) {  // a canonical cell's sorted vertices
+    return std::array<uint32_t, 4>{c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
+  };
+  // The cavity's cells over this frame's points, their neighbors as references: a kept old
+  // cell c as c, a cavity cell k as -2 - k, the hull as -1.
+  const size_t n_cavity = cavity_cells_.size();
+  std::vector<Cell> cavity(n_cavity);
+  std::vector<std::array<int32_t, 4>> cavity_refs(n_cavity);
+  for (size_t k = 0; k < n_cavity; ++k) {
+    const int32_t c = cavity_cells_[k];
+    for (int j = 0; j < 4; ++j) {
+      cavity[k][j] = local_points_[local_.cells[c][j]];
+      const int32_t b = face_boundary_[4 * c + j];
+      cavity_refs[k][j] = b >= 0 ? boundary_[b].kept : -2 - in_cavity_[local_.neighbors[c][j]];
+    }
+    canonical_rotation(cavity[k], cavity_refs[k]);
+  }
+  std::vector<int32_t> by_tuple(n_cavity);
+  std::iota(by_tuple.begin(), by_tuple.end(), 0);
+  std::sort(by_tuple.begin(), by_tuple.end(),
+            [&](int32_t a, int32_t b) { return tuple(cavity[a]) < tuple(cavity[b]); });
+  // Merge: the kept cells in their order, each cavity cell placed before the first greater.
+  const size_t n = old_.size() - dead_list_.size() + n_cavity;
   TetMesh& mesh = out.mesh;
-  std::vector<int32_t> kept_id(old_.size(), -1);
-  for (size_t c = 0; c < old_.size(); ++c)
-    if (!dead_[c]) kept_id[c] = int32_t(mesh.cells.size()), mesh.cells.emplace_back();
-  const int32_t offset = int32_t(mesh.cells.size());
-  mesh.cells.resize(offset + cavity_cells_.size());
-  mesh.neighbors.resize(mesh.cells.size());
+  mesh.cells.resize(n);
+  mesh.neighbors.resize(n);
+  std::vector<int32_t> old_place(old_.size(), -1), cavity_place(n_cavity);
+  bool canonical = true;
+  std::array<uint32_t, 4> last{};
+  size_t k = 0, placed = 0;
+  const auto place_cavity_before = [&](const std::array<uint32_t, 4>* t) {
+    for (; k < n_cavity && (!t || tuple(cavity[by_tuple[k]]) < *t); ++k) {
+      cavity_place[by_tuple[k]] = int32_t(placed);
+      mesh.cells[placed++] = cavity[by_tuple[k]];
+    }
+  };
   for (size_t c = 0; c < old_.size(); ++c) {
-    const int32_t k = kept_id[c];
-    if (k < 0) continue;
-    for (int i = 0; i < 4; ++i) {
-      mesh.cells[k][i] = uint32_t(new_index_[old_.cells[c][i]]);
-      const int32_t u = old_.neighbors[c][i];
-      mesh.neighbors[k][i] = u < 0 ? -1 : kept_id[u];  // -1 for the cavity: set below
+    if (dead_[c]) continue;
+    const Cell& o = old_.cells[c];
+    const Cell m{uint32_t(new_index_[o[0]]), uint32_t(new_index_[o[1]]), uint32_t(new_index_[o[2]]),
+                 uint32_t(new_index_[o[3]])};
+    const std::array<uint32_t, 4> t = tuple(m);
+    canonical = canonical && m[0] < m[1] && m[1] < std::min(m[2], m[3]) && last < t;
+    last = t;
+    place_cavity_before(&t);
+    old_place[c] = int32_t(placed);
+    mesh.cells[placed++] = m;
+  }
+  place_cavity_before(nullptr);
+  // The neighbors, now that every cell has its place.
+  for (size_t c = 0; c < old_.size(); ++c) {
+    if (dead_[c]) continue;
+    auto& to = mesh.neighbors[old_place[c]];
+    for (int j = 0; j < 4; ++j) {
+      const int32_t u = old_.neighbors[c][j];
+      to[j] = u < 0 ? -1 : old_place[u];  // -1 for the cavity: set below
     }
   }
   for (const BoundaryFace& b : boundary_)
-    if (b.kept >= 0) mesh.neighbors[kept_id[b.kept]][b.kept_face] = offset + in_cavity_[b.inner];
-  for (size_t k = 0; k < cavity_cells_.size(); ++k) {
-    const int32_t c = cavity_cells_[k];
+    if (b.kept >= 0)
+      mesh.neighbors[old_place[b.kept]][b.kept_face] = cavity_place[in_cavity_[b.inner]];
+  for (size_t q = 0; q < n_cavity; ++q)
     for (int j = 0; j < 4; ++j) {
-      mesh.cells[offset + k][j] = local_points_[local_.cells[c][j]];
-      const int32_t b = face_boundary_[4 * c + j];
-      mesh.neighbors[offset + k][j] =
-          b >= 0 ? (boundary_[b].kept < 0 ? -1 : kept_id[boundary_[b].kept])
-                 : offset + in_cavity_[local_.neighbors[c][j]];
+      const int32_t r = cavity_refs[q][j];
+      mesh.neighbors[cavity_place[q]][j] = r == -1  ? -1
+                                           : r >= 0 ? old_place[r]
+                                                    : cavity_place[-2 - r];
     }
-  }
   out.parts.splice = clock.lap();
-  canonicalize(mesh, positions_.size());
+  if (!canonical) canonicalize(mesh, positions_.size());
   out.parts.canonical = clock.lap();
 }
 
