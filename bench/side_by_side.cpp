@@ -367,6 +367,7 @@ int bench_remesh(const BenchOptions& o) {
                        {"local_speedup", t.serial / t.local},
                        {"cells_kept", kept},
                        {"dead_share", dead},
+                       {"dead_cells", t.stats.dead_cells},
                        {"rounds", t.stats.rounds},
                        {"local_parts_s",
                         {{"cavity", p.cavity},
