@@ -6,9 +6,12 @@
 //   ddmesh-normalize  ddmesh's weathering motion at spacing h, normalize mode;
 //   ddmesh-erode      the same in erode mode;
 // each timed on 1 and 2 threads in one process, printed as a table and written as JSON.
+// ddmesh runs once per setting (weathering rate, air lattice spacing): by default the scene
+// format's defaults (rate 0.2, lattice 3 h), labeled "scene defaults", and the setting tuned
+// for this race (rate 0.5, lattice 6 h), labeled "tuned".
 //
-//   ddmesh_vs_openvdb [--h 0.03,0.02,0.015] [--threads 1,2] [--target 0.97] [--rate 0.5]
-//                     [--json FILE]
+//   ddmesh_vs_openvdb [--h 0.03,0.02,0.015] [--threads 1,2] [--target 0.97]
+//                     [--rate 0.2,0.5] [--lattice-spacing 3,6] [--json FILE]
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetFilter.h>
 #include <openvdb/tools/LevelSetMeasure.h>
@@ -22,8 +25,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/motion/weathering.hpp"
+#include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 #include "ddmesh/simulation.hpp"
 
@@ -31,14 +37,32 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+std::string number(const char* format, double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
 double sphericity(double volume, double area) {
   return std::cbrt(std::numbers::pi) * std::pow(6 * std::max(volume, 0.0), 2.0 / 3.0) / area;
 }
+
+// ddmesh's weathering rate and air lattice spacing (units of h).
+struct Setting {
+  double rate = ddmesh::WeatheringParams{}.rate;
+  double lattice_spacing = ddmesh::Scene{}.lattice_spacing;
+  std::string label() const {
+    const Setting defaults;
+    return rate == defaults.rate && lattice_spacing == defaults.lattice_spacing ? "scene defaults"
+                                                                                : "tuned";
+  }
+};
 
 struct Result {
   std::string method;
   double h = 0;
   int threads = 1;
+  std::optional<Setting> setting;  // ddmesh's; none for openvdb
   double seconds = 0;
   int steps = 0;
   double final_volume = 0, final_sphericity = 0;
@@ -69,16 +93,16 @@ Result run_openvdb(double h, int threads, double target, int check_every, int ma
   return r;
 }
 
-Result run_ddmesh(double h, int threads, const std::string& mode, double rate, double target,
-                  int max_frames) {
-  Result r{"ddmesh-" + mode, h, threads};
+Result run_ddmesh(double h, int threads, const std::string& mode, const Setting& setting,
+                  double target, int max_frames) {
+  Result r{"ddmesh-" + mode, h, threads, setting};
   const nlohmann::json scene_json = {
       {"name", "weathering_cube"},
       {"spacing", h},
       {"domain_margin", 0.3},
-      {"lattice_spacing", 6},
+      {"lattice_spacing", setting.lattice_spacing},
       {"objects", {{{"shape", "box"}, {"size", {1, 1, 1}}, {"material", 1}}}},
-      {"motion", {{"type", "weathering"}, {"mode", mode}, {"rate", rate}}}};
+      {"motion", {{"type", "weathering"}, {"mode", mode}, {"rate", setting.rate}}}};
   const auto start = Clock::now();
   const ddmesh::Scene scene = ddmesh::parse_scene(scene_json, "vs_openvdb cube");
   ddmesh::SimulationSettings settings;  // as `ddmesh run` steps it: the default locator
@@ -110,42 +134,72 @@ int main(int argc, char** argv) {
       "ddmesh versus OpenVDB: a unit cube weathering until its sphericity reaches a target"};
   std::vector<double> hs{0.03, 0.02, 0.015};
   std::vector<int> threads{1, 2};
-  double target = 0.97, rate = 0.5;
+  double target = 0.97;
+  std::vector<double> rates{Setting{}.rate, 0.5};
+  std::vector<double> lattices{Setting{}.lattice_spacing, 6};
   int check_every = 5;
   std::string json_path;
   app.add_option("--h", hs, "voxel size and point spacing, comma-separated")->delimiter(',');
   app.add_option("--threads", threads, "thread counts, comma-separated")->delimiter(',');
   app.add_option("--target", target, "the sphericity to reach (0.806 is the cube's)");
-  app.add_option("--rate", rate, "ddmesh's weathering rate, in units of h a frame (<= 0.5)");
+  app.add_option("--rate", rates,
+                 "ddmesh's weathering rates, in units of h a frame (<= 0.5), comma-separated; "
+                 "the k-th goes with the k-th --lattice-spacing")
+      ->delimiter(',');
+  app.add_option("--lattice-spacing", lattices,
+                 "ddmesh's air lattice spacings, in units of h, comma-separated")
+      ->delimiter(',');
   app.add_option("--check-every", check_every, "OpenVDB steps between sphericity checks");
   app.add_option("--json", json_path, "write the results here");
   CLI11_PARSE(app, argc, argv);
+  if (rates.size() != lattices.size()) {
+    std::fprintf(stderr,
+                 "ddmesh_vs_openvdb: --rate has %zu values and --lattice-spacing %zu: give one "
+                 "lattice spacing per rate\n",
+                 rates.size(), lattices.size());
+    return 2;
+  }
+  std::vector<Setting> settings;
+  for (size_t k = 0; k < rates.size(); ++k) settings.push_back({rates[k], lattices[k]});
   openvdb::initialize();
   nlohmann::json results = nlohmann::json::array();
-  std::printf("%-17s %7s %7s %9s %7s %10s %10s %8s %10s\n", "method", "h", "threads", "seconds",
-              "steps", "volume", "sphericity", "reached", "size");
+  std::printf("%-17s %7s %7s %5s %7s %9s %7s %10s %10s %8s %10s\n", "method", "h", "threads",
+              "rate", "lattice", "seconds", "steps", "volume", "sphericity", "reached", "size");
   try {
     for (double h : hs)
       for (int t : threads) {
         // OpenVDB's explicit flow needs steps of order h^2: allow plenty.
         const int max_steps = int(40.0 / (h * h) / 100) * 5 + 50;
-        for (const Result& r : {run_openvdb(h, t, target, check_every, max_steps),
-                                run_ddmesh(h, t, "normalize", rate, target, int(20 / h)),
-                                run_ddmesh(h, t, "erode", rate, target, int(20 / h))}) {
-          std::printf("%-17s %7.4f %7d %9.3f %7d %10.4f %10.4f %8s %10zu%s\n", r.method.c_str(),
-                      r.h, r.threads, r.seconds, r.steps, r.final_volume, r.final_sphericity,
-                      r.reached ? "yes" : "no", r.size, r.all_closed ? "" : "  (a surface opened)");
+        std::vector<Result> rows{run_openvdb(h, t, target, check_every, max_steps)};
+        for (const Setting& setting : settings)
+          for (const char* mode : {"normalize", "erode"})
+            // Frames of at most rate h: allow plenty at the slowest rate.
+            rows.push_back(run_ddmesh(h, t, mode, setting, target, int(50 / h)));
+        for (const Result& r : rows) {
+          const std::string rate = r.setting ? number("%.2f", r.setting->rate) : "-";
+          const std::string lattice = r.setting ? number("%.1f", r.setting->lattice_spacing) : "-";
+          std::printf("%-17s %7.4f %7d %5s %7s %9.3f %7d %10.4f %10.4f %8s %10zu  %s%s\n",
+                      r.method.c_str(), r.h, r.threads, rate.c_str(), lattice.c_str(), r.seconds,
+                      r.steps, r.final_volume, r.final_sphericity, r.reached ? "yes" : "no", r.size,
+                      r.setting ? r.setting->label().c_str() : "",
+                      r.all_closed ? "" : "  (a surface opened)");
           std::fflush(stdout);
-          results.push_back({{"method", r.method},
-                             {"h", r.h},
-                             {"threads", r.threads},
-                             {"seconds", r.seconds},
-                             {"steps", r.steps},
-                             {"final_volume", r.final_volume},
-                             {"final_sphericity", r.final_sphericity},
-                             {"reached", r.reached},
-                             {"size", r.size},
-                             {"all_closed", r.all_closed}});
+          nlohmann::json row = {{"method", r.method},
+                                {"h", r.h},
+                                {"threads", r.threads},
+                                {"seconds", r.seconds},
+                                {"steps", r.steps},
+                                {"final_volume", r.final_volume},
+                                {"final_sphericity", r.final_sphericity},
+                                {"reached", r.reached},
+                                {"size", r.size},
+                                {"all_closed", r.all_closed}};
+          if (r.setting) {
+            row["rate"] = r.setting->rate;
+            row["lattice_spacing"] = r.setting->lattice_spacing;
+            row["setting"] = r.setting->label();
+          }
+          results.push_back(row);
         }
       }
   } catch (const ddmesh::InputError& e) {
@@ -154,8 +208,12 @@ int main(int argc, char** argv) {
   }
   if (!json_path.empty()) {
     std::ofstream out(json_path);
-    out << nlohmann::json{{"target_sphericity", target}, {"rate", rate}, {"results", results}}.dump(
-               2)
+    out << nlohmann::json{{"target_sphericity", target},
+                          {"scene_defaults",
+                           {{"rate", Setting{}.rate},
+                            {"lattice_spacing", Setting{}.lattice_spacing}}},
+                          {"results", results}}
+               .dump(2)
         << "\n";
     if (!out) {
       std::fprintf(stderr, "ddmesh_vs_openvdb: %s: cannot write\n", json_path.c_str());
