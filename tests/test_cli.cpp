@@ -660,18 +660,27 @@ TEST(Cli, WeatheringVersusOpenVdbReachesTheTargetBothWays) {
                                              (d / "vdb.json").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = nlohmann::json::parse(std::ifstream(d / "vdb.json"));
-  std::map<std::string, nlohmann::json> by_method;
-  for (const auto& x : j["results"]) by_method[x["method"]] = x;
-  ASSERT_EQ(by_method.size(), 3u) << r.output;
-  for (const auto& [method, x] : by_method) {
-    EXPECT_TRUE(x["reached"].get<bool>()) << method;
-    EXPECT_GE(x["steps"].get<int>(), 1) << method;
-    EXPECT_TRUE(x["all_closed"].get<bool>()) << method;
+  // openvdb once; ddmesh's two modes at the scene format's defaults and at the tuned setting.
+  std::map<std::pair<std::string, std::string>, nlohmann::json> rows;
+  for (const auto& x : j["results"]) rows[{x["method"], x.value("setting", "")}] = x;
+  ASSERT_EQ(rows.size(), 5u) << r.output;
+  ASSERT_EQ(j["results"].size(), 5u) << r.output;
+  for (const auto& [key, x] : rows) {
+    EXPECT_TRUE(x["reached"].get<bool>()) << key.first << " " << key.second;
+    EXPECT_GE(x["steps"].get<int>(), 1) << key.first;
+    EXPECT_TRUE(x["all_closed"].get<bool>()) << key.first;
   }
+  const auto row = [&](const char* method, const char* setting) { return rows[{method, setting}]; };
+  const auto defaults = row("ddmesh-normalize", "scene defaults");
+  EXPECT_EQ(defaults["rate"].get<double>(), 0.2);
+  EXPECT_EQ(defaults["lattice_spacing"].get<double>(), 3.0);
+  EXPECT_EQ(row("ddmesh-erode", "tuned")["rate"].get<double>(), 0.5);
   // Mean-curvature flow shrinks the cube; normalize keeps its volume, erode loses some.
-  EXPECT_LT(by_method["openvdb"]["final_volume"].get<double>(), 0.95);
-  EXPECT_NEAR(by_method["ddmesh-normalize"]["final_volume"].get<double>(), 1.0, 0.03);
-  EXPECT_LT(by_method["ddmesh-erode"]["final_volume"].get<double>(), 0.98);
+  EXPECT_LT(row("openvdb", "")["final_volume"].get<double>(), 0.95);
+  for (const char* setting : {"scene defaults", "tuned"}) {
+    EXPECT_NEAR(row("ddmesh-normalize", setting)["final_volume"].get<double>(), 1.0, 0.03);
+    EXPECT_LT(row("ddmesh-erode", setting)["final_volume"].get<double>(), 0.98);
+  }
 #endif
 }
 
