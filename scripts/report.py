@@ -41,6 +41,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import textwrap
 import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -110,7 +111,7 @@ def median(values):
     return statistics.median(values)
 
 
-# --- Sections; each reads JSON only. `job` (optional) is the manifest's entry of a file. ---
+# --- Sections: Markdown and plots from JSON only. ---
 
 def provenance(jobs, manifest):
     """The commands, commit and date behind a table (every job in `jobs`)."""
@@ -353,7 +354,7 @@ def remesh_table(page, summaries):
              "same arrays as a rebuild |",
              "|---" * (10 + len(threads) + len(parts)) + "|")
     for s in summaries:
-        page.add(f"| {s['scene']} | {s['cells']:.0f} | {s['points']:.0f} | {s['serial_s']:.3f} | " +
+        page.add(f"| {s['scene']} | {num(s['cells'])} | {num(s['points'])} | {s['serial_s']:.3f} | " +
                  " | ".join(f"{s['parallel_s'][t]:.3f}" if t in s["parallel_s"] else "–" for t in threads) +
                  f" | {s['local_s']:.3f} | **{ratio(s['serial_s'] / s['local_s'])}** | "
                  f"{100 * s['kept']:.2f}% | {s['dead']:.0f} | {1e6 * s['per_dead_s']:.2f} | " +
@@ -482,7 +483,7 @@ def whole_run_ratios(entries):
             for l, t, run, rel, _ in entries if t in base}
 
 
-def whole_runs_section(page, runs, heading=True, per_scene=None):
+def whole_runs_section(page, runs, heading=True):
     """Total time of whole runs of one scene, per locator and thread count, against cgal."""
     scenes = whole_run_entries(runs)
     if not scenes:
@@ -492,8 +493,6 @@ def whole_runs_section(page, runs, heading=True, per_scene=None):
     page.add("Seconds of every frame's steps but output (motion and resampling, remesh, locator "
              "build, relabel, repair, surface), summed over the run.\n")
     for scene, entries in scenes.items():
-        if per_scene:
-            per_scene(scene)
         page.add("| scene | frames | locator | threads | run s | relabel step s | run vs cgal | relabel vs cgal |",
                  "|---|---|---|---|---|---|---|---|")
         ratios = whole_run_ratios(entries)
@@ -649,8 +648,8 @@ def git_state(out):
     try:
         commit = git("rev-parse", "--short", "HEAD").strip()
         changed = [line[3:] for line in git("status", "--porcelain", "--untracked-files=no").splitlines()]
-    except (OSError, subprocess.CalledProcessError) as e:
-        fail(f"git in {REPO}: {e}")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown", True  # not a git checkout: the page says so
     ours = os.path.relpath(os.path.abspath(out), REPO) + "/"
     return commit, any(not path.endswith(".md") and not path.startswith(ours) for path in changed)
 
@@ -788,7 +787,7 @@ def results_page(manifest, data, draw, out):
     page.add("| cells | " + " | ".join(names) + " | cgal total s |", "|---" * (len(names) + 2) + "|")
     for b in runs:
         cell = lambda n: " / ".join(f"{r['speedup_vs_cgal']:.2f}" for t in threads for r in b["results"]  # noqa: E731
-                                    if r["locator"] == n and r["threads"] == t)
+                                    if r["locator"] == n and r["threads"] == t) or "–"
         page.add(f"| {b['cells']} | " + " | ".join(cell(n) for n in names) + " | " +
                  " / ".join(f"{r['total_s']:.4f}" for t in threads for r in b["results"]
                             if r["locator"] == "cgal" and r["threads"] == t) + " |")
@@ -898,13 +897,13 @@ def headline(manifest, data, link):
     big = remesh_summary(data[cube[-1]])
     jobs = {j["name"]: j for j in manifest["jobs"]}
     size = manifest["size"]
-    note = (" (**size quick**: small meshes, single runs, a placeholder for the documented "
-            "figures of size full)" if size == "quick" else "")
+    note = (": small meshes, single runs, a placeholder for the documented figures of size full"
+            if size == "quick" else "")
     sp = lambda l, t: ratio(speed(rel, l, t))  # noqa: E731
-    return [
-        f"Headline, from `{manifest['report_command']}` at commit `{commit_text(manifest)}` "
-        f"({manifest['date'][:10]}, {manifest['machine']['nproc']} cores){note}; every table and "
-        f"command: [{link}]({link}).",
+    paragraphs = [
+        f"Headline figures, size **{size}**{note}; from `{manifest['report_command']}` at commit "
+        f"`{commit_text(manifest)}` on {manifest['date'][:10]}, {manifest['machine']['nproc']} "
+        f"cores; every table and command: [{link}]({link}).",
         "",
         f"- Relabeling with `region` is **{sp('region', 1)} faster than CGAL's Delaunay hierarchy "
         f"on 1 thread and {sp('region', 2)} on 2** (`{jobs['relabel_torus']['command']}`, "
@@ -924,19 +923,29 @@ def headline(manifest, data, link):
         f"are {run_range(data, manifest, 'region', 1)} faster with `region` than with `cgal` on 1 "
         f"thread, {run_range(data, manifest, 'region', 2)} on 2.",
     ]
+    lines = []
+    for text in paragraphs:
+        bullet = text.startswith("- ")
+        lines += textwrap.wrap(text, 95, subsequent_indent="  " if bullet else "",
+                               break_long_words=False, break_on_hyphens=False) or [""]
+    return lines
 
 
 def read_headline_block(path):
-    """(text before, block lines, text after) of a README; exit 2 without the markers."""
+    """(text up to the block, its lines, the rest) of a README whose block is between marker
+    lines; exit 2 without them."""
     try:
         with open(path) as f:
             text = f.read()
     except OSError as e:
         fail(f"{path}: {e}")
-    a, b = text.find(HEADLINE_BEGIN), text.find(HEADLINE_END)
-    if a < 0 or b < a:
-        fail(f"{path}: no {HEADLINE_BEGIN} ... {HEADLINE_END} block for the headline")
-    return text[:a + len(HEADLINE_BEGIN)], text[a + len(HEADLINE_BEGIN):b].strip("\n").split("\n"), text[b:]
+    begin, end = f"\n{HEADLINE_BEGIN}\n", f"\n{HEADLINE_END}\n"
+    a = text.find(begin)
+    b = text.find(end, a + 1)
+    if a < 0 or b < 0:
+        fail(f"{path}: no lines {HEADLINE_BEGIN} and {HEADLINE_END} around the headline")
+    block = text[a + len(begin):b + 1]
+    return text[:a + len(begin)], block.split("\n")[:-1], text[b + 1:]
 
 
 def readme_link(out, readme):
@@ -964,17 +973,18 @@ def render(out, readme):
     if readme:
         before, _, after = read_headline_block(readme)
         block = headline(manifest, data, readme_link(out, os.path.abspath(readme)))
-        write_text(readme, before + "\n" + "\n".join(block) + "\n" + after)
+        write_text(readme, before + "".join(line + "\n" for line in block) + after)
 
 
-def first_difference(name, actual, expected):
-    """None when equal, else a message naming the first differing line."""
+def first_difference(name, actual, expected, first_line=1):
+    """None when equal, else a message naming the first differing line (numbered from
+    first_line)."""
     a, e = actual.split("\n"), expected.split("\n")
     for k in range(max(len(a), len(e))):
         x = a[k] if k < len(a) else "<end of file>"
         y = e[k] if k < len(e) else "<end of file>"
         if x != y:
-            return f"{name}:{k + 1} differs from a regeneration from the data:\n  found:       {x}\n  regenerated: {y}"
+            return f"{name}:{k + first_line} differs from a regeneration from the data:\n  found:       {x}\n  regenerated: {y}"
     return None
 
 
@@ -996,10 +1006,10 @@ def check(out, readme):
         problems += [f"{os.path.join(out, n)}: missing (the page shows it)" for n in page.images
                      if not os.path.exists(os.path.join(out, n))]
         if readme:
-            _, block, _ = read_headline_block(readme)
+            before, block, _ = read_headline_block(readme)
             expected = headline(manifest, data, readme_link(out, os.path.abspath(readme)))
             problems += [d for d in [first_difference(f"{readme} (headline block)", "\n".join(block),
-                                                      "\n".join(expected))] if d]
+                                                      "\n".join(expected), before.count("\n") + 1)] if d]
     if problems:
         for p in problems:
             print(f"report.py: check failed: {p}", file=sys.stderr)

@@ -47,3 +47,10 @@ gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_tests
   PROPERTIES TIMEOUT 600 LABELS long ENVIRONMENT "${test_environment}")
 gtest_discover_tests(ddmesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long_tests}"
   PROPERTIES TIMEOUT 600 LABELS quick ENVIRONMENT "${test_environment}")
+
+# scripts/report.py: docs/results/results.md and README's headline are the regeneration of the
+# committed JSON, and a figure edited by hand there is detected (scripts/tests, pytest).
+add_test(NAME Report.Tests
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/scripts/tests)
+set_tests_properties(Report.Tests PROPERTIES LABELS quick TIMEOUT 120
+                     ENVIRONMENT "DDMESH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
