@@ -344,9 +344,13 @@ def remesh_summary(b):
             "fallbacks": sorted({r["fallback"] for r in rows if r["fallback"]})}
 
 
+LOCAL_PARTS = ["cavity", "triangulate", "splice", "canonical"]  # the local update's, in order
+
+
 def remesh_table(page, summaries):
     threads = sorted({t for s in summaries for t in s["parallel_s"]})
-    parts = list(dict.fromkeys(k for s in summaries for k in s["parts"]))
+    parts = sorted({k for s in summaries for k in s["parts"]},
+                   key=lambda k: (LOCAL_PARTS.index(k) if k in LOCAL_PARTS else len(LOCAL_PARTS), k))
     page.add("| scene | cells | points | serial rebuild s | " +
              " | ".join(f"parallel rebuild s, {t} thr." for t in threads) +
              " | local update s | local vs serial | cells kept | dead cells | "
@@ -357,7 +361,7 @@ def remesh_table(page, summaries):
         page.add(f"| {s['scene']} | {num(s['cells'])} | {num(s['points'])} | {s['serial_s']:.3f} | " +
                  " | ".join(f"{s['parallel_s'][t]:.3f}" if t in s["parallel_s"] else "–" for t in threads) +
                  f" | {s['local_s']:.3f} | **{ratio(s['serial_s'] / s['local_s'])}** | "
-                 f"{100 * s['kept']:.2f}% | {s['dead']:.0f} | {1e6 * s['per_dead_s']:.2f} | " +
+                 f"{100 * s['kept']:.2f}% | {num(s['dead'])} | {1e6 * s['per_dead_s']:.2f} | " +
                  "".join(f"{s['parts'][k]:.3f} | " if k in s["parts"] else "– | " for k in parts) +
                  ("yes" if s["identical"] else "**no**") +
                  (f" (gave up: {'; '.join(s['fallbacks'])})" if s["fallbacks"] else "") + " |")
