@@ -583,7 +583,7 @@ SIZES = {
                        "runs it), not the documented measurements, which are of size full"},
     "full": {"headline_cells": 3000000, "cube_cells": 1000000, "repeat": 3, "frames": 3,
              "y_cells": [50000, 100000, 200000, 400000, 800000],
-             "remesh_cells": [300000, 1000000, 3000000, 10000000], "remesh_other_cells": 1000000,
+             "remesh_cells": [300000, 1000000, 3000000, 10000000], "remesh_other_cells": 3000000,
              "run_frames": {"two_tori_weathering": 60, "two_tori_collision": 100,
                             "two_gears_collision": 60},
              "openvdb_h": "0.03,0.02,0.015",
