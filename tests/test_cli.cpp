@@ -68,9 +68,9 @@ TEST(Cli, RunWritesFramesMetricsAndRunJson) {
     EXPECT_EQ(format, "binary_little_endian");
     EXPECT_GT(counts.at("vertex"), 100);
     EXPECT_GT(counts.at("face"), 100);
-    // 15 bytes a vertex, 17 a face after the header.
+    // 19 bytes a vertex (x, y, z, red, green, blue, material), 13 a face after the header.
     const auto size = fs::file_size(ply);
-    EXPECT_GT(size, size_t(counts.at("vertex") * 15 + counts.at("face") * 17));
+    EXPECT_GT(size, size_t(counts.at("vertex") * 19 + counts.at("face") * 13));
   }
   std::ifstream metrics(d / "out" / "metrics.jsonl");
   std::string line;
@@ -631,7 +631,7 @@ TEST(Cli, CollisionMarksSharedPointsMagentaInThePly) {
   ASSERT_EQ(r.code, 0) << r.output;
   const auto rows = metrics_of(dir / "out");
   ASSERT_GT(rows.back()["shared"].get<long>(), 0);
-  // Binary PLY: after the header, vertices as 3 floats and 3 color bytes.
+  // Binary PLY: after the header, vertices as 3 floats, 3 color bytes and an int material.
   std::ifstream in(dir / "out" / "frames" / "frame_00012.ply", std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), {});
   const size_t body = text.find("end_header\n") + 11;
@@ -639,7 +639,7 @@ TEST(Cli, CollisionMarksSharedPointsMagentaInThePly) {
   const long vertices = ply_header(dir / "out" / "frames" / "frame_00012.ply", &format)["vertex"];
   long magenta = 0;
   for (long v = 0; v < vertices; ++v) {
-    const char* rgb = text.data() + body + v * 15 + 12;
+    const char* rgb = text.data() + body + v * 19 + 12;
     magenta += uint8_t(rgb[0]) == 255 && uint8_t(rgb[1]) == 0 && uint8_t(rgb[2]) == 255;
   }
   EXPECT_GT(magenta, 0);

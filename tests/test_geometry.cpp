@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <stdexcept>
+
 #include "ddmesh/geometry.hpp"
 #include "exact_oracle.hpp"
 
@@ -84,6 +87,7 @@ TEST(Geometry, CircumcenterIsEquidistant) {
   for (int i = 1; i < 4; ++i) EXPECT_NEAR(norm(t[i] - c), r, 1e-12);
 }
 
+#include "ddmesh/io/ply.hpp"
 #include "ddmesh/io/png.hpp"
 
 namespace {
@@ -136,4 +140,43 @@ TEST(Render, OutlinedFacesHaveDarkEdgesAndAColoredMiddle) {
   EXPECT_GT(darker, 50u);             // a pixel-wide rim
   EXPECT_LT(darker, covered / 4);     // only a rim
   EXPECT_EQ(darker + same, covered);  // nothing else changes
+}
+
+namespace {
+
+// Two triangles of materials 1 and 2 with vertices of their own, and a vertex on no face.
+ColoredTriangleMesh two_materials() {
+  ColoredTriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {2, 1, 0}, {9, 9, 9}};
+  m.colors.assign(7, {{10, 20, 30}});
+  m.faces = {{0, 1, 2}, {3, 4, 5}};
+  m.materials = {1, 2};
+  return m;
+}
+
+}  // namespace
+
+TEST(Ply, EachVertexCarriesTheMaterialOfItsFacesAndFacesOnlyTheirIndices) {
+  const std::string ply = encode_ply(two_materials(), "test");
+  const size_t body = ply.find("end_header\n") + 11;
+  ASSERT_NE(ply.find("property int material\nelement face 2\n"
+                     "property list uchar int vertex_indices\nend_header\n"),
+            std::string::npos)
+      << ply.substr(0, body);
+  ASSERT_EQ(ply.size(), body + 7 * 19 + 2 * 13);
+  const int32_t expected[7] = {1, 1, 1, 2, 2, 2, 0};
+  for (int v = 0; v < 7; ++v) {
+    int32_t material;
+    std::memcpy(&material, ply.data() + body + v * 19 + 15, 4);
+    EXPECT_EQ(material, expected[v]) << v;
+  }
+  int32_t last_index;  // the second face's last index, the file's last bytes
+  std::memcpy(&last_index, ply.data() + ply.size() - 4, 4);
+  EXPECT_EQ(last_index, 5);
+}
+
+TEST(Ply, AVertexOnFacesOfTwoMaterialsIsRefused) {
+  ColoredTriangleMesh m = two_materials();
+  m.faces[1] = {2, 4, 5};  // vertex 2 is on material 1's face too
+  EXPECT_THROW(encode_ply(m, "test"), std::logic_error);
 }

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 
 #include "ddmesh/io/atomic_file.hpp"
 
@@ -21,23 +22,34 @@ void put(std::string& out, T value) {
 }  // namespace
 
 std::string encode_ply(const ColoredTriangleMesh& mesh, const std::string& comment) {
+  std::vector<Label> vertex_material(mesh.vertices.size(), kAir);
+  std::vector<uint8_t> seen(mesh.vertices.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    for (uint32_t v : mesh.faces[f]) {
+      if (seen[v] && vertex_material[v] != mesh.materials[f])
+        throw std::logic_error("encode_ply: vertex " + std::to_string(v) +
+                               " is on faces of two materials");
+      vertex_material[v] = mesh.materials[f];
+      seen[v] = 1;
+    }
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment " + comment +
                     "\nelement vertex " + std::to_string(mesh.vertices.size()) +
                     "\nproperty float x\nproperty float y\nproperty float z\n"
-                    "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face " +
+                    "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                    "property int material\nelement face " +
                     std::to_string(mesh.faces.size()) +
-                    "\nproperty list uchar int vertex_indices\nproperty int material\nend_header\n";
-  out.reserve(out.size() + mesh.vertices.size() * 15 + mesh.faces.size() * 17);
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  out.reserve(out.size() + mesh.vertices.size() * 19 + mesh.faces.size() * 13);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     put(out, float(mesh.vertices[v].x));
     put(out, float(mesh.vertices[v].y));
     put(out, float(mesh.vertices[v].z));
     for (uint8_t c : mesh.colors[v]) put(out, c);
+    put(out, int32_t(vertex_material[v]));
   }
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     put(out, uint8_t(3));
     for (uint32_t i : mesh.faces[f]) put(out, int32_t(i));
-    put(out, int32_t(mesh.materials[f]));
   }
   return out;
 }

@@ -21,8 +21,15 @@ struct ColoredTriangleMesh {
   std::vector<Label> materials;
 };
 
-// The mesh as a binary little-endian PLY: vertex x, y, z (float), red, green, blue (uchar);
-// face vertex_indices (uchar count, int indices), material (int).
+// The mesh as a binary little-endian PLY: vertex x, y, z (float), red, green, blue (uchar),
+// material (int); face vertex_indices (uchar count, int indices) and nothing else.
+// The material is a vertex property, the material of the faces on the vertex: meshio 7's
+// binary PLY reader reads a face element of one list only (it takes any other face property
+// as a single value, which breaks its walk of the lists), and VTK's vtkPLYReader and
+// Blender's importer drop extra face properties anyway. Every vertex of a mesh from
+// surface_mesh() is on one material's faces (a point on two materials' surfaces is repeated),
+// so a face's material is that of any of its vertices. Throws std::logic_error when a vertex is
+// on faces of two materials; a vertex on no face gets material 0.
 std::string encode_ply(const ColoredTriangleMesh& mesh, const std::string& comment);
 
 // The mesh as Wavefront OBJ text: `v x y z r g b` (colors in [0, 1], an extension Blender,
