@@ -76,6 +76,25 @@ Cutaway cutaway_mesh(const Scene& scene, const Frame& frame, Vec3 origin, Vec3 t
   return out;
 }
 
+nlohmann::json view_json(const Scene& scene, const Camera& camera) {
+  auto vec = [](Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+  const auto [lo, hi] = scene.domain_box();
+  nlohmann::json materials = nlohmann::json::object();
+  for (const SceneObject& o : scene.objects)
+    materials[std::to_string(o.material)] = scene.material_color(o.material);
+  return {{"domain", {{"min", vec(lo)}, {"max", vec(hi)}}},
+          {"materials", materials},
+          {"camera",
+           {{"center", vec(camera.center)},
+            {"right", vec(camera.right)},
+            {"up", vec(camera.up)},
+            {"forward", vec(camera.forward)},
+            {"half_width", camera.half_width},
+            {"half_height", camera.half_height},
+            {"width", camera.width},
+            {"height", camera.height}}}};
+}
+
 std::string frame_file(int frame, const char* extension) {
   char name[40];
   std::snprintf(name, sizeof name, "frame_%05d.%s", frame, extension);

@@ -31,6 +31,14 @@ struct Cutaway {
 };
 Cutaway cutaway_mesh(const Scene& scene, const Frame& frame, Vec3 origin, Vec3 toward_eye);
 
+// What a viewer of a run needs besides its frames (run.json's "view", read by
+// scripts/blender_import.py): {"domain": {"min": [x, y, z], "max": [x, y, z]}, "materials":
+// {"1": [r, g, b], ...} (each object material's color, in [0, 1]), "camera": {"center",
+// "right", "up", "forward" (unit vectors, forward from the eye into the scene), "half_width",
+// "half_height" (the orthographic view's half extents, scene units), "width", "height"
+// (pixels)}}: the PNG pictures' camera.
+nlohmann::json view_json(const Scene& scene, const Camera& camera);
+
 // The formats a run writes for a frame.
 struct FrameFormats {
   bool ply = true, obj = false, vtu = false, png = false;
@@ -51,6 +59,9 @@ class FrameWriters {
 
   void write(int index, const Frame& frame, const std::vector<MaterialSurface>& surfaces,
              const std::vector<Vec3>& previous);
+
+  // The camera of the PNG pictures (framing the scene's domain), used or not.
+  const Camera& camera() const { return camera_; }
 
  private:
   void write_png(int index, const Frame& frame, const ColoredTriangleMesh& surfaces) const;

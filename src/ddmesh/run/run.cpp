@@ -119,6 +119,7 @@ void Run::start(const std::string& origin) {
             {"out", dir_.string()}}},
           {"status", "running"}};
   writers_.emplace(scene_, dir_, o_.formats);
+  run_["view"] = view_json(scene_, writers_->camera());
 }
 
 void Run::resume(const std::string& origin) {
@@ -160,6 +161,7 @@ void Run::resume(const std::string& origin) {
       series.emplace_back(f, "frames/" + frame_file(f, "vtu"));
   }
   writers_.emplace(scene_, dir_, o_.formats, std::move(series));
+  run_["view"] = view_json(scene_, writers_->camera());  // a folder of an older ddmesh has none
 }
 
 void Run::frame_zero(const RunHooks& hooks) {
