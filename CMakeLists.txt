@@ -130,8 +130,15 @@ add_library(ddmesh_bench STATIC bench/side_by_side.cpp)
 target_include_directories(ddmesh_bench PUBLIC bench)
 target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib)
 
-add_executable(ddmesh apps/ddmesh.cpp)
+add_executable(ddmesh apps/ddmesh.cpp apps/blender_bridge.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib ddmesh_bench CLI11::CLI11)
+# `ddmesh blender` runs scripts/blender_import.py: installed into share/ddmesh next to the
+# program, or from this source tree (the build tree's program).
+target_compile_definitions(ddmesh PRIVATE
+                           DDMESH_BLENDER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/blender_import.py")
+include(GNUInstallDirs)
+install(TARGETS ddmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES scripts/blender_import.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ddmesh)
 
 # A program that brings its own motion (examples/user_motion.cpp).
 add_executable(user_motion examples/user_motion.cpp)

@@ -1,4 +1,4 @@
-// ddmesh command line: run a scene, list the built-in scenes.
+// ddmesh command line: run a scene, list the built-in scenes, pictures and Blender scenes of runs.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +11,7 @@
 #include <iostream>
 #include <set>
 
+#include "blender_bridge.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
@@ -282,6 +283,18 @@ int main(int argc, char** argv) {
   movie_cmd
       ->add_option("--frames", movie_frames, "the frames on the contact sheet (default: 12 evenly)")
       ->delimiter(',');
+  ddmesh_cli::BlenderOptions blender;
+  auto* blender_cmd = app.add_subcommand(
+      "blender", "a run as a Blender scene, DIR/scene.blend; with --render, Cycles pictures");
+  blender_cmd->add_option("DIR", blender.dir, "a run folder with PLY frames")->required();
+  blender_cmd->add_flag("--render", blender.render,
+                        "render every written frame with Cycles on the CPU into DIR/blender/");
+  blender_cmd->add_option("--samples", blender.samples, "Cycles samples a pixel (default 16)")
+      ->check(CLI::Range(1, 100000));
+  blender_cmd
+      ->add_option("--percent", blender.percent,
+                   "picture size, percent of the PNG pictures' 960 by 720 (default 100)")
+      ->check(CLI::Range(1, 400));
   std::string mesh_path;
   auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
   check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
@@ -302,6 +315,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("scenes")) return list_scenes();
     if (check_cmd->parsed()) return check(mesh_path);
     if (movie_cmd->parsed()) return movie(movie_dir, movie_frames);
+    if (blender_cmd->parsed()) return ddmesh_cli::blender(blender);
     if (benches.relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
     if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
