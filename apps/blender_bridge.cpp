@@ -81,7 +81,10 @@ int blender(const BlenderOptions& o) {
   std::string command = shell_quote(blender) + " -b --factory-startup -noaudio -P " +
                         shell_quote(import_script()) + " -- " + shell_quote(o.dir) + " --samples " +
                         std::to_string(o.samples) + " --percent " + std::to_string(o.percent) +
-                        (o.render ? " --render" : "") + " 2>&1";
+                        (o.render ? " --render" : "");
+  for (size_t k = 0; k < o.frames.size(); ++k)
+    command += (k == 0 ? " --frames " : ",") + std::to_string(o.frames[k]);
+  command += " 2>&1";
   // Blender's own lines (its banner, each render sample) are kept back, the script's shown;
   // the last of Blender's come out when it fails.
   FILE* out = popen(command.c_str(), "r");

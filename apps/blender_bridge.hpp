@@ -2,14 +2,16 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace ddmesh_cli {
 
 struct BlenderOptions {
-  std::string dir;      // the run folder
-  bool render = false;  // also render every written frame with Cycles into DIR/blender/
-  int samples = 16;     // Cycles samples a pixel
-  int percent = 100;    // resolution, percent of the PNG pictures' 960 by 720
+  std::string dir;          // the run folder
+  bool render = false;      // also render every written frame with Cycles into DIR/blender/
+  std::vector<int> frames;  // with render: only these frames
+  int samples = 16;         // Cycles samples a pixel
+  int percent = 100;        // resolution, percent of the PNG pictures' 960 by 720
 };
 
 // Writes DIR/scene.blend (and with `render` DIR/blender/frame_NNNNN.png) by running Blender in

@@ -289,6 +289,11 @@ int main(int argc, char** argv) {
   blender_cmd->add_option("DIR", blender.dir, "a run folder with PLY frames")->required();
   blender_cmd->add_flag("--render", blender.render,
                         "render every written frame with Cycles on the CPU into DIR/blender/");
+  blender_cmd
+      ->add_option("--frames", blender.frames,
+                   "with --render: the frames to render (default: every written one)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   blender_cmd->add_option("--samples", blender.samples, "Cycles samples a pixel (default 16)")
       ->check(CLI::Range(1, 100000));
   blender_cmd

@@ -1,6 +1,7 @@
 """A ddmesh run as a Blender scene, optionally rendered with Cycles.
 
-    blender -b -P scripts/blender_import.py -- DIR [--render] [--samples N] [--percent P]
+    blender -b -P scripts/blender_import.py -- DIR [--render [--frames 0,50,..]] [--samples N]
+                                                   [--percent P]
 
 (`ddmesh blender DIR` runs this.) Reads DIR/run.json and every DIR/frames/frame_NNNNN.ply and
 writes DIR/scene.blend (atomically: a temporary name, then a rename):
@@ -16,10 +17,11 @@ writes DIR/scene.blend (atomically: a temporary name, then a rename):
   viewport color; the render takes the vertex colors, as ddmesh's PNG pictures do), the back
   of a face transparent: where two materials touch, each material's face points out of it, so
   the camera sees the front of the right one and no flicker between the two;
-- the orthographic camera of ddmesh's PNG pictures (run.json's "view"), a sun light along it
-  (their headlight), and a light gray world.
+- the orthographic camera of ddmesh's PNG pictures (run.json's "view"), a sun light from
+  above its left shoulder, and a light gray world (the pictures' background) that lights
+  the objects a little.
 
-With --render, every written frame is rendered with Cycles on the CPU into
+With --render, every written frame (or those of --frames) is rendered with Cycles on the CPU into
 DIR/blender/frame_NNNNN.png (--samples, default 16; --percent of the PNG pictures' 960 by 720,
 default 100).
 
@@ -309,11 +311,15 @@ def add_camera_and_light(scene, view):
     camera.matrix_world = Matrix.Translation(center - distance * forward) @ rotation
     scene.collection.objects.link(camera)
     scene.camera = camera
-    sun_data = bpy.data.lights.new("ddmesh headlight", "SUN")
-    sun_data.energy = 0.7 * math.pi  # with the 0.3 ambient: the PNG pictures' 0.3 + 0.7 cos
+    # A sun from above the camera's left shoulder (the PNG pictures have a headlight, which
+    # shades Cycles' soft light flat), and the world's ambient light.
+    sun_data = bpy.data.lights.new("ddmesh sun", "SUN")
+    sun_data.energy = 3.0
     sun_data.angle = math.radians(10)
-    sun = bpy.data.objects.new("ddmesh headlight", sun_data)
-    sun.matrix_world = camera.matrix_world
+    sun = bpy.data.objects.new("ddmesh sun", sun_data)
+    travel = (forward + 0.5 * right - 0.6 * up).normalized()  # the light's direction
+    sun.matrix_world = Matrix.Translation(center - distance * travel) @ \
+        travel.to_track_quat("-Z", "Y").to_matrix().to_4x4()
     scene.collection.objects.link(sun)
     scene.render.resolution_x, scene.render.resolution_y = cam["width"], cam["height"]
     # The world: the PNG pictures' light gray (235) to the camera, dimmer as ambient light.
@@ -348,9 +354,8 @@ def add_frame(collection, frame, mesh, materials, slot_of):
     return obj
 
 
-def import_run(folder):
-    """The run as the current scene; returns it and the written frames."""
-    run, frames = read_run(folder)
+def import_run(run, frames):
+    """The run (run.json, its written frames [(frame, path)]) as the current scene."""
     view = run.get("view")
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
@@ -383,7 +388,7 @@ def import_run(folder):
     scene.frame_set(first)
     add_camera_and_light(scene, view or fallback_view(run["scene"], lo, hi))
     say(f"{len(objects)} frames, {vertices} vertices, {faces} faces in {time.time() - t0:.1f} s")
-    return scene, [f for f, _ in frames]
+    return scene
 
 
 def save_atomic(path):
@@ -420,17 +425,30 @@ def main(argv):
     parser.add_argument("dir", metavar="DIR", help="a ddmesh run folder")
     parser.add_argument("--render", action="store_true",
                         help="render every written frame with Cycles into DIR/blender/")
+    parser.add_argument("--frames", default="",
+                        help="with --render: the frames to render, e.g. 0,50,100 (default: all)")
     parser.add_argument("--samples", type=int, default=16, help="Cycles samples a pixel")
     parser.add_argument("--percent", type=int, default=100,
                         help="resolution, percent of the PNG pictures' size")
     args = parser.parse_args(argv)
     if args.samples < 1 or not 1 <= args.percent <= 400:
         fail("--samples must be at least 1, --percent in [1, 400]")
+    try:
+        chosen = [int(f) for f in args.frames.split(",")] if args.frames else None
+    except ValueError:
+        fail(f"--frames {args.frames}: not a list of frame numbers such as 0,50,100")
     folder = os.path.abspath(args.dir)
     try:
-        scene, written = import_run(folder)
+        run, frames = read_run(folder)
+        written = [f for f, _ in frames]
+        missing = sorted(set(chosen or []) - set(written))
+        if missing:
+            raise InputError(f"--frames: frame {missing[0]} is not among the run's written frames")
+        scene = import_run(run, frames)
     except InputError as e:
         fail(str(e))
+    if chosen is not None:
+        written = sorted(set(chosen))
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
     scene.cycles.samples = args.samples

@@ -8,7 +8,8 @@ add_executable(ddmesh_tests
   test_cli.cpp
   test_frames.cpp
   exact_oracle.cpp
-  test_remesh.cpp)
+  test_remesh.cpp
+  test_blender.cpp)
 # CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE
