@@ -6,6 +6,7 @@
 #   --bench also what the comparison benchmarks need: OpenVDB (libopenvdb-dev), for
 #           ddmesh_vs_openvdb
 #   --fuzz  clang and its OpenMP, for the libFuzzer targets (scripts/fuzz.sh)
+#   --blender  Blender (Debian 12: 3.4), for `ddmesh blender` and its tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
@@ -20,7 +21,8 @@ for arg in "$@"; do
     --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib ffmpeg) ;;
     --bench) packages+=(libopenvdb-dev) ;;
     --fuzz) packages+=(clang libomp-dev) ;;
-    *) echo "setup.sh: unknown option $arg (known: --data, --bench, --fuzz)" >&2; exit 2 ;;
+    --blender) packages+=(blender) ;;
+    *) echo "setup.sh: unknown option $arg (known: --data, --bench, --fuzz, --blender)" >&2; exit 2 ;;
   esac
 done
 missing=()
