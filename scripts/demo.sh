@@ -9,8 +9,8 @@ scripts/build.sh
 out=out/demo
 build/ddmesh run demo --out "$out" --force --threads "$(nproc)" --format ply,png "$@"
 build/ddmesh movie "$out"
-grep -o '"components": [0-9]*' "$out/metrics.jsonl" | awk '{printf "%s", $2} END {print ""}' |
-  sed 's/^/surface pieces a frame: /'
+pieces=$(grep -o '"components":[0-9]*' "$out/metrics.jsonl" | cut -d: -f2 | tr -d '\n')
+echo "surface pieces of the spheres' material, frame by frame: $pieces"
 cat <<MSG
 
 The demo is in $out/:
