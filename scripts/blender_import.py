@@ -415,7 +415,7 @@ def render(scene, folder, written, percent):
         tmp = f"{path}.tmp{os.getpid()}.png"
         bpy.data.images["Render Result"].save_render(tmp, scene=scene)
         os.replace(tmp, path)
-    say(f"rendered {len(written)} frames into {out_dir} in {time.time() - t0:.1f} s "
+    say(f"rendered {len(written)} frame{'s' if len(written) > 1 else ''} into {out_dir} in {time.time() - t0:.1f} s "
         f"({scene.cycles.samples} samples, {scene.render.resolution_x * percent // 100} by "
         f"{scene.render.resolution_y * percent // 100})")
 

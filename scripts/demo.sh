@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set-up, build, then run the demo scene: two spheres of one material driven through each
-# other, which merge into one body and tear apart again (200 frames, about half a minute on
-# 2 cores), its PLY frames, PNG pictures, a contact sheet and an MP4 (with ffmpeg).
+# other, which merge into one body and tear apart again (200 frames, about 20 s on 2 cores),
+# its PLY frames, PNG pictures, a contact sheet and an MP4 (with ffmpeg).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -18,8 +18,8 @@ The demo is in $out/:
   png/frame_00000.png ...     the pictures; contact_sheet.png; movie.mp4 (when ffmpeg is there)
   metrics.jsonl, run.json     per-frame metrics (surface pieces, volume, timings), the settings
 Open it in
-  Blender:  build/ddmesh blender $out     (writes $out/scene.blend: blender $out/scene.blend;
-            add --render for Cycles pictures in $out/blender/; apt-get install blender)
+  Blender:  build/ddmesh blender $out, then blender $out/scene.blend (apt-get install
+            blender; add --render for Cycles pictures in $out/blender/)
   ParaView: File > Open, $out/frames/frame_..ply (ParaView plays the numbered files as one
             series); run with --format ply,vtu for the tetrahedra in $out/series.pvd
   MeshLab, Houdini: the PLY sequence; see docs/viewers.md
