@@ -98,9 +98,11 @@ ddmesh_layer(ddmesh_scene
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/scene.cpp
   src/ddmesh/shapes/delaunay_refinement.cpp
+  src/ddmesh/shapes/faithfulness.cpp
   src/ddmesh/shapes/mesh_solid.cpp
   src/ddmesh/shapes/sampling.cpp
   src/ddmesh/shapes/solid.cpp
+  src/ddmesh/shapes/winding_number.cpp
   ${DDMESH_SCENES_CPP})
 target_compile_definitions(ddmesh_scene PRIVATE
                            DDMESH_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")

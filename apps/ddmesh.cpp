@@ -157,21 +157,28 @@ int movie(const std::string& dir, const std::vector<int>& chosen) {
   return 0;
 }
 
-int check(const std::string& path) {
-  const ddmesh::MeshReport r = ddmesh::check_mesh(path);
+int check(const std::string& path, const ddmesh::MeshRules& rules) {
+  const ddmesh::MeshReport r = ddmesh::check_mesh(path, rules);
   if (r.vertices > 0) {
     std::printf("%s\n  vertices %zu, faces %zu\n  closed %s, manifold %s, self-intersections %zu\n",
                 path.c_str(), r.vertices, r.faces, r.closed ? "yes" : "no",
                 r.manifold ? "yes" : "no", r.self_intersections);
-    if (r.faces > 0)
+    if (r.holes > 0)
+      std::printf("  holes %zu (%zu boundary edges), undecided %.3g%% of the solid\n", r.holes,
+                  r.boundary_edges, 100 * r.ambiguous_share);
+    if (r.faces > 0) {
+      std::printf("  components %zu, ", r.components);
+      if (r.genus_known) std::printf("genus %lld, ", (long long)r.genus);
       std::printf(
-          "  components %zu, genus %lld, volume %.6g, area %.6g, sharp edges %zu\n"
+          "volume %.6g, area %.6g, sharp edges %zu\n"
           "  bounding box [%g, %g, %g] - [%g, %g, %g]\n",
-          r.components, (long long)r.genus, r.volume, r.area, r.sharp_edges, r.lo.x, r.lo.y, r.lo.z,
-          r.hi.x, r.hi.y, r.hi.z);
+          r.volume, r.area, r.sharp_edges, r.lo.x, r.lo.y, r.lo.z, r.hi.x, r.hi.y, r.hi.z);
+    }
   }
   if (r.acceptable()) {
-    std::printf("  accepted\n");
+    for (const std::string& w : r.warnings)
+      std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
+    std::printf(r.warnings.empty() ? "  accepted\n" : "  accepted, with the warnings above\n");
     return 0;
   }
   std::fprintf(stderr, "ddmesh: error: %s\n", r.problem.c_str());
@@ -285,6 +292,11 @@ int main(int argc, char** argv) {
   std::string mesh_path;
   auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
   check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
+  ddmesh::MeshRules mesh_rules;
+  check_cmd->add_flag("--strict", mesh_rules.strict,
+                      "refuse any defect, as a scene object's \"strict\": true does");
+  check_cmd->add_flag("--allow-self-intersections", mesh_rules.allow_self_intersections,
+                      "with --strict: accept intersecting faces");
 
   ddmesh::BenchOptions bench;
   const BenchCommands benches = add_bench_commands(app, bench);
@@ -300,7 +312,7 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand("scenes")) return list_scenes();
-    if (check_cmd->parsed()) return check(mesh_path);
+    if (check_cmd->parsed()) return check(mesh_path, mesh_rules);
     if (movie_cmd->parsed()) return movie(movie_dir, movie_frames);
     if (benches.relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);

@@ -122,17 +122,26 @@ TEST(Meshes, FitScalesTheMeshIntoABox) {
   EXPECT_NEAR(lo.x + hi.x, 0.0, 1e-9);
 }
 
+// What the strict rules (today's "strict": true; before winding numbers, the only rules)
+// refuse, and what is refused anyway: each names the file and the problem, with exit code 2 and
+// no output folder; without "strict", a hole that its winding number closes, a non-manifold
+// edge and intersecting faces are warnings.
 TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
   const fs::path d = temp_dir("mesh_bad");
   std::vector<Vec3> v;
   std::vector<Tri> f;
   icosphere(0.6, 2, v, f);
   const std::string good = off(v, f);
-  std::map<std::string, std::pair<std::string, std::string>> cases;  // name -> text, fragment
+  struct Case {
+    std::string text, fragment;        // the file, what ddmesh says of it
+    bool strict_only;                  // refused only by the strict rules: a warning without them
+    std::string strict_fragment = "";  // what the strict rules say, when not `fragment`
+  };
+  std::map<std::string, Case> cases;
   {
     auto open = f;
     open.pop_back();
-    cases["open"] = {off(v, open), "not closed"};
+    cases["open"] = {off(v, open), "not closed", true};
   }
   {
     std::vector<Vec3> tv;
@@ -141,42 +150,58 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
     // A second tetrahedron sharing the edge (0, 1): that edge has four faces.
     tv.insert(tv.end(), {{0.5, -1, 0}, {0.5, -0.5, -1}});
     tf.insert(tf.end(), {{0, 4, 1}, {0, 5, 4}, {1, 4, 5}, {0, 1, 5}});
-    cases["nonmanifold"] = {off(tv, tf), "not manifold"};
+    cases["nonmanifold"] = {off(tv, tf), "not manifold", true};
   }
   {
     std::vector<Vec3> tv;
     std::vector<Tri> tf;
     tetrahedron({0, 0, 0}, 1, tv, tf);
     tetrahedron({0.2, 0.2, 0.2}, 1, tv, tf);
-    cases["selfintersecting"] = {off(tv, tf), "self-intersecting"};
+    cases["selfintersecting"] = {off(tv, tf), "overlapping parts", true, "self-intersecting"};
+  }
+  {
+    std::vector<Vec3> tv;
+    std::vector<Tri> tf;
+    tetrahedron({0, 0, 0}, 1, tv, tf);
+    tf.pop_back();  // a quarter of its surface missing: a hole too large to close
+    cases["wide_open"] = {off(tv, tf), "too large for its winding number", false, "not closed"};
   }
   {
     auto out_of_range = f;
     out_of_range[3][1] = 999;
-    cases["index"] = {off(v, out_of_range), "face 3 refers to vertex 999"};
+    cases["index"] = {off(v, out_of_range), "face 3 refers to vertex 999", false};
   }
   {
     std::string nan = good;
     nan.replace(nan.find('\n', 4) + 1, 1, "nan");
-    cases["nan"] = {nan, "vertex 0 has a non-finite"};
+    cases["nan"] = {nan, "vertex 0 has a non-finite", false};
   }
-  cases["truncated"] = {good.substr(0, good.size() / 2), "truncated"};
-  cases["empty"] = {"", "empty"};
+  cases["truncated"] = {good.substr(0, good.size() / 2), "truncated", false};
+  cases["empty"] = {"", "empty", false};
   for (const auto& [name, c] : cases) {
     const fs::path mesh = d / (name + ".off");
-    std::ofstream(mesh) << c.first;
-    const MeshReport r = check_mesh(mesh.string());
+    std::ofstream(mesh) << c.text;
+    const MeshReport r = check_mesh(mesh.string(), {.strict = true});
     EXPECT_FALSE(r.acceptable()) << name;
+    const std::string fragment = c.strict_fragment.empty() ? c.fragment : c.strict_fragment;
     EXPECT_NE(r.problem.find(mesh.string()), std::string::npos) << name << ": " << r.problem;
-    EXPECT_NE(r.problem.find(c.second), std::string::npos) << name << ": " << r.problem;
+    EXPECT_NE(r.problem.find(fragment), std::string::npos) << name << ": " << r.problem;
+    const MeshReport lenient = check_mesh(mesh.string());
+    EXPECT_EQ(lenient.acceptable(), c.strict_only) << name << ": " << lenient.problem;
+    const std::string said =
+        lenient.problem + (lenient.warnings.empty() ? "" : lenient.warnings[0]);
+    EXPECT_NE(said.find(c.fragment), std::string::npos) << name << ": " << said;
+    const Result strict_cli = run("check --strict " + mesh.string());
+    EXPECT_EQ(strict_cli.code, 2) << name << ": " << strict_cli.output;
     const Result cli = run("check " + mesh.string());
-    EXPECT_EQ(cli.code, 2) << name << ": " << cli.output;
-    // In a scene: exit code 2, the object named, and no output folder.
+    EXPECT_EQ(cli.code, c.strict_only ? 0 : 2) << name << ": " << cli.output;
+    EXPECT_NE(cli.output.find(c.fragment), std::string::npos) << name << ": " << cli.output;
+    // In a strict scene: exit code 2, the object named, and no output folder.
     std::ofstream(d / "scene.json")
         << R"({"spacing": 0.1, "objects": [{"shape": "mesh", "path": ")" + mesh.string() +
-               R"(", "material": 1}]})";
+               R"(", "material": 1, "strict": true}]})";
     const Result runr =
-        run("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
+        run("run " + (d / "scene.json").string() + " --frames 1 --out " + (d / "out").string());
     EXPECT_EQ(runr.code, 2) << name << ": " << runr.output;
     EXPECT_NE(runr.output.find("objects[0]"), std::string::npos) << name << ": " << runr.output;
     EXPECT_FALSE(fs::exists(d / "out")) << name;
@@ -279,7 +304,7 @@ TEST(Meshes, DelaunayRefinementFindsEveryPieceOfAMesh) {
 TEST(Meshes, TheCowAtOnePercentIsAClosedManifoldWithTheTunnelItsMeshEncloses) {
   const std::string path = sample_mesh("cow");
   if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";
-  const auto solid = make_mesh_solid(path, std::nullopt, Transform{}, true);
+  const auto solid = make_mesh_solid(path, std::nullopt, Transform{});
   EXPECT_LT(solid->signed_distance({-0.432, 0.1, 0}), 0);  // the tail
   EXPECT_GT(solid->signed_distance({-0.421, 0.1, 0}), 0);  // the tunnel
   EXPECT_LT(solid->signed_distance({-0.41, 0.1, 0}), 0);   // the rump
@@ -288,8 +313,7 @@ TEST(Meshes, TheCowAtOnePercentIsAClosedManifoldWithTheTunnelItsMeshEncloses) {
   EXPECT_EQ(report.genus, 0);
   const Vec3 size = report.hi - report.lo;
   const double h = 0.01 * std::max({size.x, size.y, size.z});
-  const MaterialStats st = first_surface(
-      path, h, {{"sampling", "delaunay_refinement"}, {"allow_self_intersections", true}});
+  const MaterialStats st = first_surface(path, h, nlohmann::json::object());
   EXPECT_TRUE(st.manifold()) << st.pinched_vertices << " pinched vertices";
   EXPECT_EQ(st.components, 1);
   EXPECT_EQ(st.euler_characteristic, 0);
@@ -305,17 +329,30 @@ TEST(Meshes, TheBuiltInCowScenesLoadFromAnywhere) {
   for (const char* name : {"cow", "two_cows"}) {
     const Scene s = load_scene(name);
     EXPECT_FALSE(s.objects.empty()) << name;
-    for (const auto& o : s.objects) EXPECT_TRUE(o.delaunay_refinement) << name;
+    for (const auto& o : s.objects) {  // the defaults, the self-intersections a warning
+      EXPECT_EQ(o.sampling, Sampling::kAuto) << name;
+      ASSERT_EQ(o.warnings.size(), 1u) << name;
+      EXPECT_NE(o.warnings[0].find("self-intersecting: "), std::string::npos) << o.warnings[0];
+    }
   }
   fs::current_path(here);
 }
 
-TEST(Meshes, TheCowIsRefusedForItsSelfIntersections) {
+TEST(Meshes, TheCowIsAcceptedWithItsSelfIntersectionsNamedAndRefusedByTheStrictRules) {
   const std::string path = sample_mesh("cow");
   if (path.empty()) GTEST_SKIP() << "data/cow.off is absent: run scripts/setup.sh --data";
   const MeshReport report = check_mesh(path);
-  EXPECT_FALSE(report.acceptable());
-  EXPECT_NE(report.problem.find("self-intersecting"), std::string::npos) << report.problem;
+  EXPECT_TRUE(report.acceptable()) << report.problem;
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings[0].find("self-intersecting: faces "), std::string::npos);
+  EXPECT_NE(report.warnings[0].find("(101 pairs in all)"), std::string::npos) << report.warnings[0];
+  const Result cli = run("check " + path);
+  EXPECT_EQ(cli.code, 0) << cli.output;
+  EXPECT_NE(cli.output.find("warning: self-intersecting"), std::string::npos) << cli.output;
+  const MeshReport strict = check_mesh(path, {.strict = true});
+  EXPECT_FALSE(strict.acceptable());
+  EXPECT_NE(strict.problem.find("self-intersecting"), std::string::npos) << strict.problem;
+  EXPECT_TRUE(check_mesh(path, {.strict = true, .allow_self_intersections = true}).acceptable());
 }
 
 TEST(Meshes, AThinPartThatBreaksIsReported) {
@@ -326,7 +363,7 @@ TEST(Meshes, AThinPartThatBreaksIsReported) {
   const fs::path d = temp_dir("mesh_thin");
   std::ofstream(d / "scene.json") << R"({"name": "rotor", "spacing": 0.01, "domain_margin": 0.1,
     "objects": [{"shape": "mesh", "path": ")" +
-                                         path + R"(", "material": 1}]})";
+                                         path + R"(", "material": 1, "sampling": "blue_noise"}]})";
   const Result r = run("run " + (d / "scene.json").string() + " --frames 1 --quiet --out " +
                        (d / "out").string());
   EXPECT_EQ(r.code, 0) << r.output;
@@ -464,9 +501,8 @@ TEST(Meshes, TheExactWindingNumberAgreesWithSideOfTriangleMeshNearTheSurface) {
   }
 }
 
-// Two cubes in one file that overlap: faces intersect. Accepted only when the scene allows
-// it, and then the overlap is inside (winding number 2), where the parity of ray crossings
-// would call it outside.
+// Two cubes in one file that overlap: faces intersect. The strict rules refuse them; else the
+// overlap is inside (winding number 2), where the parity of ray crossings would call it outside.
 TEST(Meshes, TheOverlapOfASelfIntersectingMeshIsInside) {
   const fs::path d = temp_dir("mesh_overlap");
   std::ofstream off(d / "two_cubes.off");
@@ -483,10 +519,10 @@ TEST(Meshes, TheOverlapOfASelfIntersectingMeshIsInside) {
       off << "4 " << q[0] + base << " " << q[1] + base << " " << q[2] + base << " " << q[3] + base
           << "\n";
   off.close();
-  EXPECT_NE(check_mesh((d / "two_cubes.off").string()).problem.find("self-intersecting"),
+  EXPECT_NE(check_mesh((d / "two_cubes.off").string(), {.strict = true})
+                .problem.find("self-intersecting"),
             std::string::npos);
-  const auto solid =
-      make_mesh_solid((d / "two_cubes.off").string(), std::nullopt, Transform{}, true);
+  const auto solid = make_mesh_solid((d / "two_cubes.off").string(), std::nullopt, Transform{});
   EXPECT_LT(solid->signed_distance({0.75, 0.5, 0.5}), 0);  // in both cubes
   EXPECT_LT(solid->signed_distance({0.2, 0.2, 0.5}), 0);   // in the first only
   EXPECT_LT(solid->signed_distance({1.3, 0.9, 0.5}), 0);   // in the second only

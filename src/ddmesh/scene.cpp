@@ -70,35 +70,43 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (shape == "mesh") {
-    obj.only_keys(kObjectKeys, {"path", "fit", "allow_self_intersections"});
+    obj.only_keys(kObjectKeys, {"path", "fit", "strict", "allow_self_intersections"});
     std::string path = obj.string("path", "");
     if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
     if (!base_dir.empty() && std::filesystem::path(path).is_relative())
       path = (std::filesystem::path(base_dir) / path).string();
     std::optional<double> fit;
     if (obj.has("fit")) fit = obj.positive("fit");
-    bool allow = false;
-    if (obj.has("allow_self_intersections")) {
-      if (!obj.at("allow_self_intersections").is_boolean())
-        obj.fail("allow_self_intersections", "must be true or false");
-      allow = obj.at("allow_self_intersections").get<bool>();
-    }
+    MeshRules rules;
+    for (const auto& [key, value] : {std::pair{"strict", &rules.strict},
+                                     {"allow_self_intersections", &rules.allow_self_intersections}})
+      if (obj.has(key)) {
+        if (!obj.at(key).is_boolean()) obj.fail(key, "must be true or false");
+        *value = obj.at(key).get<bool>();
+      }
+    MeshReport report;
     try {
-      out.solid = make_mesh_solid(path, fit, transform, allow);
+      out.solid = make_mesh_solid(path, fit, transform, rules, &report);
     } catch (const InputError& e) {
       throw InputError(obj.where() + ": " + e.what());
     }
+    for (const std::string& w : report.warnings) out.warnings.push_back(obj.where() + ": " + w);
   } else if (!obj.has("shape")) {
     obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y, gear, mesh)");
   } else {
     obj.fail("shape",
              "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y, gear, mesh)");
   }
-  const std::string sampling = obj.string("sampling", "blue_noise");
-  if (sampling != "blue_noise" && sampling != "delaunay_refinement")
+  const std::string sampling = obj.string("sampling", "auto");
+  if (sampling == "auto")
+    out.sampling = Sampling::kAuto;
+  else if (sampling == "blue_noise")
+    out.sampling = Sampling::kBlueNoise;
+  else if (sampling == "delaunay_refinement")
+    out.sampling = Sampling::kDelaunayRefinement;
+  else
     obj.fail("sampling",
-             "unknown sampling '" + sampling + "' (known: blue_noise, delaunay_refinement)");
-  out.delaunay_refinement = sampling == "delaunay_refinement";
+             "unknown sampling '" + sampling + "' (known: auto, blue_noise, delaunay_refinement)");
   out.material = Label(obj.integer("material", 1, 1 << 20));
   out.durability = obj.positive("durability", 1.0);
   out.color = palette(out.material);

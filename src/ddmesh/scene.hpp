@@ -13,13 +13,20 @@
 
 namespace ddmesh {
 
+// How an object's surface points are placed (the object's "sampling").
+enum class Sampling {
+  kAuto,                // darts, then Delaunay refinement where their surface is not faithful
+  kBlueNoise,           // darts (sample_scene)
+  kDelaunayRefinement,  // CGAL's Mesh_3 (delaunay_refinement.hpp)
+};
+
 struct SceneObject {
   std::unique_ptr<Solid> solid;
   Label material = 1;
   std::array<double, 3> color{0.8, 0.8, 0.8};  // RGB in [0, 1]
   double durability = 1;                       // how slowly it weathers (motion/weathering.hpp)
-  bool delaunay_refinement =
-      false;  // surface points by Mesh_3 (delaunay_refinement.hpp), not darts
+  Sampling sampling = Sampling::kAuto;
+  std::vector<std::string> warnings;  // what is wrong with its input that ddmesh accepts
 };
 
 // How the frame loop keeps the surface sampled (resample.hpp); the scene's "resample".

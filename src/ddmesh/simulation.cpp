@@ -13,7 +13,9 @@
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/repair.hpp"
+#include "ddmesh/shapes/faithfulness.hpp"
 #include "ddmesh/shapes/sampling.hpp"
+#include "ddmesh/surface/statistics.hpp"
 
 namespace ddmesh {
 
@@ -135,9 +137,14 @@ nlohmann::json FrameMetrics::to_json() const {
   return j;
 }
 
-Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
+namespace {
+
+// Frame 0 from the scene's samples, each object's by darts or, where `refined`, by Delaunay
+// refinement.
+Frame sampled_frame(const Scene& scene, const std::vector<uint8_t>& refined, int threads,
+                    bool keep_triangulation) {
   Frame f;
-  f.points = sample_scene(scene);
+  f.points = sample_scene(scene, refined);
   Tetrahedralization t = delaunay_tetrahedralize(f.points.positions, keep_triangulation);
   if (t.kept.size() < f.points.size()) f.points.keep_only(t.kept);
   f.mesh = std::move(t.mesh);
@@ -146,12 +153,59 @@ Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation) {
   return f;
 }
 
+}  // namespace
+
+Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation,
+                    std::vector<ObjectSampling>* sampling) {
+  const size_t n = scene.objects.size();
+  std::vector<ObjectSampling> how(n);
+  std::vector<uint8_t> refined(n, 0), checked(n, 0);  // checked: auto, by darts
+  for (size_t o = 0; o < n; ++o) {
+    const SceneObject& obj = scene.objects[o];
+    if (obj.sampling == Sampling::kDelaunayRefinement) {
+      refined[o] = 1;
+    } else if (obj.sampling == Sampling::kAuto && !obj.solid->euler_characteristic()) {
+      refined[o] = 1;
+      how[o].why =
+          "its solid's Euler characteristic is unknown (a mesh whose faces intersect), so a "
+          "surface of darts could not be checked";
+    } else {
+      checked[o] = obj.sampling == Sampling::kAuto;
+    }
+  }
+  Frame f = sampled_frame(scene, refined, threads, keep_triangulation);
+  if (std::find(checked.begin(), checked.end(), 1) != checked.end()) {
+    const auto surfaces = material_surfaces(f.mesh);
+    const auto stats = material_stats(f.points.positions, f.mesh, surfaces);
+    bool again = false;
+    for (size_t o = 0; o < n; ++o)
+      if (checked[o]) {
+        const std::string why = unfaithful_reason(scene, f, surfaces, stats, o);
+        if (why.empty()) continue;
+        refined[o] = 1;
+        how[o].why = "darts gave a surface that is not faithful: " + why;
+        again = true;
+      }
+    if (again) f = sampled_frame(scene, refined, threads, keep_triangulation);
+  }
+  for (size_t o = 0; o < n; ++o) how[o].refined = refined[o];
+  if (sampling) *sampling = std::move(how);
+  return f;
+}
+
 namespace {
 
 // Frame 0 of the scene, its errors named after the scene file.
-Frame scene_frame_zero(const Scene& scene, const std::string& origin, const SimulationSettings& s) {
+struct FrameZero {
+  Frame frame;
+  std::vector<ObjectSampling> sampling;
+};
+FrameZero scene_frame_zero(const Scene& scene, const std::string& origin,
+                           const SimulationSettings& s) {
   try {
-    return initial_frame(scene, s.threads, remesh_keeps_hierarchy(s.locator));
+    FrameZero zero;
+    zero.frame = initial_frame(scene, s.threads, remesh_keeps_hierarchy(s.locator), &zero.sampling);
+    return zero;
   } catch (const InputError& e) {
     throw InputError(origin + ": the initial mesh: " + e.what());
   }
@@ -178,7 +232,7 @@ void build_first(PointLocator& locator, const SimulationSettings& s, const Frame
 struct Simulation::SceneParts {
   std::unique_ptr<Motion> motion;
   std::unique_ptr<PointLocator> locator;
-  Frame frame;
+  FrameZero zero;
 };
 
 Simulation::Simulation(const Scene& scene, const std::string& origin,
@@ -189,9 +243,10 @@ Simulation::Simulation(const Scene& scene, const std::string& origin,
                  scene, settings) {}
 
 Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSettings& settings)
-    : Simulation(std::move(parts.frame), std::move(parts.motion), std::move(parts.locator),
+    : Simulation(std::move(parts.zero.frame), std::move(parts.motion), std::move(parts.locator),
                  settings.threads,
                  Resampler(scene.resample, scene.spacing, lattice_clearance(scene)), true) {
+  sampling_ = std::move(parts.zero.sampling);
   local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   build_first(*locator_, settings, frame_);
   located_ = &frame_;

@@ -64,10 +64,21 @@ struct FrameMetrics {
   nlohmann::json to_json() const;
 };
 
-// Frame 0: sample the scene, tetrahedralize, label from the solids, repair. keep_triangulation
-// keeps CGAL's triangulation with the mesh, for the `cgal` locator.
-// Throws InputError when the samples do not make a 3D mesh.
-Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = false);
+// How an object's surface was sampled at frame 0.
+struct ObjectSampling {
+  bool refined = false;  // by Delaunay refinement, else by darts
+  std::string why;       // sampling "auto" and refined: why darts would not do, else ""
+};
+
+// Frame 0: sample the scene, tetrahedralize, label from the solids, repair. An object whose
+// sampling is "auto" is sampled by darts, and, where its surface then is not faithful
+// (unfaithful_reason), sampled again by Delaunay refinement, the others as they were; an auto
+// object whose solid's Euler characteristic is unknown (a self-intersecting mesh), whose dart
+// surface could not be checked, is refined from the start. keep_triangulation keeps CGAL's
+// triangulation with the mesh, for the `cgal` locator. With `sampling`, how each object was
+// sampled. Throws InputError when the samples do not make a 3D mesh.
+Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = false,
+                    std::vector<ObjectSampling>* sampling = nullptr);
 
 // How a simulation steps, beyond what its scene says.
 struct SimulationSettings {
@@ -115,6 +126,9 @@ class Simulation {
 
   const Frame& frame() const { return frame_; }
   int index() const { return index_; }
+  // How each object of the scene was sampled at frame 0 (empty for a simulation from parts
+  // or a checkpoint).
+  const std::vector<ObjectSampling>& initial_sampling() const { return sampling_; }
   // The current frame's material surfaces (extracted when it became current).
   const std::vector<MaterialSurface>& surfaces() const { return surfaces_; }
   // #V where each point of the current frame was in the previous one (frame 0: itself).
@@ -176,6 +190,7 @@ class Simulation {
   uint64_t next_id_ = 0;
   std::vector<MaterialSurface> surfaces_;
   std::vector<Vec3> previous_;
+  std::vector<ObjectSampling> sampling_;
 };
 
 }  // namespace ddmesh

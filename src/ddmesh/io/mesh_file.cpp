@@ -9,7 +9,9 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <tuple>
 
 namespace ddmesh {
 
@@ -293,6 +295,28 @@ std::string read_polygon_soup(const std::string& path, PolygonSoup& soup) {
   soup.points.clear();
   for (const auto& p : points) soup.points.push_back({p.x(), p.y(), p.z()});
   return diagnose_soup(soup);
+}
+
+size_t merge_coincident_points(PolygonSoup& soup) {
+  std::map<std::tuple<double, double, double>, size_t> first;
+  std::vector<size_t> to(soup.points.size());
+  size_t merged = 0;
+  for (size_t v = 0; v < soup.points.size(); ++v) {
+    const Vec3 p = soup.points[v];
+    const auto [it, inserted] = first.emplace(std::tuple{p.x, p.y, p.z}, v);
+    to[v] = it->second;
+    merged += !inserted;
+  }
+  std::vector<std::vector<size_t>> polygons;
+  for (const auto& polygon : soup.polygons) {
+    std::vector<size_t> q;
+    for (size_t v : polygon)
+      if (q.empty() || q.back() != to[v]) q.push_back(to[v]);
+    while (q.size() > 1 && q.back() == q.front()) q.pop_back();
+    if (q.size() >= 3) polygons.push_back(std::move(q));
+  }
+  soup.polygons = std::move(polygons);
+  return merged;
 }
 
 }  // namespace ddmesh

@@ -25,4 +25,10 @@ struct PolygonSoup {
 // them (see mesh_file.cpp). Never throws for a bad file.
 std::string read_polygon_soup(const std::string& path, PolygonSoup& soup);
 
+// The soup with coincident points (equal coordinates) made one, the first of them (as STL
+// files, and OBJ files split at texture seams, repeat them), a polygon's repeated consecutive
+// indices made one, and polygons left with fewer than 3 vertices dropped. Returns how many
+// points were merged away; unreferenced points are kept.
+size_t merge_coincident_points(PolygonSoup& soup);
+
 }  // namespace ddmesh

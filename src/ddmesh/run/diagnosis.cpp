@@ -1,44 +1,8 @@
 #include "ddmesh/run/diagnosis.hpp"
 
-#include <cstdio>
+#include "ddmesh/shapes/faithfulness.hpp"
 
 namespace ddmesh {
-
-std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& f,
-                                     const std::vector<MaterialSurface>& surfaces,
-                                     const std::map<Label, MaterialStats>& stats, size_t object) {
-  const Label material = scene.objects[object].material;
-  for (size_t o = 0; o < scene.objects.size(); ++o)
-    if (o != object && scene.objects[o].material == material) return {};
-  const Solid& solid = *scene.objects[object].solid;
-  const auto st = stats.find(material);
-  if (st != stats.end() && st->second.closed &&
-      st->second.euler_characteristic ==
-          solid.euler_characteristic().value_or(st->second.euler_characteristic))
-    return {};  // faithful
-  std::vector<uint8_t> on_surface(f.points.size(), 0);
-  for (const MaterialSurface& s : surfaces)
-    if (s.material == material)
-      for (uint32_t v : s.vertices) on_surface[v] = 1;
-  // A sample is buried, and rightly off the surface, when the solid is on all six sides of
-  // it (a face of a self-intersecting mesh inside another part of it).
-  const double e = 0.25 * scene.spacing;
-  auto buried = [&](Vec3 p) {
-    for (int a = 0; a < 3; ++a)
-      for (double s : {-e, e}) {
-        Vec3 q = p;
-        q[a] += s;
-        if (solid.signed_distance(q) >= 0) return false;
-      }
-    return true;
-  };
-  std::vector<Vec3> lost;
-  for (size_t v = 0; v < f.points.size(); ++v)
-    if (f.points.object[v] == int32_t(object) && (f.points.flags[v] & ~kRefined) == 0 &&
-        !on_surface[v] && !buried(f.points.positions[v]))
-      lost.push_back(f.points.positions[v]);
-  return lost;
-}
 
 namespace {
 
@@ -53,19 +17,13 @@ int only_object(const Scene& scene, Label material) {
   return only;
 }
 
-std::string point_text(Vec3 p) {
-  char text[100];
-  std::snprintf(text, sizeof text, "(%.4g, %.4g, %.4g)", p.x, p.y, p.z);
-  return text;
-}
-
 }  // namespace
 
 std::vector<std::string> initial_frame_warnings(const Scene& scene, const Frame& frame,
                                                 const std::vector<MaterialSurface>& surfaces,
                                                 const std::map<Label, MaterialStats>& stats) {
-  bool darts = false;  // some object sampled by darts: refinement is the way out
-  for (const auto& o : scene.objects) darts = darts || !o.delaunay_refinement;
+  bool darts = false;  // some object sampled by darts alone: refinement is the way out
+  for (const auto& o : scene.objects) darts = darts || o.sampling == Sampling::kBlueNoise;
   const std::string too_thin =
       "; a part may be too thin for spacing " + std::to_string(scene.spacing) +
       (darts ? " (\"sampling\": \"delaunay_refinement\" samples an object where it is thin)" : "");

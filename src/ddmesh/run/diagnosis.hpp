@@ -12,15 +12,6 @@
 
 namespace ddmesh {
 
-// The samples of object `object` that are not on its material's labeled surface, when that
-// surface is not faithful (not closed, or not the object's Euler characteristic) and the
-// object is its material's only one, leaving out samples with the solid on all sides (on a
-// face of a self-intersecting mesh inside another part of it): where a part too thin for the
-// spacing broke. Empty otherwise.
-std::vector<Vec3> unfaithful_samples(const Scene& scene, const Frame& frame,
-                                     const std::vector<MaterialSurface>& surfaces,
-                                     const std::map<Label, MaterialStats>& stats, size_t object);
-
 // One line for each material whose frame-0 surface is not faithful to its objects: not
 // closed (with where), of another Euler characteristic than its only object's (with a sample
 // the broken part left off), or pinched at vertices; each says what to change.

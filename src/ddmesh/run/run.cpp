@@ -168,10 +168,31 @@ void Run::frame_zero(const RunHooks& hooks) {
   m0.timings.surface =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
   m0.identity_drift = sim_->identity_drift();
-  // An object too thin for the spacing comes out broken: say where, never silently.
-  nlohmann::json warnings = nlohmann::json::array();
+  // How each object was sampled; an auto object refined says why.
+  nlohmann::json sampling = nlohmann::json::array();
+  const auto& how = sim_->initial_sampling();
+  for (size_t o = 0; o < how.size(); ++o) {
+    nlohmann::json j = {{"object", o},
+                        {"sampling", how[o].refined ? "delaunay_refinement" : "blue_noise"}};
+    if (!how[o].why.empty()) {
+      j["why"] = how[o].why;
+      std::fprintf(stderr,
+                   "ddmesh: objects[%zu] (material %d) sampled by Delaunay refinement: %s\n", o,
+                   int(scene_.objects[o].material), how[o].why.c_str());
+    }
+    sampling.push_back(j);
+  }
+  run_["sampling"] = sampling;
+  // What is wrong with the objects' meshes that ddmesh accepts, and an object too thin for the
+  // spacing that comes out broken: say where, never silently.
+  std::vector<std::string> lines;
+  for (const auto& o : scene_.objects)
+    lines.insert(lines.end(), o.warnings.begin(), o.warnings.end());
   for (const std::string& w :
-       initial_frame_warnings(scene_, sim_->frame(), sim_->surfaces(), m0.materials)) {
+       initial_frame_warnings(scene_, sim_->frame(), sim_->surfaces(), m0.materials))
+    lines.push_back(w);
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const std::string& w : lines) {
     std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
     warnings.push_back(w);
   }

@@ -1,6 +1,5 @@
 #include "ddmesh/shapes/mesh_solid.hpp"
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -12,18 +11,20 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
-#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
 #include <array>
 #include <boost/iterator/function_output_iterator.hpp>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
+#include <tuple>
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/mesh_file.hpp"
+#include "ddmesh/shapes/winding_number.hpp"
 
 namespace ddmesh {
 
@@ -32,8 +33,6 @@ namespace {
 namespace PMP = CGAL::Polygon_mesh_processing;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<K::Point_3>;
-using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 using Triangles = std::vector<K::Triangle_3>;
 using TriangleTree = CGAL::AABB_tree<
     CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
@@ -41,10 +40,14 @@ using TriangleTree = CGAL::AABB_tree<
 Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 K::Point_3 point(Vec3 p) { return {p.x, p.y, p.z}; }
 
-// What is wrong with how the polygons share edges, or "": an edge used once is a boundary
-// (open), more than twice non-manifold; sets r.closed and r.manifold.
-std::string check_closed_and_manifold(const std::vector<std::vector<size_t>>& polygons,
-                                      MeshReport& r) {
+// How the polygons share edges: `open` names an edge used by one face (a hole), `nonmanifold`
+// an edge shared by more than two faces, or a vertex joining separate fans, or faces oriented
+// inconsistently; each "" when there is none. Sets r.closed and r.manifold.
+struct Topology {
+  std::string open, nonmanifold;
+};
+Topology check_closed_and_manifold(const std::vector<std::vector<size_t>>& polygons,
+                                   MeshReport& r) {
   std::map<std::pair<size_t, size_t>, std::pair<int, size_t>> uses;  // edge -> (count, a face)
   for (size_t f = 0; f < polygons.size(); ++f)
     for (size_t k = 0; k < polygons[f].size(); ++k) {
@@ -54,72 +57,59 @@ std::string check_closed_and_manifold(const std::vector<std::vector<size_t>>& po
       ++u.first;
       u.second = f;
     }
-  r.closed = true;
-  r.manifold = true;
-  std::string open_edge, nonmanifold_edge;
+  Topology t;
   for (const auto& [e, u] : uses) {
     const std::string name = "edge (" + std::to_string(e.first) + ", " + std::to_string(e.second) +
                              ") of face " + std::to_string(u.second);
-    if (u.first == 1 && r.closed) {
-      r.closed = false;
-      open_edge = name;
-    }
-    if (u.first > 2 && r.manifold) {
-      r.manifold = false;
-      nonmanifold_edge = name + " is shared by " + std::to_string(u.first) + " faces";
-    }
+    if (u.first == 1 && t.open.empty()) t.open = name;
+    if (u.first > 2 && t.nonmanifold.empty())
+      t.nonmanifold = name + " is shared by " + std::to_string(u.first) + " faces";
   }
-  if (r.manifold && !PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
-    r.manifold = false;
-    nonmanifold_edge =
-        "a vertex joins separate fans of faces, or faces are oriented inconsistently";
-  }
-  if (!r.manifold) return "not manifold: " + nonmanifold_edge;
-  if (!r.closed) return "not closed: " + open_edge + " has no neighbor";
+  if (t.nonmanifold.empty() && !PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    t.nonmanifold = "a vertex joins separate fans of faces, or faces are oriented inconsistently";
+  r.closed = t.open.empty();
+  r.manifold = t.nonmanifold.empty();
+  return t;
+}
+
+// What the strict rules refuse in the topology (the first of non-manifold, then open), or "".
+std::string strict_problem(const Topology& t) {
+  if (!t.nonmanifold.empty()) return "not manifold: " + t.nonmanifold;
+  if (!t.open.empty()) return "not closed: " + t.open + " has no neighbor";
   return "";
 }
 
-// The soup, a closed manifold polygon mesh, as a triangle mesh (polygons triangulated).
-Mesh triangulated_mesh(const PolygonSoup& soup) {
+// The soup as a triangle mesh, into `mesh`: polygons triangulated; a soup that is not a
+// polygon mesh first oriented consistently where it can be (CGAL's orient_polygon_soup, which
+// duplicates points where the soup is not a manifold). Returns "" or what went wrong.
+std::string triangulated_mesh(const PolygonSoup& soup, Mesh& mesh) {
   std::vector<K::Point_3> points;
   for (const Vec3& p : soup.points) points.push_back(point(p));
-  Mesh mesh;
-  PMP::polygon_soup_to_polygon_mesh(points, soup.polygons, mesh);
+  std::vector<std::vector<size_t>> polygons = soup.polygons;
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) PMP::orient_polygon_soup(points, polygons);
+  mesh.clear();
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
   PMP::triangulate_faces(mesh);
-  return mesh;
+  if (!CGAL::is_triangle_mesh(mesh)) return "a polygon cannot be triangulated";
+  return "";
 }
 
-// Sets r.components and r.genus (components - chi / 2) of a closed triangle mesh.
-void measure_topology(Mesh& mesh, MeshReport& r) {
+// Sets r.components of a triangle mesh and each face's component in `component`.
+void measure_components(Mesh& mesh, MeshReport& r, std::vector<size_t>& component) {
   auto property = mesh.add_property_map<Mesh::Face_index, std::size_t>("f:component", 0).first;
   r.components = PMP::connected_components(mesh, property);
+  component.clear();
+  for (auto f : mesh.faces()) component.push_back(property[f]);
   mesh.remove_property_map(property);
-  const int64_t chi = int64_t(mesh.number_of_vertices()) - int64_t(mesh.number_of_edges()) +
-                      int64_t(mesh.number_of_faces());
-  r.genus = int64_t(r.components) - chi / 2;
 }
 
-// Turns the mesh outward if it faces inward; sets r.volume (then >= 0), r.area, r.lo, r.hi.
-void orient_outward_and_measure(Mesh& mesh, MeshReport& r) {
-  r.volume = PMP::volume(mesh);
-  if (r.volume < 0) {
-    PMP::reverse_face_orientations(mesh);
-    r.volume = -r.volume;
-  }
-  r.area = PMP::area(mesh);
-  r.lo = r.hi = vec(mesh.point(*mesh.vertices().begin()));
-  for (auto v : mesh.vertices()) {
-    r.lo = min(r.lo, vec(mesh.point(v)));
-    r.hi = max(r.hi, vec(mesh.point(v)));
-  }
-}
-
-// The edges (end points) of a closed triangle mesh whose faces' normals make an angle of more
-// than kSharpAngleDeg.
+// The edges (end points) of a triangle mesh shared by two faces whose normals make an angle of
+// more than kSharpAngleDeg.
 std::vector<std::pair<Vec3, Vec3>> sharp_edges(const Mesh& mesh) {
   const double cos_sharp = std::cos(kSharpAngleDeg * std::numbers::pi / 180);
   std::vector<std::pair<Vec3, Vec3>> sharp;
   for (auto e : mesh.edges()) {
+    if (mesh.is_border(e)) continue;
     const auto h = mesh.halfedge(e);
     const K::Vector_3 n1 = PMP::compute_face_normal(mesh.face(h), mesh);
     const K::Vector_3 n2 = PMP::compute_face_normal(mesh.face(mesh.opposite(h)), mesh);
@@ -129,39 +119,201 @@ std::vector<std::pair<Vec3, Vec3>> sharp_edges(const Mesh& mesh) {
   return sharp;
 }
 
-// Reads the file and checks it (the report), building the outward oriented triangle mesh in
-// `out` when it is acceptable.
-MeshReport read_and_check(const std::string& path, Mesh* out, bool allow_self_intersections) {
+using IndexTriangle = std::array<uint32_t, 3>;
+
+// Six times the signed volume of the closed chain of the triangles and caps (about o).
+double six_volume(const std::vector<Vec3>& points, const std::vector<IndexTriangle>& triangles,
+                  const std::vector<std::vector<Triangle>>& caps, Vec3 o) {
+  double v = 0;
+  for (const auto& [a, b, c] : triangles)
+    v += dot(points[a] - o, cross(points[b] - o, points[c] - o));
+  for (const auto& cap : caps)
+    for (const auto& [a, b, c] : cap) v += dot(a - o, cross(b - o, c - o));
+  return v;
+}
+
+// What the solid is made of: the oriented faces, the caps of their holes, the sharp edges.
+struct MeshParts {
+  std::vector<Triangle> faces;
+  std::vector<std::vector<Triangle>> caps;
+  std::vector<std::pair<Vec3, Vec3>> sharp;
+};
+
+std::string point_text(Vec3 p) {
+  char text[100];
+  std::snprintf(text, sizeof text, "(%.4g, %.4g, %.4g)", p.x, p.y, p.z);
+  return text;
+}
+
+std::string percent(double share) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g%%", 100 * share);
+  return text;
+}
+
+// Sets r.ambiguous_share, and in `where` the centroid of the ambiguous grid points, if any: the
+// winding number at the centers of a 40^3 grid over the bounding box. Returns the share of
+// grid points inside (w > 1/2).
+double measure_ambiguity(const WindingNumber& w, MeshReport& r, Vec3& where) {
+  constexpr int n = 40;
+  size_t inside = 0, ambiguous = 0;
+  Vec3 sum;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Vec3 t{(i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n};
+        const Vec3 p{r.lo.x + t.x * (r.hi.x - r.lo.x), r.lo.y + t.y * (r.hi.y - r.lo.y),
+                     r.lo.z + t.z * (r.hi.z - r.lo.z)};
+        const double value = w(p);
+        inside += value > 0.5;
+        if (value >= 0.3 && value <= 0.7) ++ambiguous, sum += p;
+      }
+  r.ambiguous_share = inside ? double(ambiguous) / double(inside) : 0.0;
+  if (ambiguous) where = sum / double(ambiguous);
+  return double(inside) / (n * n * n);
+}
+
+// Reads the file and checks it (the report); with `out`, builds what the solid is made of when
+// the mesh is acceptable. `fit` scales the mesh first (make_mesh_solid).
+MeshReport read_and_check(const std::string& path, const MeshRules& rules,
+                          std::optional<double> fit, MeshParts* out) {
   MeshReport r;
   auto fail = [&](const std::string& why) {
     r.problem = path + ": " + why;
+    r.warnings.clear();
     return r;
   };
   PolygonSoup soup;
   if (const std::string why = read_polygon_soup(path, soup); !why.empty()) return fail(why);
-  const std::string topology = check_closed_and_manifold(soup.polygons, r);
   r.vertices = soup.points.size();
-  if (!topology.empty()) return fail(topology);
-  Mesh mesh = triangulated_mesh(soup);
+  if (fit) {
+    Vec3 lo = soup.points[soup.polygons[0][0]], hi = lo;
+    for (const auto& polygon : soup.polygons)
+      for (size_t v : polygon) lo = min(lo, soup.points[v]), hi = max(hi, soup.points[v]);
+    const Vec3 center = 0.5 * (lo + hi), size = hi - lo;
+    const double s = *fit / std::max({size.x, size.y, size.z});
+    for (Vec3& p : soup.points) p = s * (p - center);
+  }
+  // Strict: the soup as it is must be a closed manifold. Else defects are warnings.
+  Topology topology = check_closed_and_manifold(soup.polygons, r);
+  if (rules.strict && !strict_problem(topology).empty()) return fail(strict_problem(topology));
+  // Not closed as it is: its points may repeat (as STL files, and OBJ files split at texture
+  // seams, repeat them); coincident points are then made one.
+  const size_t merged = r.closed ? 0 : merge_coincident_points(soup);
+  if (soup.polygons.empty()) return fail("the mesh is empty (every face is degenerate)");
+  if (merged) topology = check_closed_and_manifold(soup.polygons, r);
+  Mesh mesh;
+  if (const std::string why = triangulated_mesh(soup, mesh); !why.empty()) return fail(why);
   r.faces = mesh.number_of_faces();
   std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
   PMP::self_intersections(mesh, std::back_inserter(pairs));
   r.self_intersections = pairs.size();
-  measure_topology(mesh, r);
-  orient_outward_and_measure(mesh, r);
-  r.sharp_edges = sharp_edges(mesh).size();
-  if (r.self_intersections && !allow_self_intersections)
+  std::vector<size_t> component;
+  measure_components(mesh, r, component);
+  for (const auto& [f, g] : pairs) r.overlaps += component[f] != component[g];
+  if (r.self_intersections && rules.strict && !rules.allow_self_intersections)
     return fail("self-intersecting: faces " + std::to_string(size_t(pairs[0].first)) + " and " +
                 std::to_string(size_t(pairs[0].second)) + " intersect (" +
                 std::to_string(pairs.size()) + " pairs in all)");
+  const bool sound = r.closed && r.manifold && pairs.empty();
+  if (sound) PMP::orient_to_bound_a_volume(mesh);
+  std::vector<std::pair<Vec3, Vec3>> sharp = sharp_edges(mesh);
+  r.sharp_edges = sharp.size();
+
+  // The faces over the soup's points (the mesh's duplicates of a point are that point).
+  std::map<std::tuple<double, double, double>, uint32_t> index;
+  std::vector<Vec3> points;
+  std::vector<uint32_t> vertex_index(mesh.number_of_vertices());
+  for (auto v : mesh.vertices()) {
+    const Vec3 p = vec(mesh.point(v));
+    const auto [it, inserted] = index.emplace(std::tuple{p.x, p.y, p.z}, uint32_t(points.size()));
+    if (inserted) points.push_back(p);
+    vertex_index[size_t(v)] = it->second;
+  }
+  std::vector<IndexTriangle> triangles;
+  for (auto f : mesh.faces()) {
+    const auto h = mesh.halfedge(f);
+    triangles.push_back({vertex_index[size_t(mesh.source(h))], vertex_index[size_t(mesh.target(h))],
+                         vertex_index[size_t(mesh.target(mesh.next(h)))]});
+  }
+  r.lo = r.hi = points[0];
+  for (const Vec3& p : points) r.lo = min(r.lo, p), r.hi = max(r.hi, p);
+  const Vec3 middle = 0.5 * (r.lo + r.hi);
+  if (!sound) {
+    // Each component outward by the sign of its volume, its holes closed by their caps.
+    std::vector<std::vector<IndexTriangle>> parts(r.components);
+    for (size_t f = 0; f < triangles.size(); ++f) parts[component[f]].push_back(triangles[f]);
+    std::vector<uint8_t> flip(r.components);
+    for (size_t c = 0; c < parts.size(); ++c)
+      flip[c] = six_volume(points, parts[c], hole_caps(points, parts[c]), middle) < 0;
+    for (size_t f = 0; f < triangles.size(); ++f)
+      if (flip[component[f]]) std::swap(triangles[f][1], triangles[f][2]);
+  }
+  const std::vector<std::vector<Triangle>> caps = hole_caps(points, triangles);
+  r.holes = caps.size();
+  for (const auto& cap : caps) r.boundary_edges += cap.size();
+  r.volume = six_volume(points, triangles, caps, middle) / 6;
+  for (const auto& [a, b, c] : triangles)
+    r.area += 0.5 * norm(cross(points[b] - points[a], points[c] - points[a]));
+  // The genus of the surface with its holes closed: each cap a disk (chi 1) on its loop.
+  if (r.manifold) {
+    const int64_t chi = int64_t(mesh.number_of_vertices()) - int64_t(mesh.number_of_edges()) +
+                        int64_t(mesh.number_of_faces()) + int64_t(caps.size());
+    r.genus_known = true;
+    r.genus = int64_t(r.components) - chi / 2;
+  }
+
+  std::vector<Triangle> faces;
+  for (const auto& [a, b, c] : triangles) faces.push_back({points[a], points[b], points[c]});
+  if (!caps.empty()) {
+    const WindingNumber w(faces, caps);
+    Vec3 where = caps[0][0][0];  // the first cap's apex
+    const double inside = measure_ambiguity(w, r, where);
+    const std::string hole = "not closed: " + topology.open + " has no neighbor (" +
+                             std::to_string(r.boundary_edges) + " boundary edges in " +
+                             std::to_string(r.holes) + (r.holes == 1 ? " hole)" : " holes)");
+    if (inside == 0) return fail(hole + ", and its winding number exceeds 1/2 nowhere");
+    if (r.ambiguous_share > kMaxAmbiguousShare)
+      return fail(hole +
+                  ", and a hole is too large for its winding number to tell inside from "
+                  "outside: " +
+                  percent(r.ambiguous_share) +
+                  " of the solid has a winding number between 0.3 and 0.7 (ddmesh accepts "
+                  "at most " +
+                  percent(kMaxAmbiguousShare) + "), around " + point_text(where));
+    r.warnings.push_back(hole + "; inside is where its winding number exceeds 1/2, which leaves " +
+                         percent(r.ambiguous_share) + " of the solid between 0.3 and 0.7, around " +
+                         point_text(where));
+  }
   if (!(r.volume > 0)) return fail("encloses no volume");
-  if (out) *out = std::move(mesh);
+  if (!r.manifold)
+    r.warnings.push_back("not manifold: " + topology.nonmanifold +
+                         "; inside is where its winding number exceeds 1/2");
+  if (r.self_intersections) {
+    const auto& [f, g] = pairs[0];
+    const std::string first = "faces " + std::to_string(size_t(f)) + " and " +
+                              std::to_string(size_t(g)) + " intersect (" +
+                              std::to_string(pairs.size()) + " pairs in all";
+    if (r.overlaps == r.self_intersections)
+      r.warnings.push_back("overlapping parts: " + first + ", between " +
+                           std::to_string(r.components) +
+                           " components); the solid is their union, where the winding number "
+                           "exceeds 1/2");
+    else
+      r.warnings.push_back("self-intersecting: " + first +
+                           "); the solid is where its winding number exceeds 1/2, the union of "
+                           "its parts");
+  }
+  if (merged)
+    r.warnings.push_back(std::to_string(merged) +
+                         " vertices repeat the coordinates of another, and are taken as it");
+  if (out) *out = {std::move(faces), caps, std::move(sharp)};
   return r;
 }
 
-// Sign of the orientation of the projections on the yz plane of u, v and p displaced by the
-// symbolic perturbation below, 0 only when u and v project to the same point.
-int perturbed_orientation_yz(const K::Point_3& u, const K::Point_3& v, const K::Point_3& p) {
+// The reference crossing test below: winding_number.hpp's ray_crossing on CGAL's points with
+// CGAL's filtered predicates alone.
+int reference_orientation_yz(const K::Point_3& u, const K::Point_3& v, const K::Point_3& p) {
   const int o = CGAL::orientation(K::Point_2(u.y(), u.z()), K::Point_2(v.y(), v.z()),
                                   K::Point_2(p.y(), p.z()));
   if (o != 0) return o;
@@ -170,28 +322,18 @@ int perturbed_orientation_yz(const K::Point_3& u, const K::Point_3& v, const K::
   if (u.y() != v.y()) return v.y() > u.y() ? 1 : -1;
   return 0;
 }
-
-// The signed crossing of the ray from p along +x with the triangle (a, b, c), all under the
-// symbolic perturbation below: sign of the x component of the triangle's normal
-// (b - a) x (c - a) when the ray crosses it (+1 where it leaves through an outward face),
-// else 0.
-int ray_crossing(const K::Point_3& a, const K::Point_3& b, const K::Point_3& c,
-                 const K::Point_3& p) {
-  const int s = perturbed_orientation_yz(a, b, p);  // the x component's sign when p is inside
-  if (s == 0 || perturbed_orientation_yz(b, c, p) != s || perturbed_orientation_yz(c, a, p) != s)
+int reference_crossing(const K::Point_3& a, const K::Point_3& b, const K::Point_3& c,
+                       const K::Point_3& p) {
+  const int s = reference_orientation_yz(a, b, p);
+  if (s == 0 || reference_orientation_yz(b, c, p) != s || reference_orientation_yz(c, a, p) != s)
     return 0;
-  // The plane is ahead of p along +x when orientation(a, b, c, p) = -s; a p on the plane,
-  // displaced by e along x, is beyond it.
   return int(CGAL::orientation(a, b, c, p)) == -s ? s : 0;
 }
 
 // The winding number of a closed triangle mesh around a point, decided exactly: the signed
-// crossings of the ray from the point along +x, each by exact orientation signs (CGAL's
-// filtered predicates). Simulation of Simplicity (Edelsbrunner and Muecke 1990) applied to the
-// query point alone decides the degenerate cases: the point stands for p + (e, e^2, e^3),
-// e -> 0+, which lies on the plane of no face of non-zero area (a point on the surface is
-// decided as that displaced point), and whose ray meets no edge or vertex, so that each
-// crossing is one face's (a face of zero area is crossed by no ray).
+// crossings of the ray from the point along +x (reference_crossing), the triangles the ray
+// meets found by CGAL's AABB tree. The crossing test of self-intersecting meshes before
+// WindingNumber, kept as the reference that tests and benchmarks compare it with.
 class ExactWindingNumber {
  public:
   explicit ExactWindingNumber(Triangles triangles) : triangles_(std::move(triangles)) {
@@ -206,7 +348,7 @@ class ExactWindingNumber {
     // The tree's exact ray tests find every triangle that the closed ray from p meets, a
     // superset of those the displaced ray crosses.
     auto add = [&](Triangles::const_iterator t) {
-      winding += ray_crossing(t->vertex(0), t->vertex(1), t->vertex(2), p);
+      winding += reference_crossing(t->vertex(0), t->vertex(1), t->vertex(2), p);
     };
     tree_.all_intersected_primitives(K::Ray_3(p, K::Vector_3(1, 0, 0)),
                                      boost::make_function_output_iterator(add));
@@ -218,45 +360,35 @@ class ExactWindingNumber {
   TriangleTree tree_;
 };
 
-Triangles triangles_of(const Mesh& mesh) {
-  Triangles triangles;
-  for (auto f : mesh.faces()) {
-    const auto h = mesh.halfedge(f);
-    triangles.emplace_back(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
-                           mesh.point(mesh.target(mesh.next(h))));
-  }
-  return triangles;
-}
+double triangle_area(const Triangle& t) { return 0.5 * norm(cross(t[1] - t[0], t[2] - t[0])); }
 
 class MeshSolid final : public Solid {
  public:
-  MeshSolid(Mesh mesh, const MeshReport& report, Transform t)
+  MeshSolid(MeshParts parts, const MeshReport& report, Transform t)
       : Solid(t),
-        mesh_(std::move(mesh)),
+        winding_(parts.faces, parts.caps),
         volume_(report.volume),
         area_(report.area),
-        euler_(2 * (int64_t(report.components) - report.genus)),
-        sharp_(sharp_edges(mesh_)) {
-    tree_.insert(faces(mesh_).first, faces(mesh_).second, mesh_);
-    tree_.accelerate_distance_queries();
-    side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(tree_);
-    if (report.self_intersections > 0)
-      winding_number_ = std::make_unique<ExactWindingNumber>(triangles_of(mesh_));
-    for (auto v : mesh_.vertices()) e_ = max(e_, max(vec(mesh_.point(v)), -vec(mesh_.point(v))));
-    for (auto f : mesh_.faces()) {
-      const auto h = mesh_.halfedge(f);
-      const K::Triangle_3 tri(mesh_.point(mesh_.source(h)), mesh_.point(mesh_.target(h)),
-                              mesh_.point(mesh_.target(mesh_.next(h))));
-      triangles_.push_back(f);
-      cumulative_.push_back((cumulative_.empty() ? 0.0 : cumulative_.back()) +
-                            std::sqrt(tri.squared_area()));
+        sharp_(std::move(parts.sharp)),
+        surface_(std::move(parts.faces)) {
+    // A manifold free of self-intersections (its holes closed by their caps) bounds a solid of
+    // its own topology; the union of intersecting parts has a topology the mesh does not tell.
+    if (report.genus_known && report.self_intersections == 0)
+      euler_ = 2 * (int64_t(report.components) - report.genus);
+    for (const auto& cap : parts.caps) surface_.insert(surface_.end(), cap.begin(), cap.end());
+    for (const Triangle& s : surface_) {
+      triangles_.emplace_back(point(s[0]), point(s[1]), point(s[2]));
+      for (const Vec3& v : s) e_ = max(e_, max(v, -v));
+      cumulative_.push_back((cumulative_.empty() ? 0.0 : cumulative_.back()) + triangle_area(s));
     }
+    tree_.insert(triangles_.cbegin(), triangles_.cend());
+    tree_.accelerate_distance_queries();
   }
+  MeshSolid(const MeshSolid&) = delete;  // the tree points into triangles_
+  MeshSolid& operator=(const MeshSolid&) = delete;
+
   bool smooth() const override { return sharp_.empty(); }
-  std::optional<int64_t> euler_characteristic() const override {
-    if (winding_number_) return std::nullopt;
-    return euler_;
-  }
+  std::optional<int64_t> euler_characteristic() const override { return euler_; }
   std::vector<Vec3> feature_points(double spacing) const override {
     std::vector<Vec3> pts;
     const double s = spacing / transform_.scale;
@@ -272,24 +404,18 @@ class MeshSolid final : public Solid {
     const double d = std::sqrt(tree_.squared_distance(point(p)));
     return local_contains(p) ? -d : d;
   }
-  // Self-intersecting: inside where the winding number is not 0, so that where two parts
-  // overlap is inside (the parity of crossings, Side_of_triangle_mesh, would call it outside).
-  bool local_contains(Vec3 p) const override {  // without the distance query
-    return winding_number_ ? (*winding_number_)(point(p)) != 0
-                           : (*side_)(point(p)) == CGAL::ON_BOUNDED_SIDE;
-  }
+  // Inside where the generalized winding number exceeds 1/2 (WindingNumber::inside).
+  bool local_contains(Vec3 p) const override { return winding_.inside(p); }
 
   double local_area() const override { return area_; }
   double local_volume() const override { return volume_; }
   Vec3 local_half_extent() const override { return e_; }
+  // A point drawn uniformly by area on the faces and the holes' caps.
   SurfacePoint local_sample(Rng& rng) const override {
     const double pick = rng.uniform(0, cumulative_.back());
     const size_t i = size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) -
                             cumulative_.begin());
-    const auto f = triangles_[std::min(i, triangles_.size() - 1)];
-    const auto h = mesh_.halfedge(f);
-    const Vec3 a = vec(mesh_.point(mesh_.source(h))), b = vec(mesh_.point(mesh_.target(h))),
-               c = vec(mesh_.point(mesh_.target(mesh_.next(h))));
+    const auto& [a, b, c] = surface_[std::min(i, surface_.size() - 1)];
     // Uniform in the triangle: reflect (u, v) beyond the diagonal back inside.
     double u = rng.uniform(), v = rng.uniform();
     if (u + v > 1) u = 1 - u, v = 1 - v;
@@ -298,21 +424,22 @@ class MeshSolid final : public Solid {
   }
 
  private:
-  Mesh mesh_;
-  Tree tree_;
-  std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> side_;
+  WindingNumber winding_;
   double volume_, area_;
-  int64_t euler_;
+  std::optional<int64_t> euler_;
   std::vector<std::pair<Vec3, Vec3>> sharp_;
-  std::unique_ptr<ExactWindingNumber> winding_number_;  // only for a self-intersecting mesh
+  std::vector<Triangle> surface_;  // the faces, then the caps' triangles
+  Triangles triangles_;            // the same, for the distance tree
+  TriangleTree tree_;
   Vec3 e_;
-  std::vector<Mesh::Face_index> triangles_;
-  std::vector<double> cumulative_;  // running sums of the triangles' areas
+  std::vector<double> cumulative_;  // running sums of the surface triangles' areas
 };
 
 }  // namespace
 
-MeshReport check_mesh(const std::string& path) { return read_and_check(path, nullptr, false); }
+MeshReport check_mesh(const std::string& path, const MeshRules& rules) {
+  return read_and_check(path, rules, std::nullopt, nullptr);
+}
 
 std::vector<int> winding_numbers(const std::vector<Vec3>& vertices,
                                  const std::vector<std::array<size_t, 3>>& faces,
@@ -327,21 +454,12 @@ std::vector<int> winding_numbers(const std::vector<Vec3>& vertices,
 }
 
 std::unique_ptr<Solid> make_mesh_solid(const std::string& path, std::optional<double> fit,
-                                       Transform t, bool allow_self_intersections) {
-  Mesh mesh;
-  MeshReport report = read_and_check(path, &mesh, allow_self_intersections);
-  if (!report.acceptable()) throw InputError(report.problem);
-  if (fit) {
-    const Vec3 center = 0.5 * (report.lo + report.hi), size = report.hi - report.lo;
-    const double s = *fit / std::max({size.x, size.y, size.z});
-    for (auto v : mesh.vertices()) {
-      const Vec3 p = s * (vec(mesh.point(v)) - center);
-      mesh.point(v) = K::Point_3(p.x, p.y, p.z);
-    }
-    report.volume *= s * s * s;
-    report.area *= s * s;
-  }
-  return std::make_unique<MeshSolid>(std::move(mesh), report, t);
+                                       Transform t, const MeshRules& rules, MeshReport* report) {
+  MeshParts parts;
+  const MeshReport r = read_and_check(path, rules, fit, &parts);
+  if (report) *report = r;
+  if (!r.acceptable()) throw InputError(r.problem);
+  return std::make_unique<MeshSolid>(std::move(parts), r, t);
 }
 
 }  // namespace ddmesh

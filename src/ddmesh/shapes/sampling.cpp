@@ -18,7 +18,7 @@ constexpr double kTriesPerSample = 40;
 
 }  // namespace
 
-PointSet sample_scene(const Scene& scene) {
+PointSet sample_scene(const Scene& scene, const std::vector<uint8_t>& refined) {
   const double h = scene.spacing;
   PointSet points;
   Rng rng(mix64(scene.seed));
@@ -30,7 +30,7 @@ PointSet sample_scene(const Scene& scene) {
 
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Solid& solid = *scene.objects[o].solid;
-    if (scene.objects[o].delaunay_refinement) {
+    if (refined.at(o)) {
       for (const Vec3& p : delaunay_refinement_points(solid, h, mix64(scene.seed + o)))
         accept(p, int32_t(o), kRefined);
       continue;

@@ -1,6 +1,7 @@
 // ddmesh: the initial mesh: surface samples, an air lattice, labels from the solids.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "ddmesh/mesh.hpp"
@@ -10,13 +11,14 @@ namespace ddmesh {
 
 // Blue-noise samples of every object's surface, at least h = scene.spacing apart (Poisson-
 // disk dart throwing, Cook 1986), after points along sharp edges and at corners (at most h
-// apart along the edges); samples of
+// apart along the edges), or, for the objects whose flag in `refined` (one per object) is set,
+// the vertices of a Delaunay refinement (delaunay_refinement.hpp); samples of
 // curved surfaces are moved along the normal by a seeded 1e-3 h, which breaks the
 // cosphericity that slows Delaunay down. Then a lattice of air points, spacing
 // scene.lattice_spacing * h, over scene.domain_box(), with the points closer than half a lattice
 // spacing to an object, or inside one, left out. The points come spatially_ordered; ids are
 // 0..#V-1 in that order; object is the index of the sampled object, -1 for lattice points.
-PointSet sample_scene(const Scene& scene);
+PointSet sample_scene(const Scene& scene, const std::vector<uint8_t>& refined);
 
 // The points in Morton (Z-curve) order over their bounding box, ids renumbered 0..#V-1: points
 // close in space are close in memory, and so are the cells that delaunay_tetrahedralize

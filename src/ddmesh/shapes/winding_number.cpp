@@ -1,0 +1,286 @@
+#include "ddmesh/shapes/winding_number.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <unordered_map>
+
+#include "ddmesh/geometry.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+constexpr double kFourPi = 4 * std::numbers::pi;
+// Cap clusters: at most this many consecutive triangles.
+constexpr size_t kClusterSize = 32;
+// A cluster whose bound of |w| at p is below this is far: inside() only bounds it.
+constexpr double kFarForInside = 0.05;
+// ... and operator() replaces it by its dipole, an error of at most twice this.
+constexpr double kFarForValue = 5e-5;
+
+// Sign of the orientation of the projections on the yz plane of u, v and p, p displaced by
+// (e^2, e^3) in (y, z) (the symbolic perturbation of ray_crossing), 0 only when u and v
+// project to the same point. Shewchuk's orient2d filter, CGAL's exact predicate behind it.
+int perturbed_orientation_yz(Vec3 u, Vec3 v, Vec3 p) {
+  const double left = (v.y - u.y) * (p.z - u.z), right = (v.z - u.z) * (p.y - u.y);
+  const double det = left - right;
+  const double bound = 3.3306690738754716e-16 * (std::fabs(left) + std::fabs(right));
+  int o = det > bound ? 1 : (det < -bound ? -1 : 0);
+  if (o == 0) {
+    const auto exact =
+        CGAL::orientation(K::Point_2(u.y, u.z), K::Point_2(v.y, v.z), K::Point_2(p.y, p.z));
+    o = exact == CGAL::POSITIVE ? 1 : (exact == CGAL::NEGATIVE ? -1 : 0);
+  }
+  if (o != 0) return o;
+  // det[v - u, q - u] with q = (p.y + e^2, p.z + e^3): its e^2 and e^3 terms, exact in doubles.
+  if (u.z != v.z) return u.z > v.z ? 1 : -1;
+  if (u.y != v.y) return v.y > u.y ? 1 : -1;
+  return 0;
+}
+
+double squared_distance_to_box(Vec3 lo, Vec3 hi, Vec3 p) {
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = std::max({lo[i] - p[i], 0.0, p[i] - hi[i]});
+    d2 += d * d;
+  }
+  return d2;
+}
+
+}  // namespace
+
+double triangle_winding(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
+  const Vec3 A = a - p, B = b - p, C = c - p;
+  // det[A, B, C] = -orientation(a, b, c, p): its exact sign, perturbed on the plane.
+  int s = -orientation_from_differences(A, B, C, a, b, c, p);
+  if (s == 0) s = -detail::perturbation_sign(a, b, c);
+  if (s == 0) return 0;  // a triangle of zero area
+  double det = dot(A, cross(B, C));
+  if (!(det * s > 0)) det = s * DBL_MIN;  // rounding gave the wrong sign, or 0
+  const double la = norm(A), lb = norm(B), lc = norm(C);
+  const double den = la * lb * lc + dot(A, B) * lc + dot(A, C) * lb + dot(B, C) * la;
+  return std::atan2(det, den) / (2 * std::numbers::pi);  // omega / (4 pi), omega = 2 atan2
+}
+
+int ray_crossing(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
+  const int s = perturbed_orientation_yz(a, b, p);  // the x component's sign when p is inside
+  if (s == 0 || perturbed_orientation_yz(b, c, p) != s || perturbed_orientation_yz(c, a, p) != s)
+    return 0;
+  // The plane is ahead of p along +x when orientation(a, b, c, p) = -s; a p on the plane,
+  // displaced by e along x, is beyond it.
+  return orientation(a, b, c, p) == -s ? s : 0;
+}
+
+std::vector<std::vector<Triangle>> hole_caps(
+    const std::vector<Vec3>& points, const std::vector<std::array<uint32_t, 3>>& triangles) {
+  // Net uses of each edge, keyed by (low, high): uses low -> high minus uses high -> low.
+  std::unordered_map<uint64_t, int64_t> net;
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) continue;
+      if (a < b)
+        ++net[uint64_t(a) << 32 | b];
+      else
+        --net[uint64_t(b) << 32 | a];
+    }
+  // The net boundary as directed edges u -> v (the soup's direction), with multiplicity, in
+  // a deterministic order.
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (const auto& [key, n] : net) {
+    const uint32_t lo = uint32_t(key >> 32), hi = uint32_t(key);
+    for (int64_t i = 0; i < std::abs(n); ++i)
+      edges.push_back(n > 0 ? std::pair{lo, hi} : std::pair{hi, lo});
+  }
+  std::sort(edges.begin(), edges.end());
+  if (edges.empty()) return {};
+  // Pieces: the connected components of the boundary's vertices (union-find).
+  std::unordered_map<uint32_t, uint32_t> parent;
+  auto find = [&](uint32_t v) {
+    if (!parent.count(v)) parent[v] = v;
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const auto& [u, v] : edges) {
+    const uint32_t ru = find(u), rv = find(v);
+    if (ru != rv) parent[std::max(ru, rv)] = std::min(ru, rv);
+  }
+  // Each piece's edges in the order of walks along them: from an unused edge, on from its
+  // head by an unused edge leaving it while there is one.
+  std::unordered_map<uint32_t, std::vector<size_t>> leaving;  // vertex -> edges from it
+  for (size_t e = 0; e < edges.size(); ++e) leaving[edges[e].first].push_back(e);
+  std::vector<uint8_t> used(edges.size(), 0);
+  std::vector<uint32_t> roots;
+  std::unordered_map<uint32_t, std::vector<size_t>> walk;  // root -> edges in walk order
+  for (size_t start = 0; start < edges.size(); ++start) {
+    if (used[start]) continue;
+    const uint32_t root = find(edges[start].first);
+    if (!walk.count(root)) roots.push_back(root);
+    auto& order = walk[root];
+    for (size_t e = start; !used[e];) {
+      used[e] = 1;
+      order.push_back(e);
+      const auto& next = leaving[edges[e].second];
+      const auto it = std::find_if(next.begin(), next.end(), [&](size_t f) { return !used[f]; });
+      if (it == next.end()) break;
+      e = *it;
+    }
+  }
+  std::vector<std::vector<Triangle>> caps;
+  for (uint32_t root : roots) {
+    const auto& order = walk[root];
+    std::vector<uint32_t> vertices;
+    for (size_t e : order) vertices.push_back(edges[e].first), vertices.push_back(edges[e].second);
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    Vec3 centroid;
+    for (uint32_t v : vertices) centroid += points[v];
+    centroid = centroid / double(vertices.size());
+    auto& cap = caps.emplace_back();
+    for (size_t e : order)
+      cap.push_back({centroid, points[edges[e].second], points[edges[e].first]});
+  }
+  return caps;
+}
+
+WindingNumber::WindingNumber(const std::vector<Triangle>& triangles,
+                             const std::vector<std::vector<Triangle>>& caps) {
+  auto add = [&](const Triangle& t) {
+    const auto [a, b, c] = t;
+    entries_.push_back({std::min({a.y, b.y, c.y}), std::max({a.y, b.y, c.y}),
+                        std::min({a.z, b.z, c.z}), std::max({a.z, b.z, c.z}),
+                        std::max({a.x, b.x, c.x}), a, b, c});
+  };
+  for (const Triangle& t : triangles) add(t);
+  for (const auto& cap : caps) {
+    for (size_t begin = 0; begin < cap.size(); begin += kClusterSize) {
+      Cluster cl;
+      cl.begin = uint32_t(caps_.size());
+      cl.lo = cl.hi = cap[begin][0];
+      Vec3 weighted;
+      for (size_t i = begin; i < std::min(cap.size(), begin + kClusterSize); ++i) {
+        const auto& [a, b, c] = cap[i];
+        add(cap[i]);
+        caps_.push_back(cap[i]);
+        for (const Vec3& v : cap[i]) cl.lo = min(cl.lo, v), cl.hi = max(cl.hi, v);
+        const Vec3 n = 0.5 * cross(b - a, c - a);
+        cl.area_vector += n;
+        cl.area += norm(n);
+        weighted += (norm(n) / 3) * (a + b + c);
+      }
+      cl.end = uint32_t(caps_.size());
+      cl.centroid = cl.area > 0 ? weighted / cl.area : 0.5 * (cl.lo + cl.hi);
+      clusters_.push_back(cl);
+    }
+  }
+  if (entries_.empty()) return;
+  // The grid over the yz box of every triangle, about one grid cell per triangle.
+  double y1 = entries_[0].y_max, z1 = entries_[0].z_max;
+  y0_ = entries_[0].y_min, z0_ = entries_[0].z_min;
+  for (const Entry& e : entries_) {
+    y0_ = std::min(y0_, e.y_min), y1 = std::max(y1, e.y_max);
+    z0_ = std::min(z0_, e.z_min), z1 = std::max(z1, e.z_max);
+  }
+  const double extent = std::max(y1 - y0_, z1 - z0_);
+  double cell = std::sqrt((y1 - y0_) * (z1 - z0_) / double(entries_.size()));
+  if (!(cell > extent / 4096)) cell = extent > 0 ? extent / 4096 : 1.0;
+  inverse_cell_ = 1 / cell;
+  ny_ = std::max<int64_t>(1, int64_t(std::ceil((y1 - y0_) * inverse_cell_)));
+  nz_ = std::max<int64_t>(1, int64_t(std::ceil((z1 - z0_) * inverse_cell_)));
+  // Cell coordinates are monotone in y and z, so a p in a triangle's closed yz box is in one
+  // of the grid cells the box's corners span.
+  auto cell_of = [&](double v, double v0, int64_t n) {
+    return std::clamp<int64_t>(int64_t((v - v0) * inverse_cell_), 0, n - 1);
+  };
+  cell_start_.assign(size_t(ny_ * nz_ + 1), 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<uint32_t> fill;
+    if (pass == 1) {
+      std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+      cell_entries_.resize(cell_start_.back());
+      fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    }
+    for (uint32_t i = 0; i < entries_.size(); ++i) {
+      const Entry& e = entries_[i];
+      for (int64_t iy = cell_of(e.y_min, y0_, ny_); iy <= cell_of(e.y_max, y0_, ny_); ++iy)
+        for (int64_t iz = cell_of(e.z_min, z0_, nz_); iz <= cell_of(e.z_max, z0_, nz_); ++iz) {
+          const size_t g = size_t(iy * nz_ + iz);
+          if (pass == 0)
+            ++cell_start_[g + 1];
+          else
+            cell_entries_[fill[g]++] = i;
+        }
+    }
+  }
+}
+
+int WindingNumber::crossings(Vec3 p) const {
+  if (entries_.empty()) return 0;
+  const int64_t iy = std::clamp<int64_t>(int64_t((p.y - y0_) * inverse_cell_), 0, ny_ - 1);
+  const int64_t iz = std::clamp<int64_t>(int64_t((p.z - z0_) * inverse_cell_), 0, nz_ - 1);
+  const size_t g = size_t(iy * nz_ + iz);
+  int w = 0;
+  for (uint32_t k = cell_start_[g]; k < cell_start_[g + 1]; ++k) {
+    const Entry& e = entries_[cell_entries_[k]];
+    // Not crossed: behind p, or p + (e, e^2, e^3) outside the triangle's yz box.
+    if (e.x_max < p.x || p.y < e.y_min || p.y >= e.y_max || p.z < e.z_min || p.z >= e.z_max)
+      continue;
+    w += ray_crossing(e.a, e.b, e.c, p);
+  }
+  return w;
+}
+
+double WindingNumber::bound(const Cluster& c, Vec3 p) {
+  const double d2 = squared_distance_to_box(c.lo, c.hi, p);
+  return d2 > 0 ? c.area / (kFourPi * d2) : INFINITY;
+}
+
+double WindingNumber::cluster_winding(const Cluster& c, Vec3 p) const {
+  double w = 0;
+  for (uint32_t i = c.begin; i < c.end; ++i)
+    w += triangle_winding(caps_[i][0], caps_[i][1], caps_[i][2], p);
+  return w;
+}
+
+double WindingNumber::operator()(Vec3 p) const {
+  double w = crossings(p);
+  for (const Cluster& c : clusters_) {
+    if (bound(c, p) < kFarForValue) {
+      const Vec3 r = c.centroid - p;
+      const double d = norm(r);
+      w -= dot(c.area_vector, r) / (kFourPi * d * d * d);  // Barill et al.'s dipole term
+    } else {
+      w -= cluster_winding(c, p);
+    }
+  }
+  return w;
+}
+
+bool WindingNumber::inside(Vec3 p) const {
+  const int k = crossings(p);
+  if (clusters_.empty()) return k >= 1;
+  // w = k - w_C > 1/2 exactly when w_C < k - 1/2.
+  const double target = k - 0.5;
+  double near = 0, slack = 0;
+  for (const Cluster& c : clusters_) {
+    const double b = bound(c, p);
+    if (b < kFarForInside)
+      slack += b;
+    else
+      near += cluster_winding(c, p);
+  }
+  if (near + slack < target) return true;
+  if (near - slack >= target) return false;
+  double all = 0;
+  for (const Cluster& c : clusters_) all += cluster_winding(c, p);
+  return all < target;
+}
+
+}  // namespace ddmesh
