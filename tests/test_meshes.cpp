@@ -1,4 +1,6 @@
-// Triangle-mesh solids: `ddmesh check`, bad meshes refused, a mesh sampled into a closed surface.
+// Triangle-mesh solids: `ddmesh check`, bad meshes refused, a mesh sampled into a closed surface,
+// the generalized winding number against exact crossings and solid angles, meshes from the
+// wild (holes, overlapping parts) and the automatic choice of sampling.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,9 +14,11 @@
 #include <vector>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/io/mesh_file.hpp"
 #include "ddmesh/random.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
+#include "ddmesh/shapes/winding_number.hpp"
 #include "ddmesh/simulation.hpp"
 #include "test_support.hpp"
 
@@ -232,9 +236,10 @@ MaterialStats first_surface(const std::string& path, double h, const nlohmann::j
 }  // namespace
 
 TEST(Meshes, CgalSampleMeshesKeepGenusAndVolumeAtOnePercentSpacing) {
-  // name, Euler characteristic of its surface (2 - 2 genus)
+  // name, Euler characteristic of its surface (2 - 2 genus); the rotor's thin blades break under
+  // darts at this spacing, so the default sampling ("auto") refines it.
   const std::vector<std::pair<std::string, int>> meshes = {
-      {"fandisk", 2}, {"elephant", -4}, {"knot1", 0}, {"anchor", -6}};
+      {"fandisk", 2}, {"elephant", -4}, {"knot1", 0}, {"anchor", -6}, {"rotor", 0}};
   size_t ran = 0;
   for (const auto& [name, euler] : meshes) {
     const std::string path = sample_mesh(name);
@@ -546,4 +551,302 @@ TEST(Meshes, TheOverlapOfASelfIntersectingMeshIsInside) {
     overlap += w[i] == 2;
   }
   EXPECT_EQ(overlap, 2u * 3 * 4);  // x in [0.5, 1), y in [0.25, 1), z in [0, 1)
+}
+
+namespace {
+
+std::vector<Face> faces_of(const std::vector<Tri>& t) {
+  std::vector<Face> f;
+  for (const Tri& x : t) f.push_back({size_t(x[0]), size_t(x[1]), size_t(x[2])});
+  return f;
+}
+
+std::vector<Triangle> triangles_of(const std::vector<Vec3>& v, const std::vector<Face>& f) {
+  std::vector<Triangle> t;
+  for (const Face& x : f) t.push_back({v[x[0]], v[x[1]], v[x[2]]});
+  return t;
+}
+
+// Points on and next to a mesh's vertices, edges and faces: each vertex, points along each
+// edge (its midpoint and at a third) and inside each face, and each of those moved by 1e-15
+// to 1e-3 along the face's normal and along a random direction, either way.
+std::vector<Vec3> points_on_and_near(const std::vector<Vec3>& v, const std::vector<Face>& f,
+                                     Rng& rng) {
+  std::vector<Vec3> q = v;
+  auto direction = [&] {
+    const Vec3 u{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    return u / norm(u);
+  };
+  for (const Face& x : f) {
+    const Vec3 a = v[x[0]], b = v[x[1]], c = v[x[2]];
+    const Vec3 n = cross(b - a, c - a) / norm(cross(b - a, c - a));
+    const double u = rng.uniform(0, 0.5), w = rng.uniform(0, 0.5);
+    for (const Vec3 p :
+         {0.5 * (a + b), a + (b - a) / 3.0, (a + b + c) / 3, a + u * (b - a) + w * (c - a)}) {
+      q.push_back(p);
+      for (double s : {1e-15, 1e-12, 1e-9, 1e-6, 1e-3})
+        for (double sign : {-1.0, 1.0}) {
+          q.push_back(p + sign * s * n);
+          q.push_back(p + sign * s * direction());
+        }
+    }
+    for (double s : {1e-12, 1e-6}) q.push_back(a + s * direction());
+  }
+  return q;
+}
+
+}  // namespace
+
+// The solids' fast winding number of a closed mesh is the exact crossing test (the reference,
+// CGAL's AABB tree and predicates), point for point: on and next to the faces, edges and
+// vertices of a sphere whose vertices lie on the axes and edges in the coordinate planes (the
+// ray along +x runs through them), of the same sphere turned, of the unit cube (the ray in its
+// faces' planes), on grids through their vertices' coordinates, anywhere in their boxes, and
+// on CGAL's self-intersecting cow when data/ has it.
+TEST(WindingNumber, OfAClosedMeshIsTheExactCrossingTestOnAndNearFacesEdgesAndVertices) {
+  std::vector<std::pair<std::string, std::pair<std::vector<Vec3>, std::vector<Face>>>> meshes;
+  {
+    std::vector<Vec3> v;
+    std::vector<Tri> t;
+    icosphere(0.6, 3, v, t);
+    meshes.push_back({"sphere", {v, faces_of(t)}});
+    const Transform turn{{0.01, 0.02, 0.03}, {17, 29, 41}, 1.0};
+    for (Vec3& p : v) p = turn.apply(p);
+    meshes.push_back({"turned sphere", {v, faces_of(t)}});
+    std::vector<Vec3> bv;
+    std::vector<Face> bf;
+    box({0, 0, 0}, {1, 1, 1}, bv, bf);
+    meshes.push_back({"cube", {bv, bf}});
+  }
+  if (const std::string cow = sample_mesh("cow"); !cow.empty()) {
+    PolygonSoup soup;
+    ASSERT_EQ(read_polygon_soup(cow, soup), "");
+    std::vector<Face> f;
+    for (const auto& p : soup.polygons) f.push_back({p[0], p[1], p[2]});
+    meshes.push_back({"cow", {soup.points, f}});
+  }
+  const fs::path d = temp_dir("winding_closed");
+  Rng rng(11);
+  for (const auto& [name, mesh] : meshes) {
+    const auto& [v, f] = mesh;
+    std::vector<Vec3> q = points_on_and_near(v, f, rng);
+    Vec3 lo = v[0], hi = v[0];
+    for (const Vec3& p : v) lo = min(lo, p), hi = max(hi, p);
+    std::vector<double> c;  // coordinates of vertices, and between them
+    for (size_t i = 0; i < v.size() && c.size() < 24; i += 1 + v.size() / 8)
+      for (int a = 0; a < 3; ++a) c.push_back(v[i][a]);
+    c.push_back(0.5 * (lo.x + hi.x));
+    for (double x : c)
+      for (double y : c)
+        for (double z : c) q.push_back({x, y, z});
+    for (int k = 0; k < 5000; ++k)
+      q.push_back({rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)});
+    const std::vector<int> reference = winding_numbers(v, f, q);
+    const WindingNumber w(triangles_of(v, f), {});
+    std::ofstream(d / "mesh.off") << off(v, f);
+    const auto solid = make_mesh_solid((d / "mesh.off").string(), std::nullopt, Transform{});
+    size_t differ = 0, inside = 0;
+    for (size_t i = 0; i < q.size(); ++i) {
+      differ += w.crossings(q[i]) != reference[i];
+      differ += solid->contains(q[i]) != (reference[i] >= 1);
+      inside += reference[i] >= 1;
+    }
+    EXPECT_EQ(differ, 0u) << name << ", of " << q.size() << " points";
+    EXPECT_GT(inside, q.size() / 5) << name;  // the points test both sides
+    EXPECT_LT(inside, 4 * q.size() / 5) << name;
+  }
+}
+
+// With holes, the winding number is the sum of the triangles' solid angles over 4 pi: the caps
+// that close the holes make a closed chain whose crossings are its winding number, and the
+// caps' solid angle is taken off again. A sphere with a 5% hole and a missing triangle,
+// at points anywhere in its box, near the holes too.
+TEST(WindingNumber, OfAMeshWithHolesIsTheSumOfItsSolidAngles) {
+  std::vector<Vec3> v;
+  std::vector<Tri> t;
+  icosphere(0.6, 3, v, t);
+  std::vector<Face> f;
+  for (const Face& x : faces_of(t))
+    if ((v[x[0]].z + v[x[1]].z + v[x[2]].z) / 3 <= 0.9 * 0.6) f.push_back(x);
+  f.erase(f.begin() + 7);
+  std::vector<std::array<uint32_t, 3>> indices;
+  for (const Face& x : f) indices.push_back({uint32_t(x[0]), uint32_t(x[1]), uint32_t(x[2])});
+  const auto caps = hole_caps(v, indices);
+  ASSERT_EQ(caps.size(), 2u);
+  const std::vector<Triangle> triangles = triangles_of(v, f);
+  const WindingNumber w(triangles, caps);
+  EXPECT_FALSE(w.closed());
+  Rng rng(5);
+  size_t inside = 0, compared = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 p =
+        k % 2 ? Vec3{rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7)}
+              : Vec3{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.4, 0.7)};
+    double direct = 0, capped = 0;
+    for (const Triangle& x : triangles) direct += triangle_winding(x[0], x[1], x[2], p);
+    for (const auto& cap : caps)
+      for (const Triangle& x : cap) capped += triangle_winding(x[0], x[1], x[2], p);
+    // Soup and caps are closed: their solid angles add up to their crossings.
+    EXPECT_NEAR(direct + capped, w.crossings(p), 1e-9) << p.x << " " << p.y << " " << p.z;
+    EXPECT_NEAR(w(p), direct, 2e-4) << p.x << " " << p.y << " " << p.z;
+    if (std::fabs(direct - 0.5) > 1e-6) {
+      EXPECT_EQ(w.inside(p), direct > 0.5) << p.x << " " << p.y << " " << p.z << ": " << direct;
+      ++compared;
+      inside += direct > 0.5;
+    }
+  }
+  EXPECT_GT(compared, 3900u);
+  EXPECT_GT(inside, 500u);
+}
+
+namespace {
+
+// Frame 0 of a scene of one mesh object at spacing h (default settings), as `ddmesh run` makes
+// it, with how the object was sampled.
+MaterialStats frame_zero(const std::string& path, double h, std::vector<ObjectSampling>* how) {
+  const Scene s = parse_scene({{"spacing", h},
+                               {"domain_margin", 0.3},
+                               {"objects", {{{"shape", "mesh"}, {"path", path}, {"material", 1}}}}},
+                              path);
+  Simulation sim(initial_frame(s, 2, false, how), make_motion(s, path), make_locator("walk"), 2);
+  return sim.measure().materials.at(1);
+}
+
+}  // namespace
+
+// A closed mesh with one triangle removed, and with a hole of 5% of its area: each accepted with
+// a warning that names the hole, its solid closed across the hole (the surface w = 1/2, here
+// the plane of the hole's rim), sampled by darts into one closed surface of the closed mesh's
+// Euler characteristic and within 1% of its volume (the 5% hole's flat cap takes 0.73% off).
+TEST(Meshes, SmallHolesAreClosedByTheWindingNumberWithAWarning) {
+  const fs::path d = temp_dir("mesh_holes");
+  std::vector<Vec3> v;
+  std::vector<Tri> t;
+  icosphere(0.6, 4, v, t);
+  std::ofstream(d / "closed.off") << off(v, t);
+  std::vector<Tri> one = t, hole;
+  one.erase(one.begin() + 100);
+  std::ofstream(d / "one.off") << off(v, one);
+  for (const Tri& x : t)
+    if ((v[x[0]].z + v[x[1]].z + v[x[2]].z) / 3 <= 0.9 * 0.6) hole.push_back(x);
+  std::ofstream(d / "hole.off") << off(v, hole);
+  const double h = 0.05;
+  std::vector<ObjectSampling> how;
+  const MaterialStats closed = frame_zero((d / "closed.off").string(), h, &how);
+  for (const char* name : {"one", "hole"}) {
+    const std::string path = (d / (std::string(name) + ".off")).string();
+    const MeshReport r = check_mesh(path);
+    ASSERT_TRUE(r.acceptable()) << r.problem;
+    ASSERT_EQ(r.warnings.size(), 1u) << name;
+    EXPECT_NE(r.warnings[0].find("not closed: edge"), std::string::npos) << r.warnings[0];
+    EXPECT_NE(r.warnings[0].find("in 1 hole)"), std::string::npos) << r.warnings[0];
+    EXPECT_EQ(r.holes, 1u);
+    EXPECT_LT(r.ambiguous_share, 0.05) << name;
+    EXPECT_TRUE(r.genus_known);
+    EXPECT_EQ(r.genus, 0);
+    const Result cli = run("check " + path);
+    EXPECT_EQ(cli.code, 0) << cli.output;
+    EXPECT_NE(cli.output.find("warning: not closed"), std::string::npos) << cli.output;
+    const MaterialStats st = frame_zero(path, h, &how);
+    EXPECT_FALSE(how.at(0).refined) << name << ": " << how[0].why;
+    EXPECT_TRUE(st.manifold()) << name;
+    EXPECT_EQ(st.components, 1) << name;
+    EXPECT_EQ(st.euler_characteristic, 2) << name;
+    EXPECT_NEAR(st.volume, closed.volume, 0.01 * closed.volume) << name;
+  }
+  EXPECT_FALSE(check_mesh((d / "hole.off").string(), {.strict = true}).acceptable());
+}
+
+// Half a sphere, no cap: its winding number is near 1/2 in much of the half ball it would
+// bound. Refused, naming the place and the reason, by check and by run (exit 2, no output).
+TEST(Meshes, AHemisphereShellIsRefused) {
+  const fs::path d = temp_dir("mesh_hemisphere");
+  std::vector<Vec3> v;
+  std::vector<Tri> t, half;
+  icosphere(0.6, 3, v, t);
+  for (const Tri& x : t)
+    if (v[x[0]].z + v[x[1]].z + v[x[2]].z <= 0) half.push_back(x);
+  std::ofstream(d / "half.off") << off(v, half);
+  const MeshReport r = check_mesh((d / "half.off").string());
+  EXPECT_FALSE(r.acceptable());
+  EXPECT_GT(r.ambiguous_share, kMaxAmbiguousShare);
+  EXPECT_NE(r.problem.find("a hole is too large for its winding number"), std::string::npos)
+      << r.problem;
+  EXPECT_NE(r.problem.find("around ("), std::string::npos) << r.problem;
+  const Result cli = run("check " + (d / "half.off").string());
+  EXPECT_EQ(cli.code, 2) << cli.output;
+  std::ofstream(d / "scene.json") << R"({"spacing": 0.05, "objects": [{"shape": "mesh",
+    "path": "half.off", "material": 1}]})";
+  const Result r2 = run("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r2.code, 2) << r2.output;
+  EXPECT_NE(r2.output.find("objects[0]: "), std::string::npos) << r2.output;
+  EXPECT_NE(r2.output.find("too large"), std::string::npos) << r2.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+// Two closed cubes in one file that overlap: one solid, the union (1 + 1 - 0.375), its
+// overlapping parts named in a warning; refined, as the union's topology is not the mesh's to
+// tell.
+TEST(Meshes, TwoOverlappingCubesInOneFileAreOneSolidOfTheUnionsVolume) {
+  std::vector<Vec3> v;
+  std::vector<Face> f;
+  box({0, 0, 0}, {1, 1, 1}, v, f);
+  box({0.5, 0.25, 0}, {1.5, 1.25, 1}, v, f);
+  const fs::path d = temp_dir("mesh_two_cubes");
+  std::ofstream(d / "two_cubes.off") << off(v, f);
+  const MeshReport r = check_mesh((d / "two_cubes.off").string());
+  ASSERT_TRUE(r.acceptable()) << r.problem;
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("overlapping parts: faces"), std::string::npos) << r.warnings[0];
+  EXPECT_EQ(r.overlaps, r.self_intersections);
+  std::vector<ObjectSampling> how;
+  const MaterialStats st = frame_zero((d / "two_cubes.off").string(), 0.05, &how);
+  EXPECT_TRUE(how.at(0).refined);
+  EXPECT_NE(how[0].why.find("Euler characteristic is unknown"), std::string::npos) << how[0].why;
+  EXPECT_TRUE(st.manifold());
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.euler_characteristic, 2);
+  EXPECT_NEAR(st.volume, 1.625, 0.01 * 1.625);
+}
+
+// "sampling": "auto" (the default) keeps the darts where their surface is faithful and refines
+// an object they break (a plate 0.03 thick at spacing 0.05), saying so and why on stderr and in
+// run.json; "blue_noise" keeps the darts and warns.
+TEST(Sampling, AutoRefinesAnObjectThatDartsBreakAndSaysWhy) {
+  const fs::path d = temp_dir("auto_sampling");
+  auto scene = [&](const std::string& sampling) {
+    std::ofstream(d / "scene.json")
+        << R"({"spacing": 0.05, "domain_margin": 0.2, "objects": [
+      {"shape": "sphere", "radius": 0.3, "material": 1, "transform": {"translate": [0, 0, 1]}},
+      {"shape": "box", "size": [1, 1, 0.03], "material": 2)" +
+               (sampling.empty() ? "" : R"(, "sampling": ")" + sampling + "\"") + "}]}";
+    return run("run " + (d / "scene.json").string() + " --frames 1 --quiet --force --out " +
+               (d / "out").string());
+  };
+  const Result automatic = scene("");
+  ASSERT_EQ(automatic.code, 0) << automatic.output;
+  EXPECT_NE(automatic.output.find("objects[1] (material 2) sampled by Delaunay refinement: darts "
+                                  "gave a surface that is not faithful: the surface has Euler "
+                                  "characteristic"),
+            std::string::npos)
+      << automatic.output;
+  EXPECT_EQ(automatic.output.find("warning"), std::string::npos) << automatic.output;
+  const auto run_json = nlohmann::json::parse(std::ifstream(d / "out" / "run.json"));
+  EXPECT_EQ(run_json.at("sampling").at(0).at("sampling"), "blue_noise");
+  EXPECT_FALSE(run_json["sampling"][0].contains("why"));
+  EXPECT_EQ(run_json["sampling"].at(1).at("sampling"), "delaunay_refinement");
+  EXPECT_NE(run_json["sampling"][1].at("why").get<std::string>().find("not faithful"),
+            std::string::npos);
+  std::string line;
+  std::getline(std::ifstream(d / "out" / "metrics.jsonl") >> std::ws, line);
+  const auto plate = nlohmann::json::parse(line).at("materials").at("2");
+  EXPECT_TRUE(plate.at("closed").get<bool>());
+  EXPECT_EQ(plate.at("components"), 1);
+  EXPECT_EQ(plate.at("euler_characteristic"), 2);
+  EXPECT_EQ(plate.at("pinched_vertices"), 0);
+  const Result darts = scene("blue_noise");
+  ASSERT_EQ(darts.code, 0) << darts.output;
+  EXPECT_EQ(darts.output.find("sampled by Delaunay refinement"), std::string::npos) << darts.output;
+  EXPECT_NE(darts.output.find("warning: material 2: the initial surface"), std::string::npos)
+      << darts.output;
 }

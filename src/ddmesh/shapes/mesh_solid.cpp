@@ -257,8 +257,9 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
     r.area += 0.5 * norm(cross(points[b] - points[a], points[c] - points[a]));
   // The genus of the surface with its holes closed: each cap a disk (chi 1) on its loop.
   if (r.manifold) {
-    const int64_t chi = int64_t(mesh.number_of_vertices()) - int64_t(mesh.number_of_edges()) +
-                        int64_t(mesh.number_of_faces()) + int64_t(caps.size());
+    int64_t chi = -int64_t(mesh.number_of_edges()) + int64_t(mesh.number_of_faces()) +
+                  int64_t(caps.size());
+    for (auto v : mesh.vertices()) chi += !mesh.is_isolated(v);  // a point of no face is none
     r.genus_known = true;
     r.genus = int64_t(r.components) - chi / 2;
   }
