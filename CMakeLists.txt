@@ -127,10 +127,10 @@ target_link_libraries(ddmesh_run PUBLIC ddmesh_frame)
 add_library(ddmesh_lib INTERFACE)
 target_link_libraries(ddmesh_lib INTERFACE ddmesh_run)
 
-# The side-by-side benchmarks behind `ddmesh bench`.
-add_library(ddmesh_bench STATIC bench/side_by_side.cpp)
+# The benchmarks behind `ddmesh bench`.
+add_library(ddmesh_bench STATIC bench/side_by_side.cpp bench/inside_test.cpp)
 target_include_directories(ddmesh_bench PUBLIC bench)
-target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib)
+target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib CGAL::CGAL)
 
 add_executable(ddmesh apps/ddmesh.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib ddmesh_bench CLI11::CLI11)

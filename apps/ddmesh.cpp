@@ -18,6 +18,7 @@
 #include "ddmesh/run/run.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
+#include "inside_test.hpp"
 #include "side_by_side.hpp"
 
 namespace {
@@ -235,11 +236,12 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
 
 // `ddmesh bench relabel|frame|remesh`.
 struct BenchCommands {
-  CLI::App *relabel, *frame, *remesh;
+  CLI::App *relabel, *frame, *remesh, *inside;
 };
 
-BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench) {
-  auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks of the locators");
+BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
+                                 ddmesh::InsideBenchOptions& inside) {
+  auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks");
   bench_cmd->require_subcommand(1);
   auto* bench_relabel = bench_cmd->add_subcommand(
       "relabel", "relabel the same frame with every locator and compare with cgal");
@@ -267,8 +269,18 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench) {
       ->check(CLI::Range(0, 1000));
   for (auto* cmd : {bench_frame, bench_remesh})
     cmd->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
+  auto* bench_inside = bench_cmd->add_subcommand(
+      "inside", "the inside test of mesh solids against the tests it replaced");
+  inside.meshes = {"data/cow.off", "data/elephant.off"};
+  bench_inside
+      ->add_option("--meshes", inside.meshes, "mesh files (default: CGAL's cow and elephant)")
+      ->delimiter(',');
+  bench_inside->add_option("--spacing", inside.spacing, "spacing, a share of the largest side")
+      ->check(CLI::Range(1e-4, 1.0));
+  bench_inside->add_option("--repeat", inside.repeat, "runs per measurement (median)")
+      ->check(CLI::Range(1, 1000));
 
-  return {bench_relabel, bench_frame, bench_remesh};
+  return {bench_relabel, bench_frame, bench_remesh, bench_inside};
 }
 
 }  // namespace
@@ -299,7 +311,8 @@ int main(int argc, char** argv) {
                       "with --strict: accept intersecting faces");
 
   ddmesh::BenchOptions bench;
-  const BenchCommands benches = add_bench_commands(app, bench);
+  ddmesh::InsideBenchOptions inside;
+  const BenchCommands benches = add_bench_commands(app, bench, inside);
 
   try {
     app.parse(argc, argv);
@@ -317,6 +330,7 @@ int main(int argc, char** argv) {
     if (benches.relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
     if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
+    if (benches.inside->parsed()) return ddmesh::bench_inside(inside);
     auto chosen = [&](const char* f) {
       return std::find(args.formats.begin(), args.formats.end(), f) != args.formats.end();
     };
