@@ -850,3 +850,34 @@ TEST(Sampling, AutoRefinesAnObjectThatDartsBreakAndSaysWhy) {
   EXPECT_NE(darts.output.find("warning: material 2: the initial surface"), std::string::npos)
       << darts.output;
 }
+
+// Points of no face, a face that names a vertex twice in a row, and one that comes back to a
+// vertex (0 1 2 1, which CGAL's orientation of soups would loop on): checked, never a hang or
+// a crash.
+TEST(Meshes, StrayPointsAndFacesThatRepeatAVertexAreTakenInStride) {
+  const fs::path d = temp_dir("mesh_stray");
+  const std::string tet = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  std::ofstream(d / "stray.off") << "OFF\n5 4 0\n" + tet +
+                                        "5 5 5\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  std::ofstream(d / "twice.off") << "OFF\n4 4 0\n" + tet + "3 0 2 1\n3 0 1 3\n3 0 3 2\n4 1 2 2 3\n";
+  std::ofstream(d / "back.off") << "OFF\n4 4 0\n" + tet + "3 0 2 1\n3 0 1 3\n3 0 3 2\n4 1 2 3 2\n";
+  const MeshReport stray = check_mesh((d / "stray.off").string(), {.strict = true});
+  EXPECT_TRUE(stray.acceptable()) << stray.problem;
+  EXPECT_NEAR(stray.volume, 1.0 / 6, 1e-12);
+  EXPECT_EQ(stray.hi.x, 1.0);  // the stray point is not the mesh's
+  const MeshReport twice = check_mesh((d / "twice.off").string());
+  EXPECT_TRUE(twice.acceptable()) << twice.problem;
+  EXPECT_TRUE(twice.closed);
+  EXPECT_NEAR(twice.volume, 1.0 / 6, 1e-12);
+  EXPECT_FALSE(check_mesh((d / "twice.off").string(), {.strict = true}).acceptable());
+  // 1 2 3 2 is the triangles 1 2 3 and 1 3 2, whose edge 1 2 has three faces; CGAL orients
+  // the soup consistently (1 3 2 turned), which leaves the tetrahedron and a doubled face.
+  const MeshReport back = check_mesh((d / "back.off").string());
+  EXPECT_TRUE(back.acceptable()) << back.problem;
+  EXPECT_NEAR(back.volume, 1.0 / 6, 1e-12);
+  ASSERT_FALSE(back.warnings.empty());
+  EXPECT_NE(back.warnings[0].find("not closed: its faces use edges more often one way"),
+            std::string::npos)
+      << back.warnings[0];
+  EXPECT_FALSE(check_mesh((d / "back.off").string(), {.strict = true}).acceptable());
+}

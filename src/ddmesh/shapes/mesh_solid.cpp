@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
@@ -79,9 +80,30 @@ std::string strict_problem(const Topology& t) {
   return "";
 }
 
-// The soup as a triangle mesh, into `mesh`: polygons triangulated; a soup that is not a
-// polygon mesh first oriented consistently where it can be (CGAL's orient_polygon_soup, which
-// duplicates points where the soup is not a manifold). Returns "" or what went wrong.
+// The polygons with a vertex more than once (such as 0 1 2 1) as the fans of triangles from
+// their first vertex that have three different ones: the same chain of edges, so the same
+// winding number, and polygons CGAL's orientation of soups can take.
+void split_polygons_with_repeated_vertices(PolygonSoup& soup) {
+  std::vector<std::vector<size_t>> polygons;
+  for (auto& polygon : soup.polygons) {
+    std::vector<size_t> sorted = polygon;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
+      polygons.push_back(std::move(polygon));
+      continue;
+    }
+    for (size_t k = 1; k + 1 < polygon.size(); ++k) {
+      const size_t a = polygon[0], b = polygon[k], c = polygon[k + 1];
+      if (a != b && b != c && c != a) polygons.push_back({a, b, c});
+    }
+  }
+  soup.polygons = std::move(polygons);
+}
+
+// The soup as a triangle mesh, into `mesh`: polygons triangulated, points of no polygon left
+// out; a soup that is not a polygon mesh first oriented consistently where it can be (CGAL's
+// orient_polygon_soup, which duplicates points where the soup is not a manifold). Returns ""
+// or what went wrong.
 std::string triangulated_mesh(const PolygonSoup& soup, Mesh& mesh) {
   std::vector<K::Point_3> points;
   for (const Vec3& p : soup.points) points.push_back(point(p));
@@ -89,6 +111,8 @@ std::string triangulated_mesh(const PolygonSoup& soup, Mesh& mesh) {
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) PMP::orient_polygon_soup(points, polygons);
   mesh.clear();
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  PMP::remove_isolated_vertices(mesh);
+  mesh.collect_garbage();
   PMP::triangulate_faces(mesh);
   if (!CGAL::is_triangle_mesh(mesh)) return "a polygon cannot be triangulated";
   return "";
@@ -200,8 +224,9 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   // Not closed as it is: its points may repeat (as STL files, and OBJ files split at texture
   // seams, repeat them); coincident points are then made one.
   const size_t merged = r.closed ? 0 : merge_coincident_points(soup);
+  if (!rules.strict) split_polygons_with_repeated_vertices(soup);
   if (soup.polygons.empty()) return fail("the mesh is empty (every face is degenerate)");
-  if (merged) topology = check_closed_and_manifold(soup.polygons, r);
+  if (!rules.strict) topology = check_closed_and_manifold(soup.polygons, r);
   Mesh mesh;
   if (const std::string why = triangulated_mesh(soup, mesh); !why.empty()) return fail(why);
   r.faces = mesh.number_of_faces();
@@ -257,9 +282,8 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
     r.area += 0.5 * norm(cross(points[b] - points[a], points[c] - points[a]));
   // The genus of the surface with its holes closed: each cap a disk (chi 1) on its loop.
   if (r.manifold) {
-    int64_t chi = -int64_t(mesh.number_of_edges()) + int64_t(mesh.number_of_faces()) +
-                  int64_t(caps.size());
-    for (auto v : mesh.vertices()) chi += !mesh.is_isolated(v);  // a point of no face is none
+    const int64_t chi = int64_t(mesh.number_of_vertices()) - int64_t(mesh.number_of_edges()) +
+                        int64_t(mesh.number_of_faces()) + int64_t(caps.size());
     r.genus_known = true;
     r.genus = int64_t(r.components) - chi / 2;
   }
@@ -270,9 +294,12 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
     const WindingNumber w(faces, caps);
     Vec3 where = caps[0][0][0];  // the first cap's apex
     const double inside = measure_ambiguity(w, r, where);
-    const std::string hole = "not closed: " + topology.open + " has no neighbor (" +
-                             std::to_string(r.boundary_edges) + " boundary edges in " +
-                             std::to_string(r.holes) + (r.holes == 1 ? " hole)" : " holes)");
+    const std::string edge = topology.open.empty()
+                                 ? "its faces use edges more often one way than the other"
+                                 : topology.open + " has no neighbor";
+    const std::string hole = "not closed: " + edge + " (" + std::to_string(r.boundary_edges) +
+                             " boundary edges in " + std::to_string(r.holes) +
+                             (r.holes == 1 ? " hole)" : " holes)");
     if (inside == 0) return fail(hole + ", and its winding number exceeds 1/2 nowhere");
     if (r.ambiguous_share > kMaxAmbiguousShare)
       return fail(hole +
