@@ -176,25 +176,29 @@ std::string percent(double share) {
 }
 
 // Sets r.ambiguous_share, and in `where` the centroid of the ambiguous grid points, if any: the
-// winding number at the centers of a 40^3 grid over the bounding box. Returns the share of
-// grid points inside (w > 1/2).
-double measure_ambiguity(const WindingNumber& w, MeshReport& r, Vec3& where) {
-  constexpr int n = 40;
+// winding number at the centers of a 48^3 grid over the bounding box grown by a quarter of its
+// largest side each way (the values near 1/2 across a hole reach out of the box). Returns the
+// number of grid points inside (w > 1/2).
+size_t measure_ambiguity(const WindingNumber& w, MeshReport& r, Vec3& where) {
+  constexpr int n = 48;
+  const Vec3 size = r.hi - r.lo;
+  const double grow = 0.25 * std::max({size.x, size.y, size.z});
+  const Vec3 lo = r.lo - Vec3{grow, grow, grow},
+             step = (size + Vec3{2 * grow, 2 * grow, 2 * grow}) / n;
   size_t inside = 0, ambiguous = 0;
   Vec3 sum;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const Vec3 t{(i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n};
-        const Vec3 p{r.lo.x + t.x * (r.hi.x - r.lo.x), r.lo.y + t.y * (r.hi.y - r.lo.y),
-                     r.lo.z + t.z * (r.hi.z - r.lo.z)};
+        const Vec3 p{lo.x + (i + 0.5) * step.x, lo.y + (j + 0.5) * step.y,
+                     lo.z + (k + 0.5) * step.z};
         const double value = w(p);
         inside += value > 0.5;
         if (value >= 0.3 && value <= 0.7) ++ambiguous, sum += p;
       }
   r.ambiguous_share = inside ? double(ambiguous) / double(inside) : 0.0;
   if (ambiguous) where = sum / double(ambiguous);
-  return double(inside) / (n * n * n);
+  return inside;
 }
 
 // Reads the file and checks it (the report); with `out`, builds what the solid is made of when
@@ -293,7 +297,7 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   if (!caps.empty()) {
     const WindingNumber w(faces, caps);
     Vec3 where = caps[0][0][0];  // the first cap's apex
-    const double inside = measure_ambiguity(w, r, where);
+    const size_t inside = measure_ambiguity(w, r, where);
     const std::string edge = topology.open.empty()
                                  ? "its faces use edges more often one way than the other"
                                  : topology.open + " has no neighbor";

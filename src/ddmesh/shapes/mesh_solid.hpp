@@ -31,7 +31,7 @@ struct MeshReport {
   size_t boundary_edges = 0;      // edges used more often in one direction than the other
   size_t holes = 0;               // connected pieces of them, each closed by a cap
   // Of the solid's volume (winding number above 1/2), the share where the winding number is
-  // in [0.3, 0.7], estimated on a 40^3 grid of the bounding box; 0 for a closed mesh. A small
+  // in [0.3, 0.7], estimated on a 48^3 grid around the mesh; 0 for a closed mesh. A small
   // hole leaves a thin lens of such values across it, a large one a wide band.
   double ambiguous_share = 0;
   size_t components = 0;

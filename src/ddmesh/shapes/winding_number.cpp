@@ -18,11 +18,13 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 constexpr double kFourPi = 4 * std::numbers::pi;
-// Cap clusters: at most this many consecutive triangles.
-constexpr size_t kClusterSize = 32;
-// A cluster whose bound of |w| at p is below this is far: inside() only bounds it.
-constexpr double kFarForInside = 0.05;
-// ... and operator() replaces it by its dipole, an error of at most twice this.
+// Leaves of the caps' tree: at most this many consecutive cap triangles.
+constexpr size_t kLeafSize = 32;
+// inside(): a node whose bound of |w| at p is below the first of these is only bounded; when
+// the bounds leave the decision open, again with the second, then every triangle is summed.
+constexpr double kFarForInside[] = {1e-2, 1e-5};
+// operator(): a node whose bound is below this is replaced by its dipole, an error of at most
+// twice its bound.
 constexpr double kFarForValue = 5e-5;
 
 // Sign of the orientation of the projections on the yz plane of u, v and p, p displaced by
@@ -159,27 +161,29 @@ WindingNumber::WindingNumber(const std::vector<Triangle>& triangles,
                         std::max({a.x, b.x, c.x}), a, b, c});
   };
   for (const Triangle& t : triangles) add(t);
-  for (const auto& cap : caps) {
-    for (size_t begin = 0; begin < cap.size(); begin += kClusterSize) {
-      Cluster cl;
-      cl.begin = uint32_t(caps_.size());
-      cl.lo = cl.hi = cap[begin][0];
+  // The leaves: runs of consecutive triangles of a cap (near each other along its walk).
+  std::vector<Node> leaves;
+  for (const auto& cap : caps)
+    for (size_t begin = 0; begin < cap.size(); begin += kLeafSize) {
+      Node leaf;
+      leaf.begin = uint32_t(caps_.size());
+      leaf.lo = leaf.hi = cap[begin][0];
       Vec3 weighted;
-      for (size_t i = begin; i < std::min(cap.size(), begin + kClusterSize); ++i) {
+      for (size_t i = begin; i < std::min(cap.size(), begin + kLeafSize); ++i) {
         const auto& [a, b, c] = cap[i];
         add(cap[i]);
         caps_.push_back(cap[i]);
-        for (const Vec3& v : cap[i]) cl.lo = min(cl.lo, v), cl.hi = max(cl.hi, v);
+        for (const Vec3& v : cap[i]) leaf.lo = min(leaf.lo, v), leaf.hi = max(leaf.hi, v);
         const Vec3 n = 0.5 * cross(b - a, c - a);
-        cl.area_vector += n;
-        cl.area += norm(n);
+        leaf.area_vector += n;
+        leaf.area += norm(n);
         weighted += (norm(n) / 3) * (a + b + c);
       }
-      cl.end = uint32_t(caps_.size());
-      cl.centroid = cl.area > 0 ? weighted / cl.area : 0.5 * (cl.lo + cl.hi);
-      clusters_.push_back(cl);
+      leaf.end = uint32_t(caps_.size());
+      leaf.centroid = leaf.area > 0 ? weighted / leaf.area : 0.5 * (leaf.lo + leaf.hi);
+      leaves.push_back(leaf);
     }
-  }
+  if (!leaves.empty()) build_tree(leaves, 0, leaves.size());
   if (entries_.empty()) return;
   // The grid over the yz box of every triangle, about one grid cell per triangle.
   double y1 = entries_[0].y_max, z1 = entries_[0].z_max;
@@ -237,27 +241,81 @@ int WindingNumber::crossings(Vec3 p) const {
   return w;
 }
 
-double WindingNumber::bound(const Cluster& c, Vec3 p) {
-  const double d2 = squared_distance_to_box(c.lo, c.hi, p);
-  return d2 > 0 ? c.area / (kFourPi * d2) : INFINITY;
+uint32_t WindingNumber::build_tree(std::vector<Node>& leaves, size_t begin, size_t end) {
+  const uint32_t index = uint32_t(nodes_.size());
+  if (end - begin == 1) {
+    nodes_.push_back(leaves[begin]);
+    return index;
+  }
+  nodes_.emplace_back();
+  Vec3 lo = leaves[begin].centroid, hi = lo;
+  for (size_t i = begin; i < end; ++i)
+    lo = min(lo, leaves[i].centroid), hi = max(hi, leaves[i].centroid);
+  const Vec3 size = hi - lo;
+  const int axis = size.x >= size.y && size.x >= size.z ? 0 : (size.y >= size.z ? 1 : 2);
+  const size_t middle = (begin + end) / 2;
+  std::nth_element(
+      leaves.begin() + begin, leaves.begin() + middle, leaves.begin() + end,
+      [axis](const Node& a, const Node& b) { return a.centroid[axis] < b.centroid[axis]; });
+  const uint32_t left = build_tree(leaves, begin, middle), right = build_tree(leaves, middle, end);
+  Node& n = nodes_[index];
+  const Node &l = nodes_[left], &r = nodes_[right];
+  n.lo = min(l.lo, r.lo), n.hi = max(l.hi, r.hi);
+  n.area = l.area + r.area;
+  n.area_vector = l.area_vector + r.area_vector;
+  n.centroid =
+      n.area > 0 ? (l.area * l.centroid + r.area * r.centroid) / n.area : 0.5 * (n.lo + n.hi);
+  n.left = left, n.right = right;
+  return index;
 }
 
-double WindingNumber::cluster_winding(const Cluster& c, Vec3 p) const {
+double WindingNumber::bound(const Node& n, Vec3 p) {
+  const double d2 = squared_distance_to_box(n.lo, n.hi, p);
+  return d2 > 0 ? n.area / (kFourPi * d2) : INFINITY;
+}
+
+double WindingNumber::leaf_winding(const Node& n, Vec3 p) const {
   double w = 0;
-  for (uint32_t i = c.begin; i < c.end; ++i)
+  for (uint32_t i = n.begin; i < n.end; ++i)
     w += triangle_winding(caps_[i][0], caps_[i][1], caps_[i][2], p);
   return w;
 }
 
+double WindingNumber::caps_winding(Vec3 p, double far, double& slack) const {
+  double near = 0;
+  slack = 0;
+  uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    const double b = bound(n, p);
+    if (b < far)
+      slack += b;
+    else if (n.left == 0)  // a leaf (the root is no node's child)
+      near += leaf_winding(n, p);
+    else
+      stack[top++] = n.left, stack[top++] = n.right;
+  }
+  return near;
+}
+
 double WindingNumber::operator()(Vec3 p) const {
   double w = crossings(p);
-  for (const Cluster& c : clusters_) {
-    if (bound(c, p) < kFarForValue) {
-      const Vec3 r = c.centroid - p;
+  if (nodes_.empty()) return w;
+  uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (bound(n, p) < kFarForValue) {
+      const Vec3 r = n.centroid - p;
       const double d = norm(r);
-      w -= dot(c.area_vector, r) / (kFourPi * d * d * d);  // Barill et al.'s dipole term
+      w -= dot(n.area_vector, r) / (kFourPi * d * d * d);  // Barill et al.'s dipole term
+    } else if (n.left == 0) {
+      w -= leaf_winding(n, p);
     } else {
-      w -= cluster_winding(c, p);
+      stack[top++] = n.left, stack[top++] = n.right;
     }
   }
   return w;
@@ -265,22 +323,17 @@ double WindingNumber::operator()(Vec3 p) const {
 
 bool WindingNumber::inside(Vec3 p) const {
   const int k = crossings(p);
-  if (clusters_.empty()) return k >= 1;
-  // w = k - w_C > 1/2 exactly when w_C < k - 1/2.
+  if (nodes_.empty()) return k >= 1;
+  // w = k - w_C > 1/2 exactly when w_C < k - 1/2; w_C is within slack of near.
   const double target = k - 0.5;
-  double near = 0, slack = 0;
-  for (const Cluster& c : clusters_) {
-    const double b = bound(c, p);
-    if (b < kFarForInside)
-      slack += b;
-    else
-      near += cluster_winding(c, p);
+  for (double far : kFarForInside) {
+    double slack = 0;
+    const double near = caps_winding(p, far, slack);
+    if (near + slack < target) return true;
+    if (near - slack >= target) return false;
   }
-  if (near + slack < target) return true;
-  if (near - slack >= target) return false;
-  double all = 0;
-  for (const Cluster& c : clusters_) all += cluster_winding(c, p);
-  return all < target;
+  double slack = 0;
+  return caps_winding(p, 0, slack) < target;
 }
 
 }  // namespace ddmesh

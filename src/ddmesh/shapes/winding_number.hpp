@@ -57,13 +57,14 @@ std::vector<std::vector<Triangle>> hole_caps(const std::vector<Vec3>& points,
 // along +x: it meets only the triangles listed in the grid cell of p's (y, z) and ahead of
 // p), so a closed mesh (no caps) gets exactly the inside of the exact crossing test, on its
 // faces, edges and vertices too (the same symbolic perturbation). Only the caps' term is
-// evaluated in floating point, with Barill's hierarchy reduced to two levels: caps are cut
-// into clusters of up to 32 consecutive triangles; a cluster of area S at distance d from p
-// has |w| <= S / (4 pi d^2) (each triangle's solid angle is at most its area over the square
-// of its distance), so far clusters are bounded (to decide inside) or replaced by their
-// dipole (to evaluate w), near ones summed triangle by triangle. A query far from every
-// hole costs one grid lookup and a few bounds; its error is that of a sum of a few solid
-// angles, about 1e-15, and decides wrongly only within that of the surface w = 1/2.
+// evaluated in floating point, with Barill's hierarchy: a tree over the caps' triangles
+// (leaves of up to 32 consecutive ones, split at the median of the longest side); a node of
+// area S at distance d from p has |w| <= S / (4 pi d^2) (each triangle's solid angle is at
+// most its area over the square of its distance), so far nodes are only bounded (to decide
+// inside, the sum exact where the bounds do not decide) or replaced by their dipole (to
+// evaluate w), near leaves summed triangle by triangle. A query far from every hole costs
+// one grid lookup and a bound; where the caps' sum decides, its error is that of a sum of
+// solid angles, about 1e-15, wrong only that close to the surface w = 1/2.
 class WindingNumber {
  public:
   //   triangles  the oriented soup M
@@ -73,14 +74,14 @@ class WindingNumber {
 
   // The winding number of M + C around p: exact (an integer).
   int crossings(Vec3 p) const;
-  // w(p), with far cap clusters replaced by their dipole (an absolute error below 1e-4 for
-  // each cluster; none where M is closed).
+  // w(p), with far nodes of the caps' tree replaced by their dipole (an absolute error below
+  // 1e-4 for each such node; none where M is closed).
   double operator()(Vec3 p) const;
-  // Whether w(p) > 1/2: exact where M is closed; else far clusters are only bounded, and the
-  // caps' solid angle summed exactly when the bounds do not decide.
+  // Whether w(p) > 1/2: exact where M is closed; else far nodes are only bounded, nearer ones
+  // when the bounds do not decide, and then every cap triangle summed.
   bool inside(Vec3 p) const;
   // Whether M had no holes (no caps).
-  bool closed() const { return clusters_.empty(); }
+  bool closed() const { return nodes_.empty(); }
 
  private:
   // A triangle of M + C as the crossing test reads it: its yz box and largest x first.
@@ -88,15 +89,22 @@ class WindingNumber {
     double y_min, y_max, z_min, z_max, x_max;
     Vec3 a, b, c;
   };
-  // Consecutive cap triangles with their box, total area and area vector.
-  struct Cluster {
+  // A node of the caps' tree: its box, total area, area vector and area-weighted centroid;
+  // a leaf's cap triangles, or an inner node's children.
+  struct Node {
     Vec3 lo, hi, centroid, area_vector;
     double area = 0;
-    uint32_t begin = 0, end = 0;  // into caps_
+    uint32_t begin = 0, end = 0;   // a leaf's triangles in caps_
+    uint32_t left = 0, right = 0;  // an inner node's children (0: a leaf)
   };
-  // Bound of |w| of the cluster at p (infinite when p is in its box).
-  static double bound(const Cluster& c, Vec3 p);
-  double cluster_winding(const Cluster& c, Vec3 p) const;
+  // Builds the tree over leaves[begin, end) into nodes_; returns its root's index.
+  uint32_t build_tree(std::vector<Node>& leaves, size_t begin, size_t end);
+  // Bound of |w| of the node at p (infinite when p is in its box).
+  static double bound(const Node& n, Vec3 p);
+  double leaf_winding(const Node& n, Vec3 p) const;
+  // The caps' solid angle at p summed over the leaves of nodes whose bound is at least `far`;
+  // `slack` gets the sum of the other nodes' bounds.
+  double caps_winding(Vec3 p, double far, double& slack) const;
 
   std::vector<Entry> entries_;
   double y0_ = 0, z0_ = 0, inverse_cell_ = 1;
@@ -104,7 +112,7 @@ class WindingNumber {
   std::vector<uint32_t> cell_start_;  // (ny * nz + 1) offsets into cell_entries_
   std::vector<uint32_t> cell_entries_;
   std::vector<Triangle> caps_;
-  std::vector<Cluster> clusters_;
+  std::vector<Node> nodes_;  // the caps' tree, root first
 };
 
 }  // namespace ddmesh
