@@ -651,6 +651,8 @@ TEST(WindingNumber, OfAClosedMeshIsTheExactCrossingTestOnAndNearFacesEdgesAndVer
       differ += solid->contains(q[i]) != (reference[i] >= 1);
       inside += reference[i] >= 1;
     }
+    for (const Vec3 far : {Vec3{1e300, -1e300, 1e300}, Vec3{-1e300, 1e300, -1e300}})
+      EXPECT_EQ(w.crossings(far), 0) << name;  // outside the grid (found by fuzz/fuzz_mesh.cpp)
     EXPECT_EQ(differ, 0u) << name << ", of " << q.size() << " points";
     EXPECT_GT(inside, q.size() / 5) << name;  // the points test both sides
     EXPECT_LT(inside, 4 * q.size() / 5) << name;

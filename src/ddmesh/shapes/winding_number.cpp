@@ -193,16 +193,13 @@ WindingNumber::WindingNumber(const std::vector<Triangle>& triangles,
     z0_ = std::min(z0_, e.z_min), z1 = std::max(z1, e.z_max);
   }
   const double extent = std::max(y1 - y0_, z1 - z0_);
-  double cell = std::sqrt((y1 - y0_) * (z1 - z0_) / double(entries_.size()));
-  if (!(cell > extent / 4096)) cell = extent > 0 ? extent / 4096 : 1.0;
-  inverse_cell_ = 1 / cell;
+  double side = std::sqrt((y1 - y0_) * (z1 - z0_) / double(entries_.size()));
+  if (!(side > extent / 4096)) side = extent > 0 ? extent / 4096 : 1.0;
+  inverse_cell_ = 1 / side;
   ny_ = std::max<int64_t>(1, int64_t(std::ceil((y1 - y0_) * inverse_cell_)));
   nz_ = std::max<int64_t>(1, int64_t(std::ceil((z1 - z0_) * inverse_cell_)));
   // Cell coordinates are monotone in y and z, so a p in a triangle's closed yz box is in one
   // of the grid cells the box's corners span.
-  auto cell_of = [&](double v, double v0, int64_t n) {
-    return std::clamp<int64_t>(int64_t((v - v0) * inverse_cell_), 0, n - 1);
-  };
   cell_start_.assign(size_t(ny_ * nz_ + 1), 0);
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<uint32_t> fill;
@@ -213,8 +210,8 @@ WindingNumber::WindingNumber(const std::vector<Triangle>& triangles,
     }
     for (uint32_t i = 0; i < entries_.size(); ++i) {
       const Entry& e = entries_[i];
-      for (int64_t iy = cell_of(e.y_min, y0_, ny_); iy <= cell_of(e.y_max, y0_, ny_); ++iy)
-        for (int64_t iz = cell_of(e.z_min, z0_, nz_); iz <= cell_of(e.z_max, z0_, nz_); ++iz) {
+      for (int64_t iy = cell(e.y_min, y0_, ny_); iy <= cell(e.y_max, y0_, ny_); ++iy)
+        for (int64_t iz = cell(e.z_min, z0_, nz_); iz <= cell(e.z_max, z0_, nz_); ++iz) {
           const size_t g = size_t(iy * nz_ + iz);
           if (pass == 0)
             ++cell_start_[g + 1];
@@ -227,9 +224,7 @@ WindingNumber::WindingNumber(const std::vector<Triangle>& triangles,
 
 int WindingNumber::crossings(Vec3 p) const {
   if (entries_.empty()) return 0;
-  const int64_t iy = std::clamp<int64_t>(int64_t((p.y - y0_) * inverse_cell_), 0, ny_ - 1);
-  const int64_t iz = std::clamp<int64_t>(int64_t((p.z - z0_) * inverse_cell_), 0, nz_ - 1);
-  const size_t g = size_t(iy * nz_ + iz);
+  const size_t g = size_t(cell(p.y, y0_, ny_) * nz_ + cell(p.z, z0_, nz_));
   int w = 0;
   for (uint32_t k = cell_start_[g]; k < cell_start_[g + 1]; ++k) {
     const Entry& e = entries_[cell_entries_[k]];
@@ -267,6 +262,10 @@ uint32_t WindingNumber::build_tree(std::vector<Node>& leaves, size_t begin, size
       n.area > 0 ? (l.area * l.centroid + r.area * r.centroid) / n.area : 0.5 * (n.lo + n.hi);
   n.left = left, n.right = right;
   return index;
+}
+
+int64_t WindingNumber::cell(double v, double v0, int64_t n) const {
+  return int64_t(std::clamp((v - v0) * inverse_cell_, 0.0, double(n - 1)));
 }
 
 double WindingNumber::bound(const Node& n, Vec3 p) {

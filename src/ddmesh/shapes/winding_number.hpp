@@ -97,6 +97,8 @@ class WindingNumber {
     uint32_t begin = 0, end = 0;   // a leaf's triangles in caps_
     uint32_t left = 0, right = 0;  // an inner node's children (0: a leaf)
   };
+  // The grid coordinate of v along an axis of n grid cells starting at v0: monotone in v.
+  int64_t cell(double v, double v0, int64_t n) const;
   // Builds the tree over leaves[begin, end) into nodes_; returns its root's index.
   uint32_t build_tree(std::vector<Node>& leaves, size_t begin, size_t end);
   // Bound of |w| of the node at p (infinite when p is in its box).
