@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
@@ -79,9 +80,30 @@ std::string strict_problem(const Topology& t) {
   return "";
 }
 
-// The soup as a triangle mesh, into `mesh`: polygons triangulated; a soup that is not a
-// polygon mesh first oriented consistently where it can be (CGAL's orient_polygon_soup, which
-// duplicates points where the soup is not a manifold). Returns "" or what went wrong.
+// The polygons with a vertex more than once (such as 0 1 2 1) as the fans of triangles from
+// their first vertex that have three different ones: the same chain of edges, so the same
+// winding number, and polygons CGAL's orientation of soups can take.
+void split_polygons_with_repeated_vertices(PolygonSoup& soup) {
+  std::vector<std::vector<size_t>> polygons;
+  for (auto& polygon : soup.polygons) {
+    std::vector<size_t> sorted = polygon;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
+      polygons.push_back(std::move(polygon));
+      continue;
+    }
+    for (size_t k = 1; k + 1 < polygon.size(); ++k) {
+      const size_t a = polygon[0], b = polygon[k], c = polygon[k + 1];
+      if (a != b && b != c && c != a) polygons.push_back({a, b, c});
+    }
+  }
+  soup.polygons = std::move(polygons);
+}
+
+// The soup as a triangle mesh, into `mesh`: polygons triangulated, points of no polygon left
+// out; a soup that is not a polygon mesh first oriented consistently where it can be (CGAL's
+// orient_polygon_soup, which duplicates points where the soup is not a manifold). Returns ""
+// or what went wrong.
 std::string triangulated_mesh(const PolygonSoup& soup, Mesh& mesh) {
   std::vector<K::Point_3> points;
   for (const Vec3& p : soup.points) points.push_back(point(p));
@@ -89,6 +111,8 @@ std::string triangulated_mesh(const PolygonSoup& soup, Mesh& mesh) {
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) PMP::orient_polygon_soup(points, polygons);
   mesh.clear();
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  PMP::remove_isolated_vertices(mesh);
+  mesh.collect_garbage();
   PMP::triangulate_faces(mesh);
   if (!CGAL::is_triangle_mesh(mesh)) return "a polygon cannot be triangulated";
   return "";
@@ -152,25 +176,29 @@ std::string percent(double share) {
 }
 
 // Sets r.ambiguous_share, and in `where` the centroid of the ambiguous grid points, if any: the
-// winding number at the centers of a 40^3 grid over the bounding box. Returns the share of
-// grid points inside (w > 1/2).
-double measure_ambiguity(const WindingNumber& w, MeshReport& r, Vec3& where) {
-  constexpr int n = 40;
+// winding number at the centers of a 48^3 grid over the bounding box grown by a quarter of its
+// largest side each way (the values near 1/2 across a hole reach out of the box). Returns the
+// number of grid points inside (w > 1/2).
+size_t measure_ambiguity(const WindingNumber& w, MeshReport& r, Vec3& where) {
+  constexpr int n = 48;
+  const Vec3 size = r.hi - r.lo;
+  const double grow = 0.25 * std::max({size.x, size.y, size.z});
+  const Vec3 lo = r.lo - Vec3{grow, grow, grow},
+             step = (size + Vec3{2 * grow, 2 * grow, 2 * grow}) / n;
   size_t inside = 0, ambiguous = 0;
   Vec3 sum;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const Vec3 t{(i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n};
-        const Vec3 p{r.lo.x + t.x * (r.hi.x - r.lo.x), r.lo.y + t.y * (r.hi.y - r.lo.y),
-                     r.lo.z + t.z * (r.hi.z - r.lo.z)};
+        const Vec3 p{lo.x + (i + 0.5) * step.x, lo.y + (j + 0.5) * step.y,
+                     lo.z + (k + 0.5) * step.z};
         const double value = w(p);
         inside += value > 0.5;
         if (value >= 0.3 && value <= 0.7) ++ambiguous, sum += p;
       }
   r.ambiguous_share = inside ? double(ambiguous) / double(inside) : 0.0;
   if (ambiguous) where = sum / double(ambiguous);
-  return double(inside) / (n * n * n);
+  return inside;
 }
 
 // Reads the file and checks it (the report); with `out`, builds what the solid is made of when
@@ -200,8 +228,9 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   // Not closed as it is: its points may repeat (as STL files, and OBJ files split at texture
   // seams, repeat them); coincident points are then made one.
   const size_t merged = r.closed ? 0 : merge_coincident_points(soup);
+  if (!rules.strict) split_polygons_with_repeated_vertices(soup);
   if (soup.polygons.empty()) return fail("the mesh is empty (every face is degenerate)");
-  if (merged) topology = check_closed_and_manifold(soup.polygons, r);
+  if (!rules.strict) topology = check_closed_and_manifold(soup.polygons, r);
   Mesh mesh;
   if (const std::string why = triangulated_mesh(soup, mesh); !why.empty()) return fail(why);
   r.faces = mesh.number_of_faces();
@@ -268,10 +297,13 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   if (!caps.empty()) {
     const WindingNumber w(faces, caps);
     Vec3 where = caps[0][0][0];  // the first cap's apex
-    const double inside = measure_ambiguity(w, r, where);
-    const std::string hole = "not closed: " + topology.open + " has no neighbor (" +
-                             std::to_string(r.boundary_edges) + " boundary edges in " +
-                             std::to_string(r.holes) + (r.holes == 1 ? " hole)" : " holes)");
+    const size_t inside = measure_ambiguity(w, r, where);
+    const std::string edge = topology.open.empty()
+                                 ? "its faces use edges more often one way than the other"
+                                 : topology.open + " has no neighbor";
+    const std::string hole = "not closed: " + edge + " (" + std::to_string(r.boundary_edges) +
+                             " boundary edges in " + std::to_string(r.holes) +
+                             (r.holes == 1 ? " hole)" : " holes)");
     if (inside == 0) return fail(hole + ", and its winding number exceeds 1/2 nowhere");
     if (r.ambiguous_share > kMaxAmbiguousShare)
       return fail(hole +
