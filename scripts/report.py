@@ -718,8 +718,8 @@ def run_all(args):
                            stderr=subprocess.STDOUT, text=True)
         if r.returncode != 0:
             print(r.stdout, file=sys.stderr)
-            shutil.rmtree(stage, ignore_errors=True)
-            fail(f"`{display(j)}` exited with {r.returncode}; nothing written to {out}", 1)
+            fail(f"`{display(j)}` exited with {r.returncode}; nothing written to {out} (what was "
+                 f"measured is kept in {stage}, removed by the next --all)", 1)
         if j["kind"] in ("run", "sphericity"):
             folder = os.path.join(stage, j["args"][j["args"].index("--out") + 1])
             with open(os.path.join(folder, "metrics.jsonl")) as f:
