@@ -593,8 +593,9 @@ SIZES = {
 RUN_LOCATORS, RUN_THREADS = ["cgal", "region"], [1, 2]
 REMESH_OTHER_SCENES = ["torus", "demo", "two_spheres_collision"]
 # The most cells a scene takes: the bench scales the spacing, not the motion, and
-# two_spheres_collision's velocities (0.022 a frame) must stay under half a spacing.
-REMESH_MOST_CELLS = {"two_spheres_collision": 60000}
+# the collisions' velocities (two_spheres_collision 0.022 a frame, demo 0.011) must stay
+# under half a spacing.
+REMESH_MOST_CELLS = {"two_spheres_collision": 60000, "demo": 100000}
 
 
 def plan(size, with_openvdb):

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -30,9 +31,11 @@ inline Result run(const std::string& args) {
   return run_command(std::string(DDMESH_EXE) + " " + args);
 }
 
-// A new, empty folder under the system's temporary folder.
+// A new, empty folder under the system's temporary folder, named after the test process too,
+// so that two test runs at once (two clones, say) do not share it.
 inline std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("ddmesh_test_" + name);
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("ddmesh_test_" + std::to_string(getpid()) + "_" + name);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
