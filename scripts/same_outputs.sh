@@ -3,6 +3,8 @@
 # file (PLY, OBJ, VTU, PNG, series.pvd) byte for byte, metrics.jsonl and run.json but for
 # their timings and memory. For changes that must not change any output.
 #   scripts/same_outputs.sh OLD_DDMESH NEW_DDMESH [FRAMES (5)] [THREADS (2)] [SCENE ...]
+# IGNORE_KEYS="key ..." leaves more metrics keys out (say remesh_mode cells_kept
+# remesh_fallback, for a change of when the remesh is local).
 set -euo pipefail
 [ $# -ge 2 ] || { echo "usage: $0 OLD_DDMESH NEW_DDMESH [FRAMES] [THREADS] [SCENE ...]" >&2; exit 2; }
 old=$(realpath "$1") new=$(realpath "$2") frames=${3:-5} threads=${4:-2}
@@ -14,12 +16,12 @@ trap 'rm -rf "$work"' EXIT
 # metrics.jsonl and run.json without what a run measures of its machine.
 strip() {
   /usr/bin/python3 - "$1" <<'PY'
-import json, sys
+import json, os, sys
+ignored = {"timings_s", "remesh_parts_s", "resident_bytes", "seconds", "relabel_share_of_frame",
+           "relabel_share_of_steps", "out", "ddmesh_version", *os.environ.get("IGNORE_KEYS", "").split()}
 def drop(j):
     if isinstance(j, dict):
-        return {k: drop(v) for k, v in j.items()
-                if k not in ("timings_s", "remesh_parts_s", "resident_bytes", "seconds", "relabel_share_of_frame",
-                             "relabel_share_of_steps", "out", "ddmesh_version")}
+        return {k: drop(v) for k, v in j.items() if k not in ignored}
     return [drop(v) for v in j] if isinstance(j, list) else j
 path = sys.argv[1]
 text = open(path).read()

@@ -136,4 +136,37 @@ Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& pos
 #endif
 }
 
+struct GrowingDelaunay::Impl {
+  cgal::CompactDelaunay dt;
+};
+
+GrowingDelaunay::GrowingDelaunay() : impl_(std::make_unique<Impl>()) {}
+GrowingDelaunay::~GrowingDelaunay() = default;
+
+bool GrowingDelaunay::insert(const std::vector<Vec3>& points, size_t first) {
+  std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
+  input.reserve(points.size() - first);
+  for (size_t i = first; i < points.size(); ++i)
+    input.emplace_back(cgal::K::Point_3(points[i].x, points[i].y, points[i].z), uint32_t(i));
+  impl_->dt.insert(input.begin(), input.end());  // spatially sorted, each from the last
+  return impl_->dt.number_of_vertices() == points.size();
+}
+
+bool GrowingDelaunay::is_3d() const { return impl_->dt.dimension() == 3; }
+
+void GrowingDelaunay::cells(TetMesh& out) const {
+  const cgal::CompactDelaunay& dt = impl_->dt;
+  int32_t n = 0;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
+    c->info() = dt.is_infinite(c) ? -1 : n++;
+  out.cells.resize(n);
+  out.neighbors.resize(n);
+  out.labels.clear();
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+    for (int i = 0; i < 4; ++i) {
+      out.cells[c->info()][i] = c->vertex(i)->info();
+      out.neighbors[c->info()][i] = c->neighbor(i)->info();
+    }
+}
+
 }  // namespace ddmesh

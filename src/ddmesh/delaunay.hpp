@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "ddmesh/mesh.hpp"
@@ -43,5 +44,26 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
 // delaunay_tetrahedralize. Throws std::runtime_error when ddmesh was built without TBB.
 Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& positions, int threads,
                                                     int lock_grid = 50);
+
+// A Delaunay tetrahedralization that grows by insertion (CGAL's, as delaunay_tetrahedralize's,
+// so the same points give the same cells whatever the order and the batches they came in):
+// the local update's cavity, its points added round by round as the cavity grows.
+class GrowingDelaunay {
+ public:
+  GrowingDelaunay();
+  ~GrowingDelaunay();
+  // Inserts points[first..], point k with id k. Returns false when one of them coincides
+  // with a point already there.
+  bool insert(const std::vector<Vec3>& points, size_t first);
+  // Whether the points span 3D.
+  bool is_3d() const;
+  // The finite cells, positively oriented, vertices as ids, with their face neighbors (-1
+  // across the hull), in no particular order; labels left empty.
+  void cells(TetMesh& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace ddmesh

@@ -59,9 +59,11 @@ bool local_remesh(const std::string& remesh) {
 }
 
 // A local update gives up beyond this share of the old cells in its cavity: a full rebuild
-// is then about as fast (bench remesh: 10-12x faster than the serial rebuild at 0.17% of the
-// cells, 2.9x at 1.6%, 1.3-1.7x at 4%, 0.3-0.4x at 19-32%).
-constexpr double kLocalRemeshMaxShare = 0.06;
+// is then about as fast (bench remesh, 1 thread, against the serial rebuild: 12x at 0.17% of
+// the cells (cube_weathering, 0.87 M cells), 3.3x at 4% (two_spheres_collision, 61 k), 2.0-2.3x
+// at 6% (demo, 87 k), 2.1-2.2x at 15-19% (torus, 2.77 M), 1.5x at 25% (torus, 0.94 M) and
+// 0.7x at 27% (demo, frame 1)).
+constexpr double kLocalRemeshMaxShare = 0.25;
 
 }  // namespace
 

@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
-#include <unordered_map>
-#include <unordered_set>
 
-#include "ddmesh/error.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 #include "ddmesh/remesh/predicates.hpp"
 #include "ddmesh/stopwatch.hpp"
@@ -48,12 +45,53 @@ OrientedFace face_of(const Cell& cell, int i, Map to) {
   return {f, odd};
 }
 
+// The faces of a mesh by their sorted vertices (open addressing): one side of each, as
+// 4 * cell + corner; the other side is the cell's neighbor there.
+class FaceTable {
+ public:
+  void build(const TetMesh& mesh) {
+    size_t capacity = 16;
+    while (capacity < 5 * mesh.size()) capacity *= 2;  // about 2 faces a cell: load under 0.4
+    mask_ = capacity - 1;
+    keys_.resize(capacity);
+    sides_.assign(capacity, -1);
+    for (size_t c = 0; c < mesh.size(); ++c)
+      for (int j = 0; j < 4; ++j) {
+        const int32_t n = mesh.neighbors[c][j];
+        if (n >= 0 && size_t(n) < c) continue;  // the face is there from n already
+        const Triple f = face_of(mesh.cells[c], j, [](uint32_t v) { return v; }).v;
+        size_t slot = TripleHash{}(f)&mask_;
+        while (sides_[slot] >= 0) slot = (slot + 1) & mask_;
+        keys_[slot] = f;
+        sides_[slot] = int32_t(4 * c + j);
+      }
+  }
+  // One side of face f, or -1 when no cell has it.
+  int32_t find(const Triple& f) const {
+    for (size_t slot = TripleHash{}(f)&mask_; sides_[slot] >= 0; slot = (slot + 1) & mask_)
+      if (keys_[slot] == f) return sides_[slot];
+    return -1;
+  }
+
+ private:
+  std::vector<Triple> keys_;
+  std::vector<int32_t> sides_;
+  size_t mask_ = 0;
+};
+
+// The index of c among the neighbors of cell n.
+int face_index(const TetMesh& mesh, int32_t n, int32_t c) {
+  const auto& across = mesh.neighbors[n];
+  return int(std::find(across.begin(), across.end(), c) - across.begin());
+}
+
 // A face between the cavity and the rest: a kept cell's (or the hull's), and the cavity's new
 // cell on its other side once found.
 struct BoundaryFace {
   int32_t kept;            // the old cell outside the cavity, -1 on the hull
   int8_t kept_face;        // the face's index in it
   bool inner_odd;          // the parity (face_of) with which the new cell inside sees it
+  Triple face;             // its local vertices, sorted
   int32_t inner = -1;      // the local cell inside
   int8_t inner_face = -1;  // the face's index in it
 };
@@ -97,10 +135,12 @@ class LocalUpdate {
   bool mark_changed_cells();
   void kill_conflicts(int32_t start, const Vec3& p, int64_t star, int slack);
   bool mark_conflicts();
-  void mark_moved_conflicts(int slack);
+  bool not_local_delaunay(int32_t c) const;
+  void pad(size_t first);
+  void kill_not_local_delaunay(int32_t c);
   Round triangulate_cavity();
   void collect_cavity_points();
-  void find_boundary();
+  void find_boundary(bool retriangulated);
   Round fill_cavity();
   Round cover_points();
   Round check_boundary();
@@ -123,12 +163,16 @@ class LocalUpdate {
   std::vector<uint32_t> seen_;      // #C_old the last search that saw each cell
   uint32_t stamp_ = 0;
 
-  // The last round: the cavity's points, their triangulation, its boundary.
+  // The cavity's points (they only grow, round by round), their triangulation, its boundary.
   std::vector<uint32_t> local_points_;  // each local vertex's index now
+  std::vector<Vec3> local_positions_;   // each local vertex's position
   std::vector<int32_t> local_of_;       // #V each point's local index, -1 if none
-  TetMesh local_;
+  size_t dead_collected_ = 0;           // the cavity's cells whose points are local
+  GrowingDelaunay local_dt_;
+  TetMesh local_;  // local_dt_'s cells, over local indices
+  FaceTable local_faces_;
   std::vector<BoundaryFace> boundary_;
-  std::unordered_map<Triple, int32_t, TripleHash> boundary_of_;  // by local vertices
+  size_t bounded_ = 0;                  // the cavity's cells whose faces boundary_ has seen
   std::vector<int32_t> face_boundary_;  // 4 #C_local: the boundary face, or -1
   std::vector<int32_t> in_cavity_;      // #C_local: place among the cavity's cells, or -1
   std::vector<int32_t> cavity_cells_;   // the local cells inside the cavity
@@ -229,62 +273,67 @@ bool LocalUpdate::mark_conflicts() {
   return true;
 }
 
-// The cells in conflict with each moved vertex of the cavity, from its cells.
-void LocalUpdate::mark_moved_conflicts(int slack) {
-  std::vector<uint8_t> done(old_positions_.size(), 0);
-  const std::vector<int32_t> cavity = dead_list_;
-  for (int32_t d : cavity)
-    for (uint32_t o : old_.cells[d])
-      if (moved_[o] && !done[o]) {
-        done[o] = 1;
-        kill_conflicts(d, at(o), o, slack);
-      }
-}
-
+// The points of the cavity's cells not yet local, and (the first time) the inserted points.
 void LocalUpdate::collect_cavity_points() {
-  for (uint32_t v : local_points_) local_of_[v] = -1;
-  local_points_.clear();
   auto add = [&](uint32_t v) {
-    if (local_of_[v] < 0) local_of_[v] = int32_t(local_points_.size()), local_points_.push_back(v);
+    if (local_of_[v] < 0) {
+      local_of_[v] = int32_t(local_points_.size());
+      local_points_.push_back(v);
+      local_positions_.push_back(positions_[v]);
+    }
   };
-  for (int32_t d : dead_list_)
-    for (uint32_t o : old_.cells[d])
+  if (dead_collected_ == 0)
+    for (uint32_t i : inserted_) add(i);
+  for (; dead_collected_ < dead_list_.size(); ++dead_collected_)
+    for (uint32_t o : old_.cells[dead_list_[dead_collected_]])
       if (!removed(o)) add(uint32_t(new_index_[o]));
-  for (uint32_t i : inserted_) add(i);
 }
 
 // The cavity's boundary faces, and the local cells that have them.
-void LocalUpdate::find_boundary() {
-  boundary_.clear();
-  boundary_of_.clear();
+void LocalUpdate::find_boundary(bool retriangulated) {
+  size_t known = 0;  // the faces whose kept cell is still out of the cavity stay
+  for (const BoundaryFace& b : boundary_)
+    if (b.kept < 0 || !dead_[b.kept]) boundary_[known++] = b;
+  boundary_.resize(known);
   const auto to_local = [&](uint32_t o) { return uint32_t(local_of_[new_index_[o]]); };
-  for (int32_t d : dead_list_)
+  for (; bounded_ < dead_list_.size(); ++bounded_) {  // the faces of the cells taken in since
+    const int32_t d = dead_list_[bounded_];
     for (int i = 0; i < 4; ++i) {
       const int32_t u = old_.neighbors[d][i];
       if (u >= 0 && dead_[u]) continue;
-      BoundaryFace b{u, -1, false};
-      OrientedFace f;
+      BoundaryFace b{u, -1, false, {}};
       if (u >= 0) {
         b.kept_face = int8_t(face_towards(u, d));
-        f = face_of(old_.cells[u], b.kept_face, to_local);
-        b.inner_odd = !f.odd;
+        const OrientedFace f = face_of(old_.cells[u], b.kept_face, to_local);
+        b.face = f.v, b.inner_odd = !f.odd;
       } else {
-        f = face_of(old_.cells[d], i, to_local);
-        b.inner_odd = f.odd;
+        const OrientedFace f = face_of(old_.cells[d], i, to_local);
+        b.face = f.v, b.inner_odd = f.odd;
       }
-      boundary_of_.emplace(f.v, int32_t(boundary_.size()));
       boundary_.push_back(b);
     }
+  }
   face_boundary_.assign(4 * local_.size(), -1);
-  for (size_t c = 0; c < local_.size(); ++c)
-    for (int j = 0; j < 4; ++j) {
-      const OrientedFace f = face_of(local_.cells[c], j, [](uint32_t v) { return v; });
-      const auto it = boundary_of_.find(f.v);
-      if (it == boundary_of_.end()) continue;
-      face_boundary_[4 * c + j] = it->second;
-      BoundaryFace& b = boundary_[it->second];
-      if (f.odd == b.inner_odd) b.inner = int32_t(c), b.inner_face = int8_t(j);
+  for (size_t id = 0; id < boundary_.size(); ++id) {
+    BoundaryFace& b = boundary_[id];
+    if (retriangulated || id >= known) {
+      // Of the face's local cells, on either side, the one that sees it as the cavity does is
+      // inside.
+      b.inner = -1;
+      if (const int32_t side = local_faces_.find(b.face); side >= 0) {
+        const int32_t c = side / 4, n = local_.neighbors[c][side % 4];
+        const bool odd = face_of(local_.cells[c], side % 4, [](uint32_t v) { return v; }).odd;
+        if (odd == b.inner_odd)
+          b.inner = c, b.inner_face = int8_t(side % 4);
+        else if (n >= 0)
+          b.inner = n, b.inner_face = int8_t(face_index(local_, n, c));
+      }
     }
+    if (b.inner < 0) continue;  // lost: the round grows the cavity and looks no further
+    face_boundary_[4 * b.inner + b.inner_face] = int32_t(id);
+    if (const int32_t n = local_.neighbors[b.inner][b.inner_face]; n >= 0)
+      face_boundary_[4 * n + face_index(local_, n, b.inner)] = int32_t(id);
+  }
 }
 
 // The local cells inside the cavity: from the boundary's inner cells, across every other face.
@@ -324,24 +373,66 @@ LocalUpdate::Round LocalUpdate::cover_points() {
       for (uint32_t o : old_.cells[b.kept])
         if (!removed(o) && local_of_[new_index_[o]] >= 0) covered[local_of_[new_index_[o]]] = 1;
   // Points that left their cavity: the cells in conflict with them near where they are now
-  // (the old cell there) and near their old cells.
+  // (the old cell there) and near their old cells, searched farther while none is found (the
+  // cell that holds such a point now can be a few layers of cavity away from where it was).
   const size_t dead = dead_list_.size();
   LocateCounters counters;
-  for (size_t v = 0; v < covered.size(); ++v) {
-    if (covered[v]) continue;
-    const Vec3& p = positions_[local_points_[v]];
-    const int32_t o = old_index_[local_points_[v]];
-    if (const int32_t here = locator_.locate(p, -1, counters); here >= 0)
-      kill(here), kill_conflicts(here, p, o, 3);
-    if (o >= 0)
-      for (int32_t d : dead_list_)
-        if (std::count(old_.cells[d].begin(), old_.cells[d].end(), uint32_t(o))) {
-          kill_conflicts(d, p, o, 3);
-          break;
-        }
-  }
+  for (int slack = 3; slack <= 48 && dead_list_.size() == dead; slack *= 2)
+    for (size_t v = 0; v < covered.size(); ++v) {
+      if (covered[v]) continue;
+      const Vec3& p = positions_[local_points_[v]];
+      const int32_t o = old_index_[local_points_[v]];
+      if (const int32_t here = locator_.locate(p, -1, counters); here >= 0)
+        kill(here), kill_conflicts(here, p, o, slack);
+      if (o >= 0)
+        for (size_t k = 0; k < dead; ++k)
+          if (const int32_t d = dead_list_[k];
+              std::count(old_.cells[d].begin(), old_.cells[d].end(), uint32_t(o))) {
+            kill_conflicts(d, p, o, slack);
+            break;
+          }
+    }
   if (dead_list_.size() > dead) return Round::kGrown;
   return fail("a point lies outside its cavity"), Round::kFailed;
+}
+
+// Whether old cell c has only local vertices but is not a cell of their triangulation.
+bool LocalUpdate::not_local_delaunay(int32_t c) const {
+  const Cell& t = old_.cells[c];
+  Cell local;
+  for (int i = 0; i < 4; ++i)
+    if ((local[i] = uint32_t(local_of_[new_index_[t[i]]])) == UINT32_MAX) return false;
+  const int32_t side = local_faces_.find(face_of(local, 0, [](uint32_t v) { return v; }).v);
+  if (side < 0) return true;
+  const int32_t a = side / 4, b = local_.neighbors[a][side % 4];
+  if (local_.cells[a][side % 4] == local[0]) return false;
+  return b < 0 || std::count(local_.cells[b].begin(), local_.cells[b].end(), local[0]) == 0;
+}
+
+// Kills kept cell c and, across faces, the kept cells whose vertices are all local but which
+// are not cells of the local triangulation: a cell Delaunay among all the points is Delaunay
+// among the local ones, so their spheres hold a point and they are dead too. Saves the rounds
+// that would find them one layer at a time.
+void LocalUpdate::kill_not_local_delaunay(int32_t c) {
+  kill(c);
+  std::vector<int32_t> stack{c};
+  while (!stack.empty()) {
+    const int32_t x = stack.back();
+    stack.pop_back();
+    for (int32_t u : old_.neighbors[x])
+      if (u >= 0 && !dead_[u] && not_local_delaunay(u)) kill(u), stack.push_back(u);
+  }
+}
+
+// Kills the neighbors of the cavity's cells from dead_list_[first] on. Past its first round a
+// cavity grows by a thin front (cells beyond a lost face, failing the test or holding a point
+// that left), each round a few points more, so it is grown by a layer more: bench remesh, torus
+// at 0.94 M cells, 5 rounds instead of 8 and 15% faster, about 1% more cells re-triangulated.
+void LocalUpdate::pad(size_t first) {
+  const size_t last = dead_list_.size();
+  for (size_t k = first; k < last; ++k)
+    for (int32_t u : old_.neighbors[dead_list_[k]])
+      if (u >= 0) kill(u);
 }
 
 // The local Delaunay test across each boundary face; a kept cell failing it joins the cavity.
@@ -351,31 +442,32 @@ LocalUpdate::Round LocalUpdate::check_boundary() {
     if (b.kept < 0) continue;
     const Cell& t = old_.cells[b.kept];
     const Vec3& p = positions_[local_points_[local_.cells[b.inner][b.inner_face]]];
-    if (in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), p)) kill(b.kept), grown = true;
+    if (in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), p))
+      kill_not_local_delaunay(b.kept), grown = true;
   }
   return grown ? Round::kGrown : Round::kDone;
 }
 
 LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), Round::kFailed;
+  const size_t known = local_points_.size();
   collect_cavity_points();
-  std::vector<Vec3> points;
-  points.reserve(local_points_.size());
-  for (uint32_t v : local_points_) points.push_back(positions_[v]);
-  try {
-    Tetrahedralization t = delaunay_tetrahedralize(points);
-    parts_.triangulate += t.parts.total();
-    if (t.kept.size() < points.size()) return fail("two points coincide"), Round::kFailed;
-    local_ = std::move(t.mesh);
-  } catch (const InputError&) {
-    return fail("the cavity's points are flat"), Round::kFailed;
+  const bool retriangulated = local_points_.size() > known;
+  if (retriangulated) {  // else the triangulation of the last round stands
+    Stopwatch clock;
+    if (!local_dt_.insert(local_positions_, known))
+      return fail("two points coincide"), Round::kFailed;
+    if (!local_dt_.is_3d()) return fail("the cavity's points are flat"), Round::kFailed;
+    local_dt_.cells(local_);
+    parts_.triangulate += clock.lap();
+    local_faces_.build(local_);
   }
-  find_boundary();
+  find_boundary(retriangulated);
   bool grown = false;
   for (const BoundaryFace& b : boundary_)
     if (b.inner < 0) {  // the face is not in the cavity's triangulation: take the cell beyond
       if (b.kept < 0) return fail("a hull face is lost"), Round::kFailed;
-      kill(b.kept);
+      kill_not_local_delaunay(b.kept);
       grown = true;
     }
   if (grown) return Round::kGrown;
@@ -468,14 +560,15 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
   Stopwatch clock;
   if (!map_points() || !mark_changed_cells() || !mark_conflicts()) return std::nullopt;
   if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), std::nullopt;
-  mark_moved_conflicts(0);
   local_of_.assign(positions_.size(), -1);
   Round r = Round::kDone;
   for (stats_.rounds = 0; !dead_list_.empty() && stats_.rounds < kMaxRounds;) {
     ++stats_.rounds;
+    const size_t before = dead_list_.size();
     r = triangulate_cavity();
     if (r == Round::kFailed) return std::nullopt;
     if (r == Round::kDone) break;
+    if (stats_.rounds >= 2) pad(before);
   }
   if (r == Round::kGrown) return fail("the cavity kept growing"), std::nullopt;
   stats_.dead_cells = dead_list_.size();
