@@ -13,9 +13,9 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
+#include "ddmesh/repair.hpp"
 #include "ddmesh/shapes/sampling.hpp"
 #include "ddmesh/simulation.hpp"
-#include "ddmesh/repair.hpp"
 #include "ddmesh/surface/curvature.hpp"
 #include "ddmesh/surface/extraction.hpp"
 #include "ddmesh/surface/statistics.hpp"
@@ -281,6 +281,46 @@ TEST(Resampling, ALongSurfaceEdgeGetsItsMidpointWithAPreviousPosition) {
   for (size_t v = 0; v < p.size(); ++v)
     if (p.object[v] >= 0) EXPECT_NEAR(norm(p.positions[v]), 1.5 * norm(prev[v]), 1e-9);
   EXPECT_TRUE(m.materials.at(1).closed);
+}
+
+// The air lattice's upkeep against brute force: after a sphere grows by half into the
+// lattice, exactly the lattice points closer than the clearance to an object point are gone
+// (the upkeep answers most of them with a bit mask before its hash grid).
+TEST(Resampling, TheLatticePointsCloserThanTheClearanceToAnObjectPointAreExactlyTheOnesRemoved) {
+  class Grow final : public Motion {
+   public:
+    MovedPoints advance(const MotionInput& in) override {
+      MovedPoints out;
+      const PointSet& p = in.frame.points;
+      for (size_t v = 0; v < p.size(); ++v)
+        keep_point(out, p, v, p.object[v] >= 0 ? 1.5 * p.positions[v] : p.positions[v]);
+      return out;
+    }
+  };
+  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
+                           0.1, {{"type", "jitter"}}, 0.6);
+  const double clearance = lattice_clearance(s);
+  Simulation sim(initial_frame(s, 2), std::make_unique<Grow>(), make_locator("walk"), 2,
+                 Resampler(s.resample, s.spacing, clearance));
+  const PointSet before = sim.frame().points;
+  const FrameMetrics m = sim.step();
+  const PointSet& after = sim.frame().points;
+  std::vector<Vec3> objects;  // as the upkeep saw them: moved, split and merged
+  for (size_t v = 0; v < after.size(); ++v)
+    if (!(after.flags[v] & kLatticePoint)) objects.push_back(after.positions[v]);
+  const auto near = [&](Vec3 q) {
+    for (const Vec3& o : objects)
+      if (dot(q - o, q - o) < clearance * clearance) return true;
+    return false;
+  };
+  size_t expected = 0;
+  for (size_t v = 0; v < before.size(); ++v)
+    expected += (before.flags[v] & kLatticePoint) && near(before.positions[v]);
+  EXPECT_GT(expected, 0u);
+  EXPECT_EQ(m.resample.lattice_removed, expected);
+  EXPECT_EQ(m.resample.lattice_restored, 0u);
+  for (size_t v = 0; v < after.size(); ++v)
+    if (after.flags[v] & kLatticePoint) EXPECT_FALSE(near(after.positions[v])) << "point " << v;
 }
 
 TEST(Collision, TwoSpheresOfOneMaterialMergeAndSplit) {

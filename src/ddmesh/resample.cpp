@@ -45,6 +45,56 @@ class KeySet {
 
 constexpr uint8_t kAnyLattice = kLatticePoint | kInteriorLattice;
 
+// A dense bit grid with cells of size r over the bounding box of some points, a cell's bit set
+// when one of them lies in it or in one of its 26 neighbors. Two points closer than r have
+// cells (floor(x / r), as DiskGrid's) at most one apart in each coordinate, so a position
+// whose bit is clear has none of the points closer than r: most of the air lattice is
+// answered by one bit instead of DiskGrid's 27 cells. Without points, or past kMaxBits cells
+// (a box too large for its r), every position is "maybe near".
+class NearMask {
+ public:
+  NearMask(const std::vector<Vec3>& points, double r) : r_(r) {
+    if (points.empty()) return;
+    Vec3 lo = points[0], hi = lo;
+    for (const Vec3& p : points) lo = min(lo, p), hi = max(hi, p);
+    for (int k = 0; k < 3; ++k) {
+      origin_[k] = int64_t(std::floor(coordinate(lo, k) / r)) - 1;
+      size_[k] = int64_t(std::floor(coordinate(hi, k) / r)) + 2 - origin_[k];
+    }
+    if (double(size_[0]) * double(size_[1]) * double(size_[2]) > kMaxBits) return;
+    bits_.assign(size_t(size_[0] * size_[1] * size_[2] + 63) / 64, 0);
+    for (const Vec3& p : points) {
+      const int64_t x = cell(p, 0), y = cell(p, 1), z = cell(p, 2);
+      for (int64_t a = x - 1; a <= x + 1; ++a)
+        for (int64_t b = y - 1; b <= y + 1; ++b)
+          for (int64_t c = z - 1; c <= z + 1; ++c) {
+            const size_t i = size_t((a * size_[1] + b) * size_[2] + c);
+            bits_[i / 64] |= uint64_t(1) << (i % 64);
+          }
+    }
+    active_ = true;
+  }
+  bool maybe_near(Vec3 p) const {
+    if (!active_) return true;
+    const int64_t x = cell(p, 0), y = cell(p, 1), z = cell(p, 2);
+    if (x < 0 || y < 0 || z < 0 || x >= size_[0] || y >= size_[1] || z >= size_[2]) return false;
+    const size_t i = size_t((x * size_[1] + y) * size_[2] + z);
+    return (bits_[i / 64] >> (i % 64)) & 1;
+  }
+
+ private:
+  static constexpr double kMaxBits = double(1 << 28);  // 32 MiB
+  static double coordinate(Vec3 p, int k) { return k == 0 ? p.x : k == 1 ? p.y : p.z; }
+  int64_t cell(Vec3 p, int k) const {  // relative to origin_: 1 .. size_ - 2 for the points
+    return int64_t(std::floor(coordinate(p, k) / r_)) - origin_[k];
+  }
+
+  double r_;
+  int64_t origin_[3] = {0, 0, 0}, size_[3] = {0, 0, 0};
+  std::vector<uint64_t> bits_;
+  bool active_ = false;
+};
+
 }  // namespace
 
 ResampleStats Resampler::apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
@@ -126,15 +176,19 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
   }
   const PointSet& p = moved.points;
   DiskGrid objects(clearance_);
+  std::vector<Vec3> object_points;
   for (size_t i = 0; i < p.size(); ++i)
-    if (!(p.flags[i] & kLatticePoint)) objects.insert(p.positions[i]);
+    if (!(p.flags[i] & kLatticePoint))
+      objects.insert(p.positions[i]), object_points.push_back(p.positions[i]);
+  const NearMask near(object_points, clearance_);
+  const auto free = [&](Vec3 q) { return !near.maybe_near(q) || objects.free(q); };
   std::vector<uint8_t> keep(p.size(), 1);
   KeySet present(size_t(
       std::count_if(p.flags.begin(), p.flags.end(), [](uint8_t f) { return f & kLatticePoint; })));
   for (size_t i = 0; i < p.size(); ++i)
     if (p.flags[i] & kLatticePoint) {
       present.insert(position_key(p.positions[i]));
-      if (!objects.free(p.positions[i])) {
+      if (!free(p.positions[i])) {
         keep[i] = 0;
         ++stats.lattice_removed;
       }
@@ -142,7 +196,7 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
   if (stats.lattice_removed) compact(moved, keep);
   LocateCounters counters;
   for (const Vec3& home : lattice_home_) {
-    if (present.contains(position_key(home)) || !objects.free(home)) continue;
+    if (present.contains(position_key(home)) || !free(home)) continue;
     const int32_t cell = locator.locate(home, -1, counters);
     if (cell >= 0 && frame.mesh.labels[cell] != kAir) continue;  // still inside an object
     moved.points.push_back(home, kNewId, -1, kLatticePoint);
