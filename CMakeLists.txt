@@ -77,7 +77,8 @@ ddmesh_layer(ddmesh_remesh
   src/ddmesh/remesh/canonical.cpp
   src/ddmesh/remesh/local_update.cpp
   src/ddmesh/remesh/predicates.cpp)
-target_link_libraries(ddmesh_remesh PUBLIC ddmesh_core PRIVATE CGAL::CGAL CGAL::TBB_support)
+target_link_libraries(ddmesh_remesh PUBLIC ddmesh_core
+                      PRIVATE CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX)
 
 # The point locators and the relabel step.
 ddmesh_layer(ddmesh_locate

@@ -371,7 +371,7 @@ void Simulation::remesh(NextFrame& next) const {
     LocalUpdateStats stats;
     local = local_delaunay_update(frame_.points.positions, frame_.mesh, points.positions,
                                   old_indices(frame_.points, points), *locator_,
-                                  kLocalRemeshMaxShare, stats);
+                                  kLocalRemeshMaxShare, stats, threads_);
     next.metrics.remesh_fallback = stats.fallback;
     if (local) next.metrics.cells_kept = double(stats.kept_cells) / double(stats.new_cells);
   }

@@ -100,13 +100,15 @@ class LocalUpdate {
  public:
   LocalUpdate(const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
               const std::vector<Vec3>& positions, const std::vector<int32_t>& old_index,
-              const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats)
+              const PointLocator& locator, double max_dead_share, int threads,
+              LocalUpdateStats& stats)
       : old_positions_(old_positions),
         old_(old_mesh),
         positions_(positions),
         old_index_(old_index),
         locator_(locator),
         max_dead_(size_t(max_dead_share * double(old_mesh.size()))),
+        threads_(std::max(1, threads)),
         stats_(stats) {}
 
   std::optional<Tetrahedralization> run();
@@ -152,6 +154,7 @@ class LocalUpdate {
   const std::vector<int32_t>& old_index_;
   const PointLocator& locator_;
   const size_t max_dead_;
+  const int threads_;
   LocalUpdateStats& stats_;
   RemeshParts parts_;  // the cavity's local triangulations, summed
 
@@ -214,29 +217,40 @@ bool LocalUpdate::map_points() {
 }
 
 // The cells a removed or moved vertex touches: dead when they lost a vertex, are no longer
-// positive, or fail the local Delaunay test across a face (both cells then).
+// positive, or fail the local Delaunay test across a face (both cells then). In chunks of
+// cells over the threads, each chunk listing its cells in the serial order and the lists
+// taken in chunk order, so the cavity does not depend on the thread count.
 bool LocalUpdate::mark_changed_cells() {
-  for (int32_t c = 0; c < int32_t(old_.size()); ++c) {
-    const Cell& t = old_.cells[c];
-    bool lost = false, moved = false;
-    for (uint32_t v : t) lost |= removed(v), moved |= moved_[v] != 0;
-    if (!lost && !moved) continue;
-    for (int i = 0; i < 4; ++i)  // the hull's points must stay where they were
-      if (old_.neighbors[c][i] < 0)
-        for (int j = 0; j < 4; ++j)
-          if (j != i && (removed(t[j]) || moved_[t[j]])) return fail("the convex hull changed");
-    if (lost || orientation(at(t[0]), at(t[1]), at(t[2]), at(t[3])) <= 0) {
-      kill(c);
-      continue;
+  constexpr int32_t kChunk = 1 << 15;
+  const int32_t n = int32_t(old_.size()), chunks = (n + kChunk - 1) / kChunk;
+  std::vector<std::vector<int32_t>> dying(static_cast<size_t>(chunks));
+  std::vector<uint8_t> hull_moved(static_cast<size_t>(chunks), 0);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (int32_t k = 0; k < chunks; ++k)
+    for (int32_t c = k * kChunk; c < std::min(n, (k + 1) * kChunk) && !hull_moved[k]; ++c) {
+      const Cell& t = old_.cells[c];
+      bool lost = false, moved = false;
+      for (uint32_t v : t) lost |= removed(v), moved |= moved_[v] != 0;
+      if (!lost && !moved) continue;
+      for (int i = 0; i < 4; ++i)  // the hull's points must stay where they were
+        if (old_.neighbors[c][i] < 0)
+          for (int j = 0; j < 4; ++j)
+            if (j != i && (removed(t[j]) || moved_[t[j]])) hull_moved[k] = 1;
+      if (lost || orientation(at(t[0]), at(t[1]), at(t[2]), at(t[3])) <= 0) {
+        dying[k].push_back(c);
+        continue;
+      }
+      for (int i = 0; i < 4; ++i) {
+        const int32_t u = old_.neighbors[c][i];
+        if (u < 0) continue;
+        const uint32_t q = apex(u, c);
+        if (!removed(q) && in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), at(q)))
+          dying[k].push_back(c), dying[k].push_back(u);
+      }
     }
-    for (int i = 0; i < 4; ++i) {
-      const int32_t u = old_.neighbors[c][i];
-      if (u < 0) continue;
-      const uint32_t q = apex(u, c);
-      if (!removed(q) && in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), at(q)))
-        kill(c), kill(u);
-    }
-  }
+  if (std::count(hull_moved.begin(), hull_moved.end(), 1)) return fail("the convex hull changed");
+  for (const std::vector<int32_t>& cells : dying)
+    for (int32_t c : cells) kill(c);
   return true;
 }
 
@@ -586,9 +600,10 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
 std::optional<Tetrahedralization> local_delaunay_update(
     const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
     const std::vector<Vec3>& positions, const std::vector<int32_t>& old_index,
-    const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats) {
+    const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats, int threads) {
   stats = LocalUpdateStats{};
-  return LocalUpdate(old_positions, old_mesh, positions, old_index, locator, max_dead_share, stats)
+  return LocalUpdate(old_positions, old_mesh, positions, old_index, locator, max_dead_share,
+                     threads, stats)
       .run();
 }
 

@@ -37,12 +37,14 @@ struct LocalUpdateStats {
 //   locator        built over old_positions and old_mesh: finds the old cell of an inserted
 //                  point
 //   max_dead_share the cavity's largest share of the old cells before giving up
+//   threads        OpenMP threads of the search for changed cells (the result does not
+//                  depend on them)
 // Returns nullopt, with stats.fallback saying why, where a full rebuild is needed: the convex
 // hull changed, two points coincide, the cavity grew beyond max_dead_share, or an inserted
 // point was not located.
 std::optional<Tetrahedralization> local_delaunay_update(
     const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
     const std::vector<Vec3>& positions, const std::vector<int32_t>& old_index,
-    const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats);
+    const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats, int threads = 1);
 
 }  // namespace ddmesh
