@@ -217,17 +217,19 @@ bool LocalUpdate::map_points() {
 }
 
 // The cells a removed or moved vertex touches: dead when they lost a vertex, are no longer
-// positive, or fail the local Delaunay test across a face (both cells then). In chunks of
-// cells over the threads, each chunk listing its cells in the serial order and the lists
-// taken in chunk order, so the cavity does not depend on the thread count.
+// positive, or fail the local Delaunay test across a face (both cells then). The test is
+// symmetric (the same five points), so a face between two positive changed cells is tested
+// from the lower one only. In chunks of cells over the threads, each chunk listing its cells
+// in the serial order and the lists taken in chunk order, so the cavity does not depend on
+// the thread count.
 bool LocalUpdate::mark_changed_cells() {
   constexpr int32_t kChunk = 1 << 15;
+  enum : uint8_t { kSame, kDying, kPositive };  // status of each old cell
   const int32_t n = int32_t(old_.size()), chunks = (n + kChunk - 1) / kChunk;
-  std::vector<std::vector<int32_t>> dying(static_cast<size_t>(chunks));
-  std::vector<uint8_t> hull_moved(static_cast<size_t>(chunks), 0);
+  std::vector<uint8_t> status(old_.size(), kSame), hull_moved(static_cast<size_t>(chunks), 0);
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int32_t k = 0; k < chunks; ++k)
-    for (int32_t c = k * kChunk; c < std::min(n, (k + 1) * kChunk) && !hull_moved[k]; ++c) {
+    for (int32_t c = k * kChunk; c < std::min(n, (k + 1) * kChunk); ++c) {
       const Cell& t = old_.cells[c];
       bool lost = false, moved = false;
       for (uint32_t v : t) lost |= removed(v), moved |= moved_[v] != 0;
@@ -236,19 +238,25 @@ bool LocalUpdate::mark_changed_cells() {
         if (old_.neighbors[c][i] < 0)
           for (int j = 0; j < 4; ++j)
             if (j != i && (removed(t[j]) || moved_[t[j]])) hull_moved[k] = 1;
-      if (lost || orientation(at(t[0]), at(t[1]), at(t[2]), at(t[3])) <= 0) {
-        dying[k].push_back(c);
-        continue;
-      }
+      status[c] =
+          lost || orientation(at(t[0]), at(t[1]), at(t[2]), at(t[3])) <= 0 ? kDying : kPositive;
+    }
+  if (std::count(hull_moved.begin(), hull_moved.end(), 1)) return fail("the convex hull changed");
+  std::vector<std::vector<int32_t>> dying(static_cast<size_t>(chunks));
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (int32_t k = 0; k < chunks; ++k)
+    for (int32_t c = k * kChunk; c < std::min(n, (k + 1) * kChunk); ++c) {
+      if (status[c] == kDying) dying[k].push_back(c);
+      if (status[c] != kPositive) continue;
+      const Cell& t = old_.cells[c];
       for (int i = 0; i < 4; ++i) {
         const int32_t u = old_.neighbors[c][i];
-        if (u < 0) continue;
+        if (u < 0 || (u < c && status[u] == kPositive)) continue;
         const uint32_t q = apex(u, c);
         if (!removed(q) && in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), at(q)))
           dying[k].push_back(c), dying[k].push_back(u);
       }
     }
-  if (std::count(hull_moved.begin(), hull_moved.end(), 1)) return fail("the convex hull changed");
   for (const std::vector<int32_t>& cells : dying)
     for (int32_t c : cells) kill(c);
   return true;
