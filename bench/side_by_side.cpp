@@ -34,13 +34,24 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// The scene with its spacing scaled so that frame 0 has about `cells` cells.
+// The scene with its spacing scaled so that frame 0 has about `cells` cells (and its collision
+// velocities with it).
 Scene scaled_scene(const std::string& name, double cells) {
   const Scene scene = load_scene(name);
   nlohmann::json json = scene.source;
   json.erase("spacing");
   json["target_cells"] = cells;
-  return parse_scene(json, name);
+  Scene scaled = parse_scene(json, name);
+  // A collision's velocities are lengths a frame, and must stay under half a spacing: they
+  // are scaled with the spacing, so that the objects move as many spacings a frame as in the
+  // scene (and take as many frames to meet).
+  if (json.contains("motion") && json["motion"].value("type", "") == "collision") {
+    const double ratio = scaled.spacing / scene.spacing;
+    for (auto& v : json["motion"]["velocities"])
+      for (auto& x : v) x = x.get<double>() * ratio;
+    scaled = parse_scene(json, name);
+  }
+  return scaled;
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <unordered_map>
 
 #include "ddmesh/remesh/canonical.hpp"
 #include "ddmesh/remesh/predicates.hpp"
@@ -398,6 +399,14 @@ LocalUpdate::Round LocalUpdate::cover_points() {
   // (the old cell there) and near their old cells, searched farther while none is found (the
   // cell that holds such a point now can be a few layers of cavity away from where it was).
   const size_t dead = dead_list_.size();
+  std::unordered_map<uint32_t, int32_t> old_cell;  // a cavity cell of each such old point
+  for (size_t v = 0; v < covered.size(); ++v)
+    if (!covered[v] && old_index_[local_points_[v]] >= 0)
+      old_cell.emplace(uint32_t(old_index_[local_points_[v]]), -1);
+  for (size_t k = 0; k < dead; ++k)
+    for (uint32_t o : old_.cells[dead_list_[k]])
+      if (const auto it = old_cell.find(o); it != old_cell.end() && it->second < 0)
+        it->second = dead_list_[k];
   LocateCounters counters;
   for (int slack = 3; slack <= 48 && dead_list_.size() == dead; slack *= 2)
     for (size_t v = 0; v < covered.size(); ++v) {
@@ -406,13 +415,8 @@ LocalUpdate::Round LocalUpdate::cover_points() {
       const int32_t o = old_index_[local_points_[v]];
       if (const int32_t here = locator_.locate(p, -1, counters); here >= 0)
         kill(here), kill_conflicts(here, p, o, slack);
-      if (o >= 0)
-        for (size_t k = 0; k < dead; ++k)
-          if (const int32_t d = dead_list_[k];
-              std::count(old_.cells[d].begin(), old_.cells[d].end(), uint32_t(o))) {
-            kill_conflicts(d, p, o, slack);
-            break;
-          }
+      if (o >= 0 && old_cell.at(uint32_t(o)) >= 0)
+        kill_conflicts(old_cell.at(uint32_t(o)), p, o, slack);
     }
   if (dead_list_.size() > dead) return Round::kGrown;
   return fail("a point lies outside its cavity"), Round::kFailed;
