@@ -592,10 +592,6 @@ SIZES = {
 }
 RUN_LOCATORS, RUN_THREADS = ["cgal", "region"], [1, 2]
 REMESH_OTHER_SCENES = ["torus", "demo", "two_spheres_collision"]
-# The most cells a scene takes: the bench scales the spacing, not the motion, and
-# the collisions' velocities (two_spheres_collision 0.022 a frame, demo 0.011) must stay
-# under half a spacing.
-REMESH_MOST_CELLS = {"two_spheres_collision": 60000, "demo": 100000}
 
 
 def plan(size, with_openvdb):
@@ -626,8 +622,7 @@ def plan(size, with_openvdb):
                                       "--frames", frames, "--threads", "1",
                                       "--locators", "cgal,grid,region"])
     remesh = [("cube_weathering", n) for n in p["remesh_cells"]]
-    remesh += [(s, min(p["remesh_other_cells"], REMESH_MOST_CELLS.get(s, p["remesh_other_cells"])))
-               for s in REMESH_OTHER_SCENES]
+    remesh += [(s, p["remesh_other_cells"]) for s in REMESH_OTHER_SCENES]
     for scene, n in remesh:
         job(f"remesh_{scene}_{n}", "remesh", ["bench", "remesh", "--scene", scene, "--cells", str(n),
                                               "--frames", frames, "--repeat", rep, "--threads", "2"])
