@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the tests with ThreadSanitizer into build-tsan/ (clang, -O1) and runs the parallel
-# relabel tests under it: every locator on 1, 2 and 4 threads, and whole runs whose files must
-# not depend on the thread count. LLVM's OpenMP runtime loads its Archer tool, which tells
-# TSan about OpenMP's barriers and reductions; any race report fails the run.
+# tests under it: every locator on 1, 2 and 4 threads, the local update's parallel search for
+# changed cells, and whole runs whose files must not depend on the thread count. LLVM's OpenMP
+# runtime loads its Archer tool, which tells TSan about OpenMP's barriers and reductions; any
+# race report fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build-tsan -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -13,4 +14,4 @@ archer="$(dirname "$(dirname "$(clang++ -print-resource-dir)")")/libarcher.so"
 export OMP_TOOL_LIBRARIES="$archer"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
 build-tsan/tests/ddmesh_tests \
-  --gtest_filter='Locators.*:Relabel.EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator'
+  --gtest_filter='Locators.*:Relabel.EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator:LocalUpdate.ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount'

@@ -218,6 +218,37 @@ TEST(LocalUpdate, EveryPointMoved) {
   EXPECT_TRUE(expect_update_is_rebuild(p, t.mesh, q, identity_index(p.size())));
 }
 
+// A mesh of several chunks of the parallel search for changed cells (32 768 cells each): on
+// 1, 2 and 4 threads the same cavity, grown in the same rounds, and the rebuild's arrays.
+TEST(LocalUpdate, ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount) {
+  auto p = integer_lattice_and_random(14, 14000, 8);
+  const Tetrahedralization t = delaunay_tetrahedralize(p);
+  ASSERT_GT(t.mesh.size(), 3u * 32768);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> jitter(0, 0.03);
+  std::vector<Vec3> q;
+  std::vector<int32_t> index;
+  const size_t lattice = 14 * 14 * 14;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (i >= lattice && rng() % 50 == 0) continue;  // removed
+    q.push_back(i >= lattice && rng() % 4 == 0 ? p[i] + Vec3{jitter(rng), jitter(rng), jitter(rng)}
+                                               : p[i]);
+    index.push_back(int32_t(i));
+  }
+  auto locator = make_locator("region");
+  locator->build(p, t.mesh, 2);
+  const Tetrahedralization rebuilt = delaunay_tetrahedralize(q);
+  std::vector<LocalUpdateStats> stats(3);
+  for (int k = 0; k < 3; ++k) {
+    const auto local = local_delaunay_update(p, t.mesh, q, index, *locator, 1.0, stats[k], 1 << k);
+    ASSERT_TRUE(local) << stats[k].fallback;
+    expect_same_mesh(*local, rebuilt);
+    EXPECT_EQ(stats[k].dead_cells, stats[0].dead_cells);
+    EXPECT_EQ(stats[k].rounds, stats[0].rounds);
+  }
+  EXPECT_GT(stats[0].dead_cells, 1000u);
+}
+
 TEST(LocalUpdate, AnOldMeshOutOfCanonicalOrderOrPermutedPointsGiveTheSameArrays) {
   auto p = integer_lattice_and_random(6, 300, 6);
   const Tetrahedralization t = delaunay_tetrahedralize(p);
