@@ -530,35 +530,75 @@ void LocalUpdate::splice(Tetrahedralization& out) const {
   std::iota(by_tuple.begin(), by_tuple.end(), 0);
   std::sort(by_tuple.begin(), by_tuple.end(),
             [&](int32_t a, int32_t b) { return tuple(cavity[a]) < tuple(cavity[b]); });
+  std::vector<std::array<uint32_t, 4>> sorted(n_cavity);  // the cavity's tuples, increasing
+  for (size_t k = 0; k < n_cavity; ++k) sorted[k] = tuple(cavity[by_tuple[k]]);
   // Merge: the kept cells in their order, each cavity cell placed before the first greater.
+  // In chunks of old cells over the threads: a chunk starts after the kept cells before it
+  // and the cavity cells below the last of them.
   const size_t n = old_.size() - dead_list_.size() + n_cavity;
   TetMesh& mesh = out.mesh;
   mesh.cells.resize(n);
   mesh.neighbors.resize(n);
   std::vector<int32_t> old_place(old_.size(), -1), cavity_place(n_cavity);
-  bool canonical = true;
-  std::array<uint32_t, 4> last{};
-  size_t k = 0, placed = 0;
-  const auto place_cavity_before = [&](const std::array<uint32_t, 4>* t) {
-    for (; k < n_cavity && (!t || tuple(cavity[by_tuple[k]]) < *t); ++k) {
-      cavity_place[by_tuple[k]] = int32_t(placed);
-      mesh.cells[placed++] = cavity[by_tuple[k]];
-    }
-  };
-  for (size_t c = 0; c < old_.size(); ++c) {
-    if (dead_[c]) continue;
+  const auto mapped = [&](size_t c) {
     const Cell& o = old_.cells[c];
-    const Cell m{uint32_t(new_index_[o[0]]), uint32_t(new_index_[o[1]]), uint32_t(new_index_[o[2]]),
-                 uint32_t(new_index_[o[3]])};
-    const std::array<uint32_t, 4> t = tuple(m);
-    canonical = canonical && m[0] < m[1] && m[1] < std::min(m[2], m[3]) && last < t;
-    last = t;
-    place_cavity_before(&t);
-    old_place[c] = int32_t(placed);
-    mesh.cells[placed++] = m;
+    return Cell{uint32_t(new_index_[o[0]]), uint32_t(new_index_[o[1]]), uint32_t(new_index_[o[2]]),
+                uint32_t(new_index_[o[3]])};
+  };
+  constexpr size_t kChunk = 1 << 15;
+  const size_t chunks = (old_.size() + kChunk - 1) / kChunk;
+  std::vector<size_t> first_place(chunks + 1, 0), first_cavity(chunks + 1, 0);
+  for (int32_t d : dead_list_) ++first_place[d / kChunk + 1];    // the dead cells of each chunk
+  std::vector<std::array<uint32_t, 4>> last_before(chunks + 1);  // last kept tuple before
+  for (size_t q = 0; q < chunks; ++q) {
+    const size_t begin = q * kChunk, end = std::min(old_.size(), begin + kChunk);
+    const size_t kept = end - begin - first_place[q + 1];
+    first_place[q + 1] = first_place[q] + kept;
+    last_before[q + 1] = last_before[q];
+    first_cavity[q + 1] = first_cavity[q];
+    for (size_t c = end; kept && c-- > begin;)
+      if (!dead_[c]) {
+        last_before[q + 1] = tuple(mapped(c));
+        first_cavity[q + 1] = size_t(
+            std::lower_bound(sorted.begin(), sorted.end(), last_before[q + 1]) - sorted.begin());
+        break;
+      }
   }
-  place_cavity_before(nullptr);
+  std::vector<uint8_t> in_order(chunks, 1);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (size_t q = 0; q < chunks; ++q) {
+    size_t k = first_cavity[q], placed = first_place[q] + first_cavity[q];
+    std::array<uint32_t, 4> last = last_before[q];
+    const size_t end = std::min(old_.size(), (q + 1) * kChunk);
+    for (size_t c = q * kChunk; c < end; ++c) {
+      if (dead_[c]) continue;
+      const Cell m = mapped(c);
+      const std::array<uint32_t, 4> t = tuple(m);
+      if (!(m[0] < m[1] && m[1] < std::min(m[2], m[3]) && last < t)) in_order[q] = 0;
+      last = t;
+      for (; k < first_cavity[q + 1] && sorted[k] < t; ++k) {  // (bounded for an old mesh out
+                                                               // of order)
+        cavity_place[by_tuple[k]] = int32_t(placed);
+        mesh.cells[placed++] = cavity[by_tuple[k]];
+      }
+      old_place[c] = int32_t(placed);
+      mesh.cells[placed++] = m;
+    }
+  }
+  for (size_t k = first_cavity[chunks], placed = first_place[chunks] + k; k < n_cavity; ++k) {
+    cavity_place[by_tuple[k]] = int32_t(placed);  // the cavity cells above every kept one
+    mesh.cells[placed++] = cavity[by_tuple[k]];
+  }
+  const bool canonical = std::count(in_order.begin(), in_order.end(), 0) == 0;
+  if (!canonical) {  // the places above assumed the order: any places, canonicalized below
+    size_t placed = 0;
+    for (size_t c = 0; c < old_.size(); ++c)
+      if (!dead_[c]) old_place[c] = int32_t(placed), mesh.cells[placed++] = mapped(c);
+    for (size_t k = 0; k < n_cavity; ++k)
+      cavity_place[by_tuple[k]] = int32_t(placed), mesh.cells[placed++] = cavity[by_tuple[k]];
+  }
   // The neighbors, now that every cell has its place.
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (size_t c = 0; c < old_.size(); ++c) {
     if (dead_[c]) continue;
     auto& to = mesh.neighbors[old_place[c]];
