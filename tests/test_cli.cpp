@@ -815,7 +815,11 @@ TEST(Cli, EveryBadInputInTheCorpusIsRefusedCleanly) {
 
 // The soak of issue 7: 1000 frames of the built-in weathering cube. Every surface stays
 // closed (one sphere-like piece), the sampling density stays within the resampling bound
-// (25% of frame 0's), the point count does not grow, and neither does the memory.
+// (25% of frame 0's), the point count does not grow, and neither does the memory: the last
+// 250 frames' resident memory stays within that of frames 100-749. (The freed heap is kept
+// for reuse, so the resident memory is the high-water mark of the frames before: it rises
+// the first time a frame rebuilds, when its cavity grew too large, around frame 270 here;
+// a leak would go on rising.)
 TEST(Soak, AThousandFramesOfWeatheringStayBounded) {
   const fs::path out = temp_dir("soak") / "run";
   const Result r =
@@ -841,14 +845,14 @@ TEST(Soak, AThousandFramesOfWeatheringStayBounded) {
     const size_t points = rows[f]["vertices"], memory = rows[f]["resident_bytes"];
     if (f >= 100 && f <= 200) early_points = std::max(early_points, points);
     if (f >= 900) late_points = std::max(late_points, points);
-    if (f >= 50 && f <= 150) early_memory = std::max(early_memory, memory);
-    if (f >= 500) late_memory = std::max(late_memory, memory);
+    if (f >= 100 && f < 750) early_memory = std::max(early_memory, memory);
+    if (f >= 750) late_memory = std::max(late_memory, memory);
   }
   EXPECT_LE(late_points, early_points * 105 / 100);
   EXPECT_GT(early_memory, 0u);
 #if !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer's quarantine grows the memory by design
-  EXPECT_LE(late_memory, early_memory * 11 / 10 + (2 << 20));
+  EXPECT_LE(late_memory, early_memory * 21 / 20 + (1 << 20));
 #endif
-  std::printf("soak: %zu points at frames 100-200, %zu at 900-1000; %.1f MiB, %.1f MiB\n",
+  std::printf("soak: %zu points at frames 100-200, %zu at 900-1000; %.1f MiB (100-749), %.1f MiB\n",
               early_points, late_points, early_memory / 1048576.0, late_memory / 1048576.0);
 }

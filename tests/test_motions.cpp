@@ -255,22 +255,36 @@ TEST(Resampling, PointCountsFollowTheSurfaceAreaOver50Frames) {
   EXPECT_GT(merged, 0u);  // the cube's area shrinks by a fifth: points must go
 }
 
+namespace {
+
+// A sphere of radius 0.5 among the air lattice, whose object points all move away from the
+// origin by half their distance in one frame (its surface edges grow by half).
+class Grow final : public Motion {
+ public:
+  MovedPoints advance(const MotionInput& in) override {
+    MovedPoints out;
+    const PointSet& p = in.frame.points;
+    for (size_t v = 0; v < p.size(); ++v)
+      keep_point(out, p, v, p.object[v] >= 0 ? 1.5 * p.positions[v] : p.positions[v]);
+    return out;
+  }
+};
+
+Scene growing_sphere_scene() {
+  return scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}), 0.1,
+                  {{"type", "jitter"}}, 0.6);
+}
+
+Simulation growing_sphere(const Scene& s) {
+  return Simulation(initial_frame(s, 2), std::make_unique<Grow>(), make_locator("walk"), 2,
+                    Resampler(s.resample, s.spacing, lattice_clearance(s)));
+}
+
+}  // namespace
+
 TEST(Resampling, ALongSurfaceEdgeGetsItsMidpointWithAPreviousPosition) {
-  // A sphere stretched to twice its size in one frame: its surface edges double.
-  class Grow final : public Motion {
-   public:
-    MovedPoints advance(const MotionInput& in) override {
-      MovedPoints out;
-      const PointSet& p = in.frame.points;
-      for (size_t v = 0; v < p.size(); ++v)
-        keep_point(out, p, v, p.object[v] >= 0 ? 1.5 * p.positions[v] : p.positions[v]);
-      return out;
-    }
-  };
-  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
-                           0.1, {{"type", "jitter"}}, 0.6);
-  Simulation sim(initial_frame(s, 2), std::make_unique<Grow>(), make_locator("walk"), 2,
-                 Resampler(s.resample, s.spacing, lattice_clearance(s)));
+  const Scene s = growing_sphere_scene();
+  Simulation sim = growing_sphere(s);
   const size_t before = sim.frame().points.size();
   const FrameMetrics m = sim.step();
   EXPECT_GT(m.resample.inserted, 100u);
@@ -287,21 +301,9 @@ TEST(Resampling, ALongSurfaceEdgeGetsItsMidpointWithAPreviousPosition) {
 // lattice, exactly the lattice points closer than the clearance to an object point are gone
 // (the upkeep answers most of them with a bit mask before its hash grid).
 TEST(Resampling, TheLatticePointsCloserThanTheClearanceToAnObjectPointAreExactlyTheOnesRemoved) {
-  class Grow final : public Motion {
-   public:
-    MovedPoints advance(const MotionInput& in) override {
-      MovedPoints out;
-      const PointSet& p = in.frame.points;
-      for (size_t v = 0; v < p.size(); ++v)
-        keep_point(out, p, v, p.object[v] >= 0 ? 1.5 * p.positions[v] : p.positions[v]);
-      return out;
-    }
-  };
-  const Scene s = scene_of(json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}}),
-                           0.1, {{"type", "jitter"}}, 0.6);
+  const Scene s = growing_sphere_scene();
   const double clearance = lattice_clearance(s);
-  Simulation sim(initial_frame(s, 2), std::make_unique<Grow>(), make_locator("walk"), 2,
-                 Resampler(s.resample, s.spacing, clearance));
+  Simulation sim = growing_sphere(s);
   const PointSet before = sim.frame().points;
   const FrameMetrics m = sim.step();
   const PointSet& after = sim.frame().points;
