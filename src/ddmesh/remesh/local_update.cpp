@@ -80,6 +80,11 @@ class FaceTable {
   size_t mask_ = 0;
 };
 
+// A canonically rotated cell's vertices, sorted (the key of the canonical order).
+std::array<uint32_t, 4> sorted_vertices(const Cell& c) {
+  return {c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
+}
+
 // The index of c among the neighbors of cell n.
 int face_index(const TetMesh& mesh, int32_t n, int32_t c) {
   const auto& across = mesh.neighbors[n];
@@ -147,6 +152,16 @@ class LocalUpdate {
   Round fill_cavity();
   Round cover_points();
   Round check_boundary();
+  // The cavity's new cells, canonically rotated, in the order of their sorted vertices.
+  struct CavityCells {
+    std::vector<Cell> cells;
+    std::vector<std::array<int32_t, 4>> refs;     // neighbors: kept c, cavity k as -2 - k, hull -1
+    std::vector<std::array<uint32_t, 4>> tuples;  // sorted vertices, increasing
+    std::vector<int32_t> rank;                    // the place of cavity_cells_[k] among them
+  };
+  CavityCells cavity_in_order() const;
+  bool place_cells(const CavityCells& cavity, TetMesh& mesh, std::vector<int32_t>& old_place,
+                   std::vector<int32_t>& cavity_place) const;
   void splice(Tetrahedralization& out) const;
 
   const std::vector<Vec3>& old_positions_;
@@ -501,49 +516,62 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   return check_boundary();
 }
 
-// The kept cells and the cavity's new ones, in canonical order (canonicalize). The old mesh is
-// canonical and the old points keep their order, so the kept cells stay canonically rotated
-// and sorted: only the cavity's cells are rotated and sorted, then merged with them. Should
-// the old mesh not be canonical, the whole mesh is canonicalized instead.
-void LocalUpdate::splice(Tetrahedralization& out) const {
-  Stopwatch clock;
-  out.kept.resize(positions_.size());
-  std::iota(out.kept.begin(), out.kept.end(), 0u);
-  const auto tuple = [](const Cell& c) {  // a canonical cell's sorted vertices
-    return std::array<uint32_t, 4>{c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
-  };
-  // The cavity's cells over this frame's points, their neighbors as references: a kept old
-  // cell c as c, a cavity cell k as -2 - k, the hull as -1.
-  const size_t n_cavity = cavity_cells_.size();
-  std::vector<Cell> cavity(n_cavity);
-  std::vector<std::array<int32_t, 4>> cavity_refs(n_cavity);
-  for (size_t k = 0; k < n_cavity; ++k) {
+// The cavity's cells over this frame's points, canonically rotated, in the order of their
+// sorted vertices; their neighbors as references: a kept old cell c as c, a cavity cell k
+// (cells[k]) as -2 - k, the hull as -1.
+LocalUpdate::CavityCells LocalUpdate::cavity_in_order() const {
+  const size_t n = cavity_cells_.size();
+  std::vector<Cell> cells(n);
+  std::vector<std::array<int32_t, 4>> refs(n);
+  for (size_t k = 0; k < n; ++k) {
     const int32_t c = cavity_cells_[k];
     for (int j = 0; j < 4; ++j) {
-      cavity[k][j] = local_points_[local_.cells[c][j]];
+      cells[k][j] = local_points_[local_.cells[c][j]];
       const int32_t b = face_boundary_[4 * c + j];
-      cavity_refs[k][j] = b >= 0 ? boundary_[b].kept : -2 - in_cavity_[local_.neighbors[c][j]];
+      refs[k][j] = b >= 0 ? boundary_[b].kept : -2 - in_cavity_[local_.neighbors[c][j]];
     }
-    canonical_rotation(cavity[k], cavity_refs[k]);
+    canonical_rotation(cells[k], refs[k]);
   }
-  std::vector<int32_t> by_tuple(n_cavity);
+  std::vector<int32_t> by_tuple(n);
   std::iota(by_tuple.begin(), by_tuple.end(), 0);
-  std::sort(by_tuple.begin(), by_tuple.end(),
-            [&](int32_t a, int32_t b) { return tuple(cavity[a]) < tuple(cavity[b]); });
-  std::vector<std::array<uint32_t, 4>> sorted(n_cavity);  // the cavity's tuples, increasing
-  for (size_t k = 0; k < n_cavity; ++k) sorted[k] = tuple(cavity[by_tuple[k]]);
-  // Merge: the kept cells in their order, each cavity cell placed before the first greater.
-  // In chunks of old cells over the threads: a chunk starts after the kept cells before it
-  // and the cavity cells below the last of them.
-  const size_t n = old_.size() - dead_list_.size() + n_cavity;
-  TetMesh& mesh = out.mesh;
-  mesh.cells.resize(n);
-  mesh.neighbors.resize(n);
-  std::vector<int32_t> old_place(old_.size(), -1), cavity_place(n_cavity);
+  std::sort(by_tuple.begin(), by_tuple.end(), [&](int32_t a, int32_t b) {
+    return sorted_vertices(cells[a]) < sorted_vertices(cells[b]);
+  });
+  CavityCells out;
+  out.rank.resize(n);
+  for (size_t k = 0; k < n; ++k) out.rank[by_tuple[k]] = int32_t(k);
+  out.cells.resize(n);
+  out.refs.resize(n);
+  out.tuples.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const int32_t from = by_tuple[k];
+    out.cells[k] = cells[from];
+    out.tuples[k] = sorted_vertices(cells[from]);
+    for (int j = 0; j < 4; ++j) {
+      const int32_t r = refs[from][j];
+      out.refs[k][j] = r <= -2 ? -2 - out.rank[-2 - r] : r;
+    }
+  }
+  return out;
+}
+
+// Places the kept cells (mapped to this frame's points) and the cavity's, each cavity cell
+// before the first greater kept cell: old_place and cavity_place, and mesh.cells. In chunks of
+// old cells over the threads: a chunk starts after the kept cells before it and the cavity
+// cells below the last of them. Returns whether the kept cells were in canonical order; if not,
+// the places are any, for canonicalize.
+bool LocalUpdate::place_cells(const CavityCells& cavity, TetMesh& mesh,
+                              std::vector<int32_t>& old_place,
+                              std::vector<int32_t>& cavity_place) const {
+  const size_t n_cavity = cavity.cells.size();
   const auto mapped = [&](size_t c) {
     const Cell& o = old_.cells[c];
     return Cell{uint32_t(new_index_[o[0]]), uint32_t(new_index_[o[1]]), uint32_t(new_index_[o[2]]),
                 uint32_t(new_index_[o[3]])};
+  };
+  const auto place_cavity = [&](size_t k, size_t& placed) {
+    cavity_place[k] = int32_t(placed);
+    mesh.cells[placed++] = cavity.cells[k];
   };
   constexpr size_t kChunk = 1 << 15;
   const size_t chunks = (old_.size() + kChunk - 1) / kChunk;
@@ -558,9 +586,10 @@ void LocalUpdate::splice(Tetrahedralization& out) const {
     first_cavity[q + 1] = first_cavity[q];
     for (size_t c = end; kept && c-- > begin;)
       if (!dead_[c]) {
-        last_before[q + 1] = tuple(mapped(c));
+        last_before[q + 1] = sorted_vertices(mapped(c));
         first_cavity[q + 1] = size_t(
-            std::lower_bound(sorted.begin(), sorted.end(), last_before[q + 1]) - sorted.begin());
+            std::lower_bound(cavity.tuples.begin(), cavity.tuples.end(), last_before[q + 1]) -
+            cavity.tuples.begin());
         break;
       }
   }
@@ -573,30 +602,40 @@ void LocalUpdate::splice(Tetrahedralization& out) const {
     for (size_t c = q * kChunk; c < end; ++c) {
       if (dead_[c]) continue;
       const Cell m = mapped(c);
-      const std::array<uint32_t, 4> t = tuple(m);
+      const std::array<uint32_t, 4> t = sorted_vertices(m);
       if (!(m[0] < m[1] && m[1] < std::min(m[2], m[3]) && last < t)) in_order[q] = 0;
       last = t;
-      for (; k < first_cavity[q + 1] && sorted[k] < t; ++k) {  // (bounded for an old mesh out
-                                                               // of order)
-        cavity_place[by_tuple[k]] = int32_t(placed);
-        mesh.cells[placed++] = cavity[by_tuple[k]];
-      }
+      // (bounded for an old mesh out of order)
+      for (; k < first_cavity[q + 1] && cavity.tuples[k] < t; ++k) place_cavity(k, placed);
       old_place[c] = int32_t(placed);
       mesh.cells[placed++] = m;
     }
   }
-  for (size_t k = first_cavity[chunks], placed = first_place[chunks] + k; k < n_cavity; ++k) {
-    cavity_place[by_tuple[k]] = int32_t(placed);  // the cavity cells above every kept one
-    mesh.cells[placed++] = cavity[by_tuple[k]];
-  }
-  const bool canonical = std::count(in_order.begin(), in_order.end(), 0) == 0;
-  if (!canonical) {  // the places above assumed the order: any places, canonicalized below
-    size_t placed = 0;
-    for (size_t c = 0; c < old_.size(); ++c)
-      if (!dead_[c]) old_place[c] = int32_t(placed), mesh.cells[placed++] = mapped(c);
-    for (size_t k = 0; k < n_cavity; ++k)
-      cavity_place[by_tuple[k]] = int32_t(placed), mesh.cells[placed++] = cavity[by_tuple[k]];
-  }
+  for (size_t k = first_cavity[chunks], placed = first_place[chunks] + k; k < n_cavity; ++k)
+    place_cavity(k, placed);  // the cavity cells above every kept one
+  if (std::count(in_order.begin(), in_order.end(), 0) == 0) return true;
+  size_t placed = 0;  // the places above assumed the order: any places
+  for (size_t c = 0; c < old_.size(); ++c)
+    if (!dead_[c]) old_place[c] = int32_t(placed), mesh.cells[placed++] = mapped(c);
+  for (size_t k = 0; k < n_cavity; ++k) place_cavity(k, placed);
+  return false;
+}
+
+// The kept cells and the cavity's new ones, in canonical order (canonicalize). The old mesh is
+// canonical and the old points keep their order, so the kept cells stay canonically rotated
+// and sorted: only the cavity's cells are rotated and sorted, then merged with them. Should
+// the old mesh not be canonical, the whole mesh is canonicalized instead.
+void LocalUpdate::splice(Tetrahedralization& out) const {
+  Stopwatch clock;
+  out.kept.resize(positions_.size());
+  std::iota(out.kept.begin(), out.kept.end(), 0u);
+  const CavityCells cavity = cavity_in_order();
+  const size_t n_cavity = cavity.cells.size();
+  TetMesh& mesh = out.mesh;
+  mesh.cells.resize(old_.size() - dead_list_.size() + n_cavity);
+  mesh.neighbors.resize(mesh.cells.size());
+  std::vector<int32_t> old_place(old_.size(), -1), cavity_place(n_cavity);
+  const bool canonical = place_cells(cavity, mesh, old_place, cavity_place);
   // The neighbors, now that every cell has its place.
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (size_t c = 0; c < old_.size(); ++c) {
@@ -609,10 +648,11 @@ void LocalUpdate::splice(Tetrahedralization& out) const {
   }
   for (const BoundaryFace& b : boundary_)
     if (b.kept >= 0)
-      mesh.neighbors[old_place[b.kept]][b.kept_face] = cavity_place[in_cavity_[b.inner]];
+      mesh.neighbors[old_place[b.kept]][b.kept_face] =
+          cavity_place[cavity.rank[in_cavity_[b.inner]]];
   for (size_t q = 0; q < n_cavity; ++q)
     for (int j = 0; j < 4; ++j) {
-      const int32_t r = cavity_refs[q][j];
+      const int32_t r = cavity.refs[q][j];
       mesh.neighbors[cavity_place[q]][j] = r == -1  ? -1
                                            : r >= 0 ? old_place[r]
                                                     : cavity_place[-2 - r];
