@@ -3,7 +3,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/geometry.hpp"
+#include "ddmesh/random.hpp"
 #include "exact_oracle.hpp"
 
 using namespace ddmesh;
@@ -103,6 +105,29 @@ ColoredTriangleMesh red_triangle() {
 }
 
 }  // namespace
+
+TEST(BucketSort, GivesStdSortsOrderAndWhereEachKeyBegins) {
+  // Edges as the surface code sorts them: (low, high, face), duplicates and empty keys too.
+  Rng rng(7);
+  constexpr uint32_t kKeys = 50;
+  std::vector<std::array<uint32_t, 3>> items;
+  for (int i = 0; i < 2000; ++i) {
+    const uint32_t low = uint32_t(rng.next() % kKeys) & ~1u;  // odd keys stay empty
+    items.push_back({low, uint32_t(rng.next() % 8), uint32_t(rng.next() % 3)});
+  }
+  auto expected = items;
+  std::sort(expected.begin(), expected.end());
+  const auto start = bucket_sort(
+      items, kKeys, [](const auto& e) { return e[0]; }, std::less<>());
+  EXPECT_EQ(items, expected);
+  ASSERT_EQ(start.size(), kKeys + 1);
+  for (uint32_t k = 0; k < kKeys; ++k) {
+    const auto first =
+        std::lower_bound(expected.begin(), expected.end(), std::array<uint32_t, 3>{k, 0, 0});
+    EXPECT_EQ(start[k], uint32_t(first - expected.begin())) << "key " << k;
+  }
+  EXPECT_EQ(start[kKeys], items.size());
+}
 
 TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
   const ColoredTriangleMesh m = red_triangle();

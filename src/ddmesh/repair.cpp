@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/surface/extraction.hpp"
 #include "ddmesh/surface/fans.hpp"
@@ -14,7 +15,8 @@ namespace ddmesh {
 namespace {
 
 // Surface edges of every material with more than two faces, as (low vertex, high vertex).
-std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh) {
+std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh,
+                                                             size_t vertex_count) {
   std::vector<std::array<uint32_t, 3>> edges;  // low, high, material
   for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& corners, Label) {
     for (int k = 0; k < 3; ++k) {
@@ -22,7 +24,8 @@ std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh
       edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
     }
   });
-  std::sort(edges.begin(), edges.end());
+  bucket_sort(
+      edges, vertex_count, [](const auto& e) { return e[0]; }, std::less<>());
   std::vector<std::pair<uint32_t, uint32_t>> out;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
@@ -118,7 +121,7 @@ size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mes
   size_t changed = 0;
   std::vector<uint8_t> touched(mesh.size(), 0);
   for (int round = 0; round < max_rounds; ++round) {
-    const auto edges = nonmanifold_edges(mesh);
+    const auto edges = nonmanifold_edges(mesh, positions.size());
     if (edges.empty()) break;
     // A cell of each edge, found in one pass over the cells.
     std::vector<int32_t> first(edges.size(), -1);
@@ -222,7 +225,7 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
       for (int k = 0; k < 3; ++k)
         links.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
     });
-    const std::vector<uint64_t> pinched = pinched_keys(links, positions.size());
+    const std::vector<uint64_t> pinched = pinched_keys(std::move(links), positions.size());
     if (pinched.empty()) break;
     local.resize(mesh.size());
     // The star of each pinched vertex (its cells), found in one pass over the cells.

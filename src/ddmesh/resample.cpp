@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstring>
 
+#include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/disk_grid.hpp"
 #include "ddmesh/relabel.hpp"
 
@@ -121,7 +122,8 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
         on_surface[a] = 1;
         edges.emplace_back(std::min(a, b), std::max(a, b));
       }
-  std::sort(edges.begin(), edges.end());
+  bucket_sort(
+      edges, old.size(), [](const auto& e) { return e.first; }, std::less<>());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
 
   // Split: the midpoint of each long edge between two moved object points.

@@ -12,17 +12,22 @@ std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
     s.faces.push_back(corners);
     s.across.push_back(across);
   });
+  uint32_t vertex_count = 0;
+  for (const auto& [m, s] : by_material)
+    for (const auto& f : s.faces)
+      for (uint32_t v : f) vertex_count = std::max(vertex_count, v + 1);
+  std::vector<int32_t> local(vertex_count, -1);  // a frame vertex's index in the surface
   std::vector<MaterialSurface> out;
   for (auto& [m, s] : by_material) {
     s.material = m;
-    // Renumber the frame's vertex indices into the surface's own 0..#SV-1.
-    for (const auto& f : s.faces) s.vertices.insert(s.vertices.end(), f.begin(), f.end());
-    std::sort(s.vertices.begin(), s.vertices.end());
-    s.vertices.erase(std::unique(s.vertices.begin(), s.vertices.end()), s.vertices.end());
+    // Renumber the frame's vertex indices into the surface's own 0..#SV-1, in their order.
+    for (const auto& f : s.faces)
+      for (uint32_t v : f) local[v] = 0;
+    for (uint32_t v = 0; v < vertex_count; ++v)
+      if (local[v] == 0) local[v] = int32_t(s.vertices.size()) + 1, s.vertices.push_back(v);
     for (auto& f : s.faces)
-      for (auto& v : f)
-        v = uint32_t(std::lower_bound(s.vertices.begin(), s.vertices.end(), v) -
-                     s.vertices.begin());
+      for (auto& v : f) v = uint32_t(local[v] - 1);
+    for (uint32_t v : s.vertices) local[v] = -1;
     out.push_back(std::move(s));
   }
   return out;

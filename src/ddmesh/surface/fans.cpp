@@ -3,23 +3,19 @@
 #include <algorithm>
 #include <numeric>
 
+#include "ddmesh/bucket_sort.hpp"
+
 namespace ddmesh {
 
-// The links are grouped by corner vertex with a counting sort, then by key.
-std::vector<uint64_t> pinched_keys(const std::vector<CornerLink>& links, size_t vertex_count) {
-  std::vector<uint32_t> start(vertex_count + 1, 0);
-  for (const CornerLink& l : links) ++start[(l.key >> 32) + 1];
-  for (size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
-  std::vector<CornerLink> grouped(links.size());
-  {
-    std::vector<uint32_t> next(start.begin(), start.end() - 1);
-    for (const CornerLink& l : links) grouped[next[l.key >> 32]++] = l;
-  }
+// The links are grouped by corner vertex, then by key.
+std::vector<uint64_t> pinched_keys(std::vector<CornerLink> links, size_t vertex_count) {
+  const std::vector<uint32_t> start = bucket_sort(
+      links, vertex_count, [](const CornerLink& l) { return l.key >> 32; },
+      [](const CornerLink& x, const CornerLink& y) { return x.key < y.key; });
   std::vector<uint64_t> out;
   std::vector<uint32_t> ends, fan;
   for (size_t v = 0; v < vertex_count; ++v) {
-    const auto first = grouped.begin() + start[v], last = grouped.begin() + start[v + 1];
-    std::sort(first, last, [](const CornerLink& x, const CornerLink& y) { return x.key < y.key; });
+    const auto first = links.begin() + start[v], last = links.begin() + start[v + 1];
     for (auto i = first; i != last;) {
       auto j = i;
       ends.clear();

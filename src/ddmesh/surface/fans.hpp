@@ -25,6 +25,6 @@ struct CornerLink {
 // corner share an end of their link edges.
 //   links         one per face corner; corner vertices below `vertex_count`
 // Returns the pinched keys, by increasing corner vertex, then key.
-std::vector<uint64_t> pinched_keys(const std::vector<CornerLink>& links, size_t vertex_count);
+std::vector<uint64_t> pinched_keys(std::vector<CornerLink> links, size_t vertex_count);
 
 }  // namespace ddmesh

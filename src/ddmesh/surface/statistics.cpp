@@ -4,6 +4,7 @@
 #include <array>
 #include <numeric>
 
+#include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/surface/fans.hpp"
 
@@ -34,7 +35,8 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       for (int k = 0; k < 3; ++k)
         edges.push_back({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]), f});
     }
-    std::sort(edges.begin(), edges.end());
+    bucket_sort(
+        edges, s.vertices.size(), [](const auto& e) { return e[0]; }, std::less<>());
     std::vector<uint32_t> parent(s.faces.size());
     std::iota(parent.begin(), parent.end(), 0u);
     int64_t unique_edges = 0;
@@ -59,7 +61,7 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     for (const auto& t : s.faces)
       for (int k = 0; k < 3; ++k)
         links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
-    st.pinched_vertices = int64_t(pinched_keys(links, s.vertices.size()).size());
+    st.pinched_vertices = int64_t(pinched_keys(std::move(links), s.vertices.size()).size());
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
     for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
   }

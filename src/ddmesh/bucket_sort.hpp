@@ -1,0 +1,32 @@
+// ddmesh: sorting by a small integer key first. The surface's edge and corner lists are keyed
+// by a vertex, and a vertex has a handful of them: a counting sort by the vertex, then a
+// comparison sort of each vertex's few items, is O(n + keys) where std::sort is O(n log n)
+// (at 0.34 M cells it was 5-6 ms for each of the frame's edge lists).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ddmesh {
+
+// Sorts `items` by key(item) (each below key_count), the items of one key by `less`: the order
+// of std::sort(items, less) when `less` orders by the key first. Returns where each key's
+// items begin (key_count + 1 offsets, the last one items.size()).
+template <typename T, typename Key, typename Less>
+std::vector<uint32_t> bucket_sort(std::vector<T>& items, size_t key_count, Key key, Less less) {
+  std::vector<uint32_t> start(key_count + 1, 0);
+  for (const T& x : items) ++start[key(x) + 1];
+  for (size_t k = 0; k < key_count; ++k) start[k + 1] += start[k];
+  std::vector<T> sorted(items.size());
+  std::vector<uint32_t> next(start.begin(), start.end() - 1);
+  for (const T& x : items) sorted[next[key(x)]++] = x;
+  for (size_t k = 0; k < key_count; ++k)
+    if (start[k + 1] - start[k] > 1)
+      std::sort(sorted.begin() + start[k], sorted.begin() + start[k + 1], less);
+  items = std::move(sorted);
+  return start;
+}
+
+}  // namespace ddmesh
