@@ -62,6 +62,63 @@ TEST(Canonical, SameArraysWhateverTheInsertionOrder) {
   }
 }
 
+namespace {
+
+// Grows a triangulation batch by batch with GrowingDelaunay::update: the cells must be those of
+// all the points inserted at once, and the slots not listed as placed must keep their cells.
+void expect_updates_give_one_insertion(const std::vector<Vec3>& points,
+                                       const std::vector<size_t>& batch_ends,
+                                       size_t* shrinking_batches) {
+  GrowingDelaunay grown;
+  TetMesh mesh;
+  ASSERT_TRUE(grown.insert({points.begin(), points.begin() + batch_ends[0]}, 0));
+  grown.cells(mesh);
+  for (size_t b = 1; b < batch_ends.size(); ++b) {
+    const TetMesh before = mesh;
+    std::vector<int32_t> placed;
+    ASSERT_TRUE(grown.update({points.begin(), points.begin() + batch_ends[b]}, batch_ends[b - 1],
+                             mesh, placed));
+    *shrinking_batches += mesh.size() < before.size();
+    std::vector<uint8_t> is_placed(mesh.size(), 0);
+    for (int32_t c : placed) is_placed.at(c) = 1;
+    for (size_t c = 0; c < std::min(mesh.size(), before.size()); ++c)
+      if (!is_placed[c]) ASSERT_EQ(mesh.cells[c], before.cells[c]) << "slot " << c;
+  }
+  GrowingDelaunay whole;
+  TetMesh expected;
+  ASSERT_TRUE(whole.insert(points, 0));
+  whole.cells(expected);
+  canonicalize(mesh, points.size());
+  canonicalize(expected, points.size());
+  ASSERT_EQ(mesh.size(), expected.size());
+  EXPECT_TRUE(mesh.cells == expected.cells);
+  EXPECT_TRUE(mesh.neighbors == expected.neighbors);
+}
+
+}  // namespace
+
+TEST(GrowingDelaunay, UpdatesInPlaceGiveTheCellsOfOneInsertion) {
+  size_t shrinking = 0;
+  // Lattice points with random ones, then batches of random points.
+  const std::vector<Vec3> p = lattice_and_random(6, 400, 11);
+  expect_updates_give_one_insertion(p, {216, 220, 260, 261, 400, p.size()}, &shrinking);
+  // Points near a sphere and the corners of a cube around it, then the sphere's center: it
+  // conflicts with the sphere's cells, and the fan of their outer faces around it has fewer
+  // cells, so slots are freed among those of the cells that stay.
+  std::vector<Vec3> s;
+  for (int c = 0; c < 8; ++c)
+    s.push_back({c & 1 ? 3.0 : -3.0, c & 2 ? 3.0 : -3.0, c & 4 ? 3.0 : -3.0});
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 d{n(rng), n(rng), n(rng)};
+    s.push_back((1.0 / norm(d)) * d);
+  }
+  s.push_back({0, 0, 0});
+  expect_updates_give_one_insertion(s, {308, 309}, &shrinking);
+  EXPECT_GT(shrinking, 0u) << "no batch freed slots: the moving down is not tested";
+}
+
 TEST(Canonical, CellsRotatedAndSorted) {
   const Tetrahedralization t = delaunay_tetrahedralize(lattice_and_random(6, 300, 1));
   for (size_t c = 0; c < t.mesh.size(); ++c) {

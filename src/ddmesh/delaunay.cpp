@@ -138,6 +138,7 @@ Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& pos
 
 struct GrowingDelaunay::Impl {
   cgal::CompactDelaunay dt;
+  std::vector<cgal::CompactDelaunay::Cell_handle> slot_cell;  // the cell in each mesh slot
 };
 
 GrowingDelaunay::GrowingDelaunay() : impl_(std::make_unique<Impl>()) {}
@@ -156,9 +157,13 @@ bool GrowingDelaunay::is_3d() const { return impl_->dt.dimension() == 3; }
 
 void GrowingDelaunay::cells(TetMesh& out) const {
   const cgal::CompactDelaunay& dt = impl_->dt;
+  impl_->slot_cell.clear();
   int32_t n = 0;
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
-    c->info() = dt.is_infinite(c) ? -1 : n++;
+    if (dt.is_infinite(c))
+      c->info() = -1;
+    else
+      c->info() = n++, impl_->slot_cell.push_back(c);
   out.cells.resize(n);
   out.neighbors.resize(n);
   out.labels.clear();
@@ -167,6 +172,60 @@ void GrowingDelaunay::cells(TetMesh& out) const {
       out.cells[c->info()][i] = c->vertex(i)->info();
       out.neighbors[c->info()][i] = c->neighbor(i)->info();
     }
+}
+
+bool GrowingDelaunay::update(const std::vector<Vec3>& points, size_t first, TetMesh& mesh,
+                             std::vector<int32_t>& placed) {
+  using Cell = cgal::CompactDelaunay::Cell_handle;
+  cgal::CompactDelaunay& dt = impl_->dt;
+  std::vector<Cell>& slot_cell = impl_->slot_cell;
+  if (!insert(points, first)) return false;
+  // A cell made by the insertions has a new vertex (each has the point whose insertion made
+  // it), and its info is whatever its memory held: mark them all -2 (-1 when infinite).
+  std::vector<Cell> made;
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (v->info() >= first) dt.incident_cells(v, std::back_inserter(made));
+  for (Cell c : made) c->info() = dt.is_infinite(c) ? -1 : -2;
+  const size_t before = mesh.size();
+  std::vector<uint8_t> used(before, 0);
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+    if (c->info() >= 0) used[c->info()] = 1;
+  placed.clear();
+  auto place = [&](Cell c, size_t slot) {
+    if (slot >= used.size()) used.resize(slot + 1, 0), slot_cell.resize(slot + 1);
+    c->info() = int32_t(slot), slot_cell[slot] = c, used[slot] = 1;
+    placed.push_back(int32_t(slot));
+  };
+  size_t hole = 0;  // the lowest slot not known to be used
+  for (Cell c : made) {
+    if (c->info() != -2) continue;  // infinite, or placed already (a cell of two new vertices)
+    while (hole < used.size() && used[hole]) ++hole;
+    place(c, hole);
+  }
+  size_t size = used.size();  // move the last cells down into the holes left
+  for (;;) {
+    while (hole < size && used[hole]) ++hole;
+    while (size > hole && !used[size - 1]) --size;
+    if (hole >= size) break;
+    used[size - 1] = 0;
+    place(slot_cell[size - 1], hole);
+  }
+  slot_cell.resize(size);
+  placed.erase(
+      std::remove_if(placed.begin(), placed.end(), [&](int32_t s) { return size_t(s) >= size; }),
+      placed.end());
+  mesh.cells.resize(size);
+  mesh.neighbors.resize(size);
+  for (int32_t s : placed) {
+    const Cell c = slot_cell[s];
+    for (int i = 0; i < 4; ++i) {
+      mesh.cells[s][i] = c->vertex(i)->info();
+      const Cell n = c->neighbor(i);
+      mesh.neighbors[s][i] = dt.is_infinite(n) ? -1 : n->info();
+      if (!dt.is_infinite(n)) mesh.neighbors[n->info()][n->index(c)] = s;
+    }
+  }
+  return true;
 }
 
 }  // namespace ddmesh

@@ -47,13 +47,19 @@ OrientedFace face_of(const Cell& cell, int i, Map to) {
 }
 
 // The faces of a mesh by their sorted vertices (open addressing): one side of each, as
-// 4 * cell + corner; the other side is the cell's neighbor there.
+// 4 * cell + corner; the other side is the cell's neighbor there. After the mesh changed in
+// some slots (GrowingDelaunay::update), `update` adds their cells' faces, each over the entry
+// of the same face; a face whose cells all died keeps a stale entry, which `find` recognizes
+// (the cell in that slot now lacks the face). A face that lives on has a new cell on the side
+// where one died, so its entry is renewed.
 class FaceTable {
  public:
   void build(const TetMesh& mesh) {
+    mesh_ = &mesh;
     size_t capacity = 16;
     while (capacity < 5 * mesh.size()) capacity *= 2;  // about 2 faces a cell: load under 0.4
     mask_ = capacity - 1;
+    entries_ = 0;
     keys_.resize(capacity);
     sides_.assign(capacity, -1);
     for (size_t c = 0; c < mesh.size(); ++c)
@@ -65,19 +71,39 @@ class FaceTable {
         while (sides_[slot] >= 0) slot = (slot + 1) & mask_;
         keys_[slot] = f;
         sides_[slot] = int32_t(4 * c + j);
+        ++entries_;
+      }
+  }
+  void update(const std::vector<int32_t>& cells) {
+    if (2 * (entries_ + 4 * cells.size()) > keys_.size()) return build(*mesh_);
+    for (int32_t c : cells)
+      for (int j = 0; j < 4; ++j) {
+        const Triple f = face_of(mesh_->cells[c], j, [](uint32_t v) { return v; }).v;
+        size_t slot = TripleHash{}(f)&mask_;
+        while (sides_[slot] >= 0 && keys_[slot] != f) slot = (slot + 1) & mask_;
+        entries_ += sides_[slot] < 0;
+        keys_[slot] = f;
+        sides_[slot] = 4 * c + j;
       }
   }
   // One side of face f, or -1 when no cell has it.
   int32_t find(const Triple& f) const {
     for (size_t slot = TripleHash{}(f)&mask_; sides_[slot] >= 0; slot = (slot + 1) & mask_)
-      if (keys_[slot] == f) return sides_[slot];
+      if (keys_[slot] == f) {
+        const int32_t c = sides_[slot] / 4;
+        const bool live =
+            size_t(c) < mesh_->size() &&
+            face_of(mesh_->cells[c], sides_[slot] % 4, [](uint32_t v) { return v; }).v == f;
+        return live ? sides_[slot] : -1;
+      }
     return -1;
   }
 
  private:
+  const TetMesh* mesh_ = nullptr;
   std::vector<Triple> keys_;
   std::vector<int32_t> sides_;
-  size_t mask_ = 0;
+  size_t mask_ = 0, entries_ = 0;
 };
 
 // A canonically rotated cell's vertices, sorted (the key of the canonical order).
@@ -190,6 +216,8 @@ class LocalUpdate {
   GrowingDelaunay local_dt_;
   TetMesh local_;  // local_dt_'s cells, over local indices
   FaceTable local_faces_;
+  std::vector<int32_t> placed_;   // the local cells the last insertion made or moved
+  std::vector<uint8_t> changed_;  // #C_local: whether the last insertion changed the cell
   std::vector<BoundaryFace> boundary_;
   size_t bounded_ = 0;                  // the cavity's cells whose faces boundary_ has seen
   std::vector<int32_t> face_boundary_;  // 4 #C_local: the boundary face, or -1
@@ -354,7 +382,9 @@ void LocalUpdate::find_boundary(bool retriangulated) {
   face_boundary_.assign(4 * local_.size(), -1);
   for (size_t id = 0; id < boundary_.size(); ++id) {
     BoundaryFace& b = boundary_[id];
-    if (retriangulated || id >= known) {
+    const bool changed =
+        b.inner < 0 || (retriangulated && (size_t(b.inner) >= local_.size() || changed_[b.inner]));
+    if (id >= known || changed) {
       // Of the face's local cells, on either side, the one that sees it as the cavity does is
       // inside.
       b.inner = -1;
@@ -496,12 +526,22 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   const bool retriangulated = local_points_.size() > known;
   if (retriangulated) {  // else the triangulation of the last round stands
     Stopwatch clock;
-    if (!local_dt_.insert(local_positions_, known))
-      return fail("two points coincide"), Round::kFailed;
-    if (!local_dt_.is_3d()) return fail("the cavity's points are flat"), Round::kFailed;
-    local_dt_.cells(local_);
-    parts_.triangulate += clock.lap();
-    local_faces_.build(local_);
+    if (known == 0) {
+      if (!local_dt_.insert(local_positions_, 0))
+        return fail("two points coincide"), Round::kFailed;
+      if (!local_dt_.is_3d()) return fail("the cavity's points are flat"), Round::kFailed;
+      local_dt_.cells(local_);
+      parts_.triangulate += clock.lap();
+      local_faces_.build(local_);
+      changed_.assign(local_.size(), 1);
+    } else {  // a few points more: only the cells around them change
+      if (!local_dt_.update(local_positions_, known, local_, placed_))
+        return fail("two points coincide"), Round::kFailed;
+      parts_.triangulate += clock.lap();
+      local_faces_.update(placed_);
+      changed_.assign(local_.size(), 0);
+      for (int32_t c : placed_) changed_[c] = 1;
+    }
   }
   find_boundary(retriangulated);
   bool grown = false;
