@@ -4,6 +4,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 #include "ddmesh/remesh/predicates.hpp"
 #include "ddmesh/stopwatch.hpp"
@@ -572,21 +573,25 @@ LocalUpdate::CavityCells LocalUpdate::cavity_in_order() const {
     }
     canonical_rotation(cells[k], refs[k]);
   }
-  std::vector<int32_t> by_tuple(n);
-  std::iota(by_tuple.begin(), by_tuple.end(), 0);
-  std::sort(by_tuple.begin(), by_tuple.end(), [&](int32_t a, int32_t b) {
-    return sorted_vertices(cells[a]) < sorted_vertices(cells[b]);
-  });
+  struct Keyed {
+    std::array<uint32_t, 4> tuple;
+    int32_t k;
+  };
+  std::vector<Keyed> by_tuple(n);
+  for (size_t k = 0; k < n; ++k) by_tuple[k] = {sorted_vertices(cells[k]), int32_t(k)};
+  bucket_sort(
+      by_tuple, positions_.size(), [](const Keyed& x) { return x.tuple[0]; },
+      [](const Keyed& x, const Keyed& y) { return x.tuple < y.tuple; });
   CavityCells out;
   out.rank.resize(n);
-  for (size_t k = 0; k < n; ++k) out.rank[by_tuple[k]] = int32_t(k);
+  for (size_t k = 0; k < n; ++k) out.rank[by_tuple[k].k] = int32_t(k);
   out.cells.resize(n);
   out.refs.resize(n);
   out.tuples.resize(n);
   for (size_t k = 0; k < n; ++k) {
-    const int32_t from = by_tuple[k];
+    const int32_t from = by_tuple[k].k;
     out.cells[k] = cells[from];
-    out.tuples[k] = sorted_vertices(cells[from]);
+    out.tuples[k] = by_tuple[k].tuple;
     for (int j = 0; j < 4; ++j) {
       const int32_t r = refs[from][j];
       out.refs[k][j] = r <= -2 ? -2 - out.rank[-2 - r] : r;
