@@ -127,6 +127,7 @@ struct BoundaryFace {
   Triple face;             // its local vertices, sorted
   int32_t inner = -1;      // the local cell inside
   int8_t inner_face = -1;  // the face's index in it
+  bool passed = false;     // passed check_boundary with this inner cell
 };
 
 class LocalUpdate {
@@ -386,6 +387,7 @@ void LocalUpdate::find_boundary(bool retriangulated) {
     const bool changed =
         b.inner < 0 || (retriangulated && (size_t(b.inner) >= local_.size() || changed_[b.inner]));
     if (id >= known || changed) {
+      b.passed = false;
       // Of the face's local cells, on either side, the one that sees it as the cavity does is
       // inside.
       b.inner = -1;
@@ -508,14 +510,17 @@ void LocalUpdate::pad(size_t first) {
 }
 
 // The local Delaunay test across each boundary face; a kept cell failing it joins the cavity.
+// A face that passed keeps passing while its cells stay (the same five points).
 LocalUpdate::Round LocalUpdate::check_boundary() {
   bool grown = false;
-  for (const BoundaryFace& b : boundary_) {
-    if (b.kept < 0) continue;
+  for (BoundaryFace& b : boundary_) {
+    if (b.kept < 0 || b.passed) continue;
     const Cell& t = old_.cells[b.kept];
     const Vec3& p = positions_[local_points_[local_.cells[b.inner][b.inner_face]]];
     if (in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), p))
       kill_not_local_delaunay(b.kept), grown = true;
+    else
+      b.passed = true;
   }
   return grown ? Round::kGrown : Round::kDone;
 }
