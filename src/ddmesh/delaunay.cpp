@@ -155,7 +155,7 @@ bool GrowingDelaunay::insert(const std::vector<Vec3>& points, size_t first) {
 
 bool GrowingDelaunay::is_3d() const { return impl_->dt.dimension() == 3; }
 
-void GrowingDelaunay::cells(TetMesh& out) const {
+void GrowingDelaunay::cells(TetMesh& out) {
   const cgal::CompactDelaunay& dt = impl_->dt;
   impl_->slot_cell.clear();
   int32_t n = 0;

@@ -59,13 +59,14 @@ class GrowingDelaunay {
   bool is_3d() const;
   // The finite cells, positively oriented, vertices as ids, with their face neighbors (-1
   // across the hull), in no particular order; labels left empty.
-  void cells(TetMesh& out) const;
+  void cells(TetMesh& out);
   // Inserts points[first..] (as insert) into the triangulation whose cells `mesh` holds (as
   // cells() or an earlier update left it) and updates it in place, in time of the cells that
-  // changed plus a pass over the cells' infos: the slots of the cells that died go to the new
-  // ones, more are appended, and should fewer be needed the last cells move down into the
-  // rest; the neighbors across a placed cell's faces are set on both sides. `placed` gets the
-  // slots whose cell is new or moved. Returns false as insert does.
+  // changed plus a pass over the vertices and one over the cells: the slots of the cells that
+  // died go to the new ones, more are appended, and should fewer be needed the last cells move
+  // down into the rest; the neighbors across a placed cell's faces are set on both sides.
+  // `placed` gets the slots whose cell is new or moved. Returns false as insert does; the
+  // triangulation and `mesh` are then of no further use.
   bool update(const std::vector<Vec3>& points, size_t first, TetMesh& mesh,
               std::vector<int32_t>& placed);
 

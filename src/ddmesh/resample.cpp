@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <functional>
 
 #include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/disk_grid.hpp"

@@ -1,6 +1,7 @@
 #include "ddmesh/remesh/local_update.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 #include <unordered_map>
 
@@ -76,7 +77,8 @@ class FaceTable {
       }
   }
   void update(const std::vector<int32_t>& cells) {
-    if (2 * (entries_ + 4 * cells.size()) > keys_.size()) return build(*mesh_);
+    // build leaves the load at most 0.5 (hull faces are entries of their own): up to 0.7 here
+    if (10 * (entries_ + 4 * cells.size()) > 7 * keys_.size()) return build(*mesh_);
     for (int32_t c : cells)
       for (int j = 0; j < 4; ++j) {
         const Triple f = face_of(mesh_->cells[c], j, [](uint32_t v) { return v; }).v;
@@ -386,7 +388,7 @@ void LocalUpdate::find_boundary(bool retriangulated) {
     BoundaryFace& b = boundary_[id];
     const bool changed =
         b.inner < 0 || (retriangulated && (size_t(b.inner) >= local_.size() || changed_[b.inner]));
-    if (id >= known || changed) {
+    if (changed) {  // a face new since the last round is lost too (inner -1)
       b.passed = false;
       // Of the face's local cells, on either side, the one that sees it as the cavity does is
       // inside.

@@ -22,11 +22,12 @@ std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh) {
     s.material = m;
     // Renumber the frame's vertex indices into the surface's own 0..#SV-1, in their order.
     for (const auto& f : s.faces)
-      for (uint32_t v : f) local[v] = 0;
-    for (uint32_t v = 0; v < vertex_count; ++v)
-      if (local[v] == 0) local[v] = int32_t(s.vertices.size()) + 1, s.vertices.push_back(v);
+      for (uint32_t v : f)
+        if (local[v] < 0) local[v] = 0, s.vertices.push_back(v);
+    std::sort(s.vertices.begin(), s.vertices.end());
+    for (size_t i = 0; i < s.vertices.size(); ++i) local[s.vertices[i]] = int32_t(i);
     for (auto& f : s.faces)
-      for (auto& v : f) v = uint32_t(local[v] - 1);
+      for (auto& v : f) v = uint32_t(local[v]);
     for (uint32_t v : s.vertices) local[v] = -1;
     out.push_back(std::move(s));
   }
