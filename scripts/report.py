@@ -13,7 +13,9 @@
           3), and writes into OUT: data/*.json (every JSON it measured, and data/manifest.json:
           the commit, the date, the machine, the size, each command and its file), the plots
           and results.md, each of whose tables names the command, commit and date that made
-          it. ddmesh_vs_openvdb, next to ddmesh, is run when it was built. --readme FILE: the
+          it. ddmesh_vs_openvdb, next to ddmesh, is run when it was built. Programs in a Ninja
+          build folder are first brought up to date with the sources (ninja -C FOLDER NAME),
+          so that what is measured is the commit the manifest names. --readme FILE: the
           block between <!-- report:headline --> and <!-- /report:headline --> in FILE gets
           the headline figures. --dry-run prints the commands and runs nothing.
 --check   regenerates results.md (and FILE's headline block, with --readme) from OUT/data and
@@ -658,6 +660,20 @@ def git_state(out):
     return commit, any(not path.endswith(".md") and not path.startswith(ours) for path in changed)
 
 
+def build_programs(programs):
+    """Brings each program that lives in a Ninja build folder (build.ninja beside it) up to date
+    with the sources (`ninja -C FOLDER NAME`, nothing to do when it is), so that what is
+    measured is what the manifest's commit and dirty flag name."""
+    for path in programs:
+        folder, name = os.path.dirname(path), os.path.basename(path)
+        if not os.path.exists(os.path.join(folder, "build.ninja")) or not shutil.which("ninja"):
+            continue
+        r = subprocess.run(["ninja", "-C", folder, name], capture_output=True, text=True)
+        if r.returncode != 0:
+            print(r.stdout + r.stderr, file=sys.stderr)
+            fail(f"{path}: its build failed (ninja -C {folder} {name}): nothing measured", 1)
+
+
 def machine():
     cpu, memory, system = "unknown", None, "unknown"
     try:
@@ -692,6 +708,7 @@ def run_all(args):
         for j in jobs:
             print(display(j))
         return
+    build_programs([programs[p] for p in dict.fromkeys(j["program"] for j in jobs)])
     if not os.access(ddmesh, os.X_OK):
         fail(f"{args.ddmesh}: no ddmesh executable there (build it, or give --ddmesh PATH)")
     if args.readme:

@@ -105,6 +105,26 @@ def test_bad_input_is_refused_with_exit_code_2(tmp_path):
     assert r.returncode == 2 and "report:headline" in r.stderr, r.stderr
 
 
+@pytest.mark.skipif(shutil.which("ninja") is None, reason="ninja is not installed")
+def test_a_program_older_than_its_sources_is_built_before_measuring(tmp_path):
+    # A Ninja build folder whose "ddmesh" is made from `source`; the program it makes says
+    # which source it was built from, and fails, so that nothing is measured.
+    build = tmp_path / "build"
+    build.mkdir()
+    (build / "build.ninja").write_text(
+        "rule program\n  command = printf '#!/bin/sh\\necho built from %s; exit 1\\n' "
+        "\"$$(cat $in)\" > $out && chmod +x $out\nbuild ddmesh: program source\n")
+    source = build / "source"
+    source.write_text("version-1")
+    subprocess.run(["ninja", "-C", build, "ddmesh"], check=True, capture_output=True)
+    source.write_text("version-2")
+    later = (build / "ddmesh").stat().st_mtime + 100
+    os.utime(source, (later, later))  # the sources changed after the build
+    r = report("--all", tmp_path / "out", "--size", "quick", "--ddmesh", build / "ddmesh")
+    assert r.returncode == 1 and "built from version-2" in r.stderr, r.stderr
+    assert not (tmp_path / "out" / "results.md").exists()
+
+
 def test_the_dry_run_lists_every_command_of_the_full_size_and_runs_nothing(tmp_path):
     r = report("--all", tmp_path / "out", "--size", "full", "--dry-run", "--ddmesh", "/bin/true")
     assert r.returncode == 0, r.stderr
