@@ -299,7 +299,7 @@ PySimulation::PySimulation(py::handle scene, int threads, const std::string& loc
   scene_ = std::move(source.scene);
   std::unique_ptr<ddmesh::Motion> own;
   if (!motion.is_none()) own = std::make_unique<PythonMotion>(std::move(motion));
-  ddmesh::SimulationSettings settings{threads, locator, grid_density};
+  ddmesh::SimulationSettings settings{threads, locator, grid_density, ""};  // the scene's remesh
   py::gil_scoped_release release;
   sim_.emplace(*scene_, source.origin, settings, std::move(own));
   metrics_ = sim_->measure().to_json();

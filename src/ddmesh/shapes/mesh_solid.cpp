@@ -201,6 +201,102 @@ size_t measure_ambiguity(const WindingNumber& w, MeshReport& r, Vec3& where) {
   return inside;
 }
 
+// Scales the soup's points about the center of their box, its largest side to `size`.
+void fit_to_size(PolygonSoup& soup, double size) {
+  Vec3 lo = soup.points[soup.polygons[0][0]], hi = lo;
+  for (const auto& polygon : soup.polygons)
+    for (size_t v : polygon) lo = min(lo, soup.points[v]), hi = max(hi, soup.points[v]);
+  const Vec3 center = 0.5 * (lo + hi), box = hi - lo;
+  const double s = size / std::max({box.x, box.y, box.z});
+  for (Vec3& p : soup.points) p = s * (p - center);
+}
+
+// The mesh's faces over its distinct points (the mesh's duplicates of a point are that point).
+void indexed_triangles(const Mesh& mesh, std::vector<Vec3>& points,
+                       std::vector<IndexTriangle>& triangles) {
+  std::map<std::tuple<double, double, double>, uint32_t> index;
+  std::vector<uint32_t> vertex_index(mesh.number_of_vertices());
+  for (auto v : mesh.vertices()) {
+    const Vec3 p = vec(mesh.point(v));
+    const auto [it, inserted] = index.emplace(std::tuple{p.x, p.y, p.z}, uint32_t(points.size()));
+    if (inserted) points.push_back(p);
+    vertex_index[size_t(v)] = it->second;
+  }
+  for (auto f : mesh.faces()) {
+    const auto h = mesh.halfedge(f);
+    triangles.push_back({vertex_index[size_t(mesh.source(h))], vertex_index[size_t(mesh.target(h))],
+                         vertex_index[size_t(mesh.target(mesh.next(h)))]});
+  }
+}
+
+// Turns each component outward by the sign of its volume, its holes closed by their caps.
+void orient_components(const std::vector<Vec3>& points, const std::vector<size_t>& component,
+                       size_t components, Vec3 middle, std::vector<IndexTriangle>& triangles) {
+  std::vector<std::vector<IndexTriangle>> parts(components);
+  for (size_t f = 0; f < triangles.size(); ++f) parts[component[f]].push_back(triangles[f]);
+  std::vector<uint8_t> flip(components);
+  for (size_t c = 0; c < parts.size(); ++c)
+    flip[c] = six_volume(points, parts[c], hole_caps(points, parts[c]), middle) < 0;
+  for (size_t f = 0; f < triangles.size(); ++f)
+    if (flip[component[f]]) std::swap(triangles[f][1], triangles[f][2]);
+}
+
+// A mesh with holes: why its winding number cannot tell its inside, or "" and a warning in r.
+std::string check_holes(const std::vector<Triangle>& faces,
+                        const std::vector<std::vector<Triangle>>& caps, const Topology& topology,
+                        MeshReport& r) {
+  const WindingNumber w(faces, caps);
+  Vec3 where = caps[0][0][0];  // the first cap's apex
+  const size_t inside = measure_ambiguity(w, r, where);
+  const std::string edge = topology.open.empty()
+                               ? "its faces use edges more often one way than the other"
+                               : topology.open + " has no neighbor";
+  const std::string hole = "not closed: " + edge + " (" + std::to_string(r.boundary_edges) +
+                           " boundary edges in " + std::to_string(r.holes) +
+                           (r.holes == 1 ? " hole)" : " holes)");
+  if (inside == 0) return hole + ", and its winding number exceeds 1/2 nowhere";
+  if (r.ambiguous_share > kMaxAmbiguousShare)
+    return hole +
+           ", and a hole is too large for its winding number to tell inside from "
+           "outside: " +
+           percent(r.ambiguous_share) +
+           " of the solid has a winding number between 0.3 and 0.7 (ddmesh accepts "
+           "at most " +
+           percent(kMaxAmbiguousShare) + "), around " + point_text(where);
+  r.warnings.push_back(hole + "; inside is where its winding number exceeds 1/2, which leaves " +
+                       percent(r.ambiguous_share) + " of the solid between 0.3 and 0.7, around " +
+                       point_text(where));
+  return "";
+}
+
+// The warnings of an accepted mesh's other defects: not manifold, self-intersecting or
+// overlapping, repeated points merged.
+void add_defect_warnings(const Topology& topology,
+                         const std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>>& pairs,
+                         size_t merged, MeshReport& r) {
+  if (!r.manifold)
+    r.warnings.push_back("not manifold: " + topology.nonmanifold +
+                         "; inside is where its winding number exceeds 1/2");
+  if (r.self_intersections) {
+    const auto& [f, g] = pairs[0];
+    const std::string first = "faces " + std::to_string(size_t(f)) + " and " +
+                              std::to_string(size_t(g)) + " intersect (" +
+                              std::to_string(pairs.size()) + " pairs in all";
+    if (r.overlaps == r.self_intersections)
+      r.warnings.push_back("overlapping parts: " + first + ", between " +
+                           std::to_string(r.components) +
+                           " components); the solid is their union, where the winding number "
+                           "exceeds 1/2");
+    else
+      r.warnings.push_back("self-intersecting: " + first +
+                           "); the solid is where its winding number exceeds 1/2, the union of "
+                           "its parts");
+  }
+  if (merged)
+    r.warnings.push_back(std::to_string(merged) +
+                         " vertices repeat the coordinates of another, and are taken as it");
+}
+
 // Reads the file and checks it (the report); with `out`, builds what the solid is made of when
 // the mesh is acceptable. `fit` scales the mesh first (make_mesh_solid).
 MeshReport read_and_check(const std::string& path, const MeshRules& rules,
@@ -214,14 +310,7 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   PolygonSoup soup;
   if (const std::string why = read_polygon_soup(path, soup); !why.empty()) return fail(why);
   r.vertices = soup.points.size();
-  if (fit) {
-    Vec3 lo = soup.points[soup.polygons[0][0]], hi = lo;
-    for (const auto& polygon : soup.polygons)
-      for (size_t v : polygon) lo = min(lo, soup.points[v]), hi = max(hi, soup.points[v]);
-    const Vec3 center = 0.5 * (lo + hi), size = hi - lo;
-    const double s = *fit / std::max({size.x, size.y, size.z});
-    for (Vec3& p : soup.points) p = s * (p - center);
-  }
+  if (fit) fit_to_size(soup, *fit);
   // Strict: the soup as it is must be a closed manifold. Else defects are warnings.
   Topology topology = check_closed_and_manifold(soup.polygons, r);
   if (rules.strict && !strict_problem(topology).empty()) return fail(strict_problem(topology));
@@ -249,35 +338,13 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   std::vector<std::pair<Vec3, Vec3>> sharp = sharp_edges(mesh);
   r.sharp_edges = sharp.size();
 
-  // The faces over the soup's points (the mesh's duplicates of a point are that point).
-  std::map<std::tuple<double, double, double>, uint32_t> index;
   std::vector<Vec3> points;
-  std::vector<uint32_t> vertex_index(mesh.number_of_vertices());
-  for (auto v : mesh.vertices()) {
-    const Vec3 p = vec(mesh.point(v));
-    const auto [it, inserted] = index.emplace(std::tuple{p.x, p.y, p.z}, uint32_t(points.size()));
-    if (inserted) points.push_back(p);
-    vertex_index[size_t(v)] = it->second;
-  }
   std::vector<IndexTriangle> triangles;
-  for (auto f : mesh.faces()) {
-    const auto h = mesh.halfedge(f);
-    triangles.push_back({vertex_index[size_t(mesh.source(h))], vertex_index[size_t(mesh.target(h))],
-                         vertex_index[size_t(mesh.target(mesh.next(h)))]});
-  }
+  indexed_triangles(mesh, points, triangles);
   r.lo = r.hi = points[0];
   for (const Vec3& p : points) r.lo = min(r.lo, p), r.hi = max(r.hi, p);
   const Vec3 middle = 0.5 * (r.lo + r.hi);
-  if (!sound) {
-    // Each component outward by the sign of its volume, its holes closed by their caps.
-    std::vector<std::vector<IndexTriangle>> parts(r.components);
-    for (size_t f = 0; f < triangles.size(); ++f) parts[component[f]].push_back(triangles[f]);
-    std::vector<uint8_t> flip(r.components);
-    for (size_t c = 0; c < parts.size(); ++c)
-      flip[c] = six_volume(points, parts[c], hole_caps(points, parts[c]), middle) < 0;
-    for (size_t f = 0; f < triangles.size(); ++f)
-      if (flip[component[f]]) std::swap(triangles[f][1], triangles[f][2]);
-  }
+  if (!sound) orient_components(points, component, r.components, middle, triangles);
   const std::vector<std::vector<Triangle>> caps = hole_caps(points, triangles);
   r.holes = caps.size();
   for (const auto& cap : caps) r.boundary_edges += cap.size();
@@ -294,51 +361,11 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
 
   std::vector<Triangle> faces;
   for (const auto& [a, b, c] : triangles) faces.push_back({points[a], points[b], points[c]});
-  if (!caps.empty()) {
-    const WindingNumber w(faces, caps);
-    Vec3 where = caps[0][0][0];  // the first cap's apex
-    const size_t inside = measure_ambiguity(w, r, where);
-    const std::string edge = topology.open.empty()
-                                 ? "its faces use edges more often one way than the other"
-                                 : topology.open + " has no neighbor";
-    const std::string hole = "not closed: " + edge + " (" + std::to_string(r.boundary_edges) +
-                             " boundary edges in " + std::to_string(r.holes) +
-                             (r.holes == 1 ? " hole)" : " holes)");
-    if (inside == 0) return fail(hole + ", and its winding number exceeds 1/2 nowhere");
-    if (r.ambiguous_share > kMaxAmbiguousShare)
-      return fail(hole +
-                  ", and a hole is too large for its winding number to tell inside from "
-                  "outside: " +
-                  percent(r.ambiguous_share) +
-                  " of the solid has a winding number between 0.3 and 0.7 (ddmesh accepts "
-                  "at most " +
-                  percent(kMaxAmbiguousShare) + "), around " + point_text(where));
-    r.warnings.push_back(hole + "; inside is where its winding number exceeds 1/2, which leaves " +
-                         percent(r.ambiguous_share) + " of the solid between 0.3 and 0.7, around " +
-                         point_text(where));
-  }
+  if (!caps.empty())
+    if (const std::string why = check_holes(faces, caps, topology, r); !why.empty())
+      return fail(why);
   if (!(r.volume > 0)) return fail("encloses no volume");
-  if (!r.manifold)
-    r.warnings.push_back("not manifold: " + topology.nonmanifold +
-                         "; inside is where its winding number exceeds 1/2");
-  if (r.self_intersections) {
-    const auto& [f, g] = pairs[0];
-    const std::string first = "faces " + std::to_string(size_t(f)) + " and " +
-                              std::to_string(size_t(g)) + " intersect (" +
-                              std::to_string(pairs.size()) + " pairs in all";
-    if (r.overlaps == r.self_intersections)
-      r.warnings.push_back("overlapping parts: " + first + ", between " +
-                           std::to_string(r.components) +
-                           " components); the solid is their union, where the winding number "
-                           "exceeds 1/2");
-    else
-      r.warnings.push_back("self-intersecting: " + first +
-                           "); the solid is where its winding number exceeds 1/2, the union of "
-                           "its parts");
-  }
-  if (merged)
-    r.warnings.push_back(std::to_string(merged) +
-                         " vertices repeat the coordinates of another, and are taken as it");
+  add_defect_warnings(topology, pairs, merged, r);
   if (out) *out = {std::move(faces), caps, std::move(sharp)};
   return r;
 }
