@@ -26,7 +26,7 @@ Vec3 RigidMotion::jitter_offset(int frame, uint64_t id) const {
 MovedPoints RigidMotion::advance(const MotionInput& input) {
   const PointSet& in = input.frame.points;
   const int index = input.index;
-  const Transform rotation{{}, p_.rotate_deg_per_frame, 1.0};
+  const Rotation rotation(p_.rotate_deg_per_frame);
   const Vec3 c = p_.center + double(index - 1) * p_.translate_per_frame;
   MovedPoints out;
   for (size_t v = 0; v < in.size(); ++v) {
@@ -36,7 +36,7 @@ MovedPoints RigidMotion::advance(const MotionInput& input) {
         p_.moves_object[o]) {
       // Undo the previous frame's jitter, move rigidly, add this frame's.
       p -= jitter_offset(index - 1, in.ids[v]);
-      p = rotation.rotate(p - c) + c + p_.translate_per_frame + jitter_offset(index, in.ids[v]);
+      p = rotation.apply(p - c) + c + p_.translate_per_frame + jitter_offset(index, in.ids[v]);
     }
     keep_point(out, in, v, p);
   }

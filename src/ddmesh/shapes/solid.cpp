@@ -10,20 +10,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Vec3 rotate_xyz(Vec3 v, Vec3 deg) {
-  const double rx = deg.x * kPi / 180, ry = deg.y * kPi / 180, rz = deg.z * kPi / 180;
-  v = {v.x, std::cos(rx) * v.y - std::sin(rx) * v.z, std::sin(rx) * v.y + std::cos(rx) * v.z};
-  v = {std::cos(ry) * v.x + std::sin(ry) * v.z, v.y, -std::sin(ry) * v.x + std::cos(ry) * v.z};
-  return {std::cos(rz) * v.x - std::sin(rz) * v.y, std::sin(rz) * v.x + std::cos(rz) * v.y, v.z};
-}
-
-Vec3 unrotate_xyz(Vec3 v, Vec3 deg) {
-  const double rx = deg.x * kPi / 180, ry = deg.y * kPi / 180, rz = deg.z * kPi / 180;
-  v = {std::cos(rz) * v.x + std::sin(rz) * v.y, -std::sin(rz) * v.x + std::cos(rz) * v.y, v.z};
-  v = {std::cos(ry) * v.x - std::sin(ry) * v.z, v.y, std::sin(ry) * v.x + std::cos(ry) * v.z};
-  return {v.x, std::cos(rx) * v.y + std::sin(rx) * v.z, -std::sin(rx) * v.y + std::cos(rx) * v.z};
-}
-
 Vec3 normalized(Vec3 v) { return v / norm(v); }
 
 class Sphere final : public Solid {
@@ -446,10 +432,28 @@ class Gear final : public Solid {
 
 }  // namespace
 
-Vec3 Transform::rotate(Vec3 v) const { return rotate_xyz(v, rotate_deg); }
+Rotation::Rotation(Vec3 deg) {
+  const double rx = deg.x * kPi / 180, ry = deg.y * kPi / 180, rz = deg.z * kPi / 180;
+  cx_ = std::cos(rx), sx_ = std::sin(rx), cy_ = std::cos(ry), sy_ = std::sin(ry);
+  cz_ = std::cos(rz), sz_ = std::sin(rz);
+}
+
+Vec3 Rotation::apply(Vec3 v) const {
+  v = {v.x, cx_ * v.y - sx_ * v.z, sx_ * v.y + cx_ * v.z};
+  v = {cy_ * v.x + sy_ * v.z, v.y, -sy_ * v.x + cy_ * v.z};
+  return {cz_ * v.x - sz_ * v.y, sz_ * v.x + cz_ * v.y, v.z};
+}
+
+Vec3 Rotation::inverse(Vec3 v) const {
+  v = {cz_ * v.x + sz_ * v.y, -sz_ * v.x + cz_ * v.y, v.z};
+  v = {cy_ * v.x - sy_ * v.z, v.y, sy_ * v.x + cy_ * v.z};
+  return {v.x, cx_ * v.y + sx_ * v.z, -sx_ * v.y + cx_ * v.z};
+}
+
+Vec3 Transform::rotate(Vec3 v) const { return Rotation(rotate_deg).apply(v); }
 Vec3 Transform::apply(Vec3 local) const { return translate + scale * rotate(local); }
 Vec3 Transform::apply_inverse(Vec3 world) const {
-  return unrotate_xyz(world - translate, rotate_deg) / scale;
+  return Rotation(rotate_deg).inverse(world - translate) / scale;
 }
 
 std::array<Vec3, 2> Solid::bounding_box() const {
@@ -465,7 +469,8 @@ std::array<Vec3, 2> Solid::bounding_box() const {
 
 SurfacePoint Solid::sample_surface(Rng& rng) const {
   const SurfacePoint s = local_sample(rng);
-  return {transform_.apply(s.position), normalized(transform_.rotate(s.normal))};
+  return {transform_.translate + transform_.scale * rotation_.apply(s.position),
+          normalized(rotation_.apply(s.normal))};
 }
 
 std::unique_ptr<Solid> make_sphere(double radius, Transform t) {

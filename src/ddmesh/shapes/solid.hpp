@@ -12,7 +12,19 @@
 
 namespace ddmesh {
 
-// world = translate + scale * R * local, R = Rz * Ry * Rx (rotate about x first), degrees.
+// R = Rz * Ry * Rx (rotate about x first), angles in degrees, its sines and cosines computed
+// once (a solid's every distance and a rigid motion's every point use the same R).
+class Rotation {
+ public:
+  explicit Rotation(Vec3 deg);
+  Vec3 apply(Vec3 v) const;    // R v
+  Vec3 inverse(Vec3 v) const;  // R^T v
+
+ private:
+  double cx_, sx_, cy_, sy_, cz_, sz_;
+};
+
+// world = translate + scale * R * local, R the Rotation of rotate_deg.
 struct Transform {
   Vec3 translate;
   Vec3 rotate_deg;
@@ -31,13 +43,13 @@ struct SurfacePoint {
 // A solid given by a signed distance in its own frame (negative inside).
 class Solid {
  public:
-  explicit Solid(Transform transform) : transform_(transform) {}
+  explicit Solid(Transform transform) : transform_(transform), rotation_(transform.rotate_deg) {}
   virtual ~Solid() = default;
 
   double signed_distance(Vec3 world) const {
-    return transform_.scale * local_signed_distance(transform_.apply_inverse(world));
+    return transform_.scale * local_signed_distance(local_point(world));
   }
-  bool contains(Vec3 world) const { return local_contains(transform_.apply_inverse(world)); }
+  bool contains(Vec3 world) const { return local_contains(local_point(world)); }
   double area() const { return transform_.scale * transform_.scale * local_area(); }
   double volume() const { return std::pow(transform_.scale, 3) * local_volume(); }
   std::array<Vec3, 2> bounding_box() const;  // world axis-aligned bounds
@@ -63,6 +75,14 @@ class Solid {
   virtual SurfacePoint local_sample(Rng& rng) const = 0;
 
   Transform transform_;
+
+ private:
+  // transform_.apply_inverse(world), through the rotation computed once.
+  Vec3 local_point(Vec3 world) const {
+    return rotation_.inverse(world - transform_.translate) / transform_.scale;
+  }
+
+  Rotation rotation_;
 };
 
 // Sphere of a radius, centered at the local origin.
