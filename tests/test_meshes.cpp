@@ -42,10 +42,17 @@ std::string off(const std::vector<Vec3>& v, const std::vector<Tri>& f) {
   return s.str();
 }
 
+// A triangle mesh: its points, and its faces as indices into them.
+struct Triangles {
+  std::vector<Vec3> v;
+  std::vector<Tri> f;
+};
+
 // An octahedron subdivided `levels` times and pushed onto the sphere of radius r.
-void icosphere(double r, int levels, std::vector<Vec3>& v, std::vector<Tri>& f) {
-  v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+Triangles icosphere(double r, int levels) {
+  std::vector<Vec3> v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<Tri> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                        {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto middle = [&](int a, int b) {
@@ -63,6 +70,7 @@ void icosphere(double r, int levels, std::vector<Vec3>& v, std::vector<Tri>& f) 
     f = next;
   }
   for (Vec3& p : v) p = (r / norm(p)) * p;
+  return {v, f};
 }
 
 // A tetrahedron's four faces, outward, on vertices base..base+3.
@@ -77,9 +85,7 @@ void tetrahedron(Vec3 o, double s, std::vector<Vec3>& v, std::vector<Tri>& f) {
 
 TEST(Meshes, CheckReportsAGoodMesh) {
   const fs::path d = temp_dir("mesh_good");
-  std::vector<Vec3> v;
-  std::vector<Tri> f;
-  icosphere(0.6, 3, v, f);
+  auto [v, f] = icosphere(0.6, 3);
   std::ofstream(d / "sphere.off") << off(v, f);
   const MeshReport r = check_mesh((d / "sphere.off").string());
   EXPECT_TRUE(r.acceptable()) << r.problem;
@@ -96,9 +102,7 @@ TEST(Meshes, CheckReportsAGoodMesh) {
 
 TEST(Meshes, AMeshSceneGivesAClosedSurfaceOfTheMeshVolume) {
   const fs::path d = temp_dir("mesh_scene");
-  std::vector<Vec3> v;
-  std::vector<Tri> f;
-  icosphere(0.6, 4, v, f);
+  auto [v, f] = icosphere(0.6, 4);
   std::ofstream(d / "ball.off") << off(v, f);
   std::ofstream(d / "scene.json") << R"({"name": "ball", "spacing": 0.06, "domain_margin": 0.3,
     "objects": [{"shape": "mesh", "path": "ball.off", "material": 1,
@@ -116,9 +120,7 @@ TEST(Meshes, AMeshSceneGivesAClosedSurfaceOfTheMeshVolume) {
 
 TEST(Meshes, FitScalesTheMeshIntoABox) {
   const fs::path d = temp_dir("mesh_fit");
-  std::vector<Vec3> v;
-  std::vector<Tri> f;
-  icosphere(3.0, 2, v, f);
+  auto [v, f] = icosphere(3.0, 2);
   std::ofstream(d / "big.off") << off(v, f);
   auto solid = make_mesh_solid((d / "big.off").string(), 1.0, Transform{});
   const auto [lo, hi] = solid->bounding_box();
@@ -132,9 +134,7 @@ TEST(Meshes, FitScalesTheMeshIntoABox) {
 // edge and intersecting faces are warnings.
 TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
   const fs::path d = temp_dir("mesh_bad");
-  std::vector<Vec3> v;
-  std::vector<Tri> f;
-  icosphere(0.6, 2, v, f);
+  auto [v, f] = icosphere(0.6, 2);
   const std::string good = off(v, f);
   struct Case {
     std::string text, fragment;        // the file, what ddmesh says of it
@@ -464,9 +464,7 @@ TEST(Meshes, TheExactWindingNumberOfACubeIsDecidedOnItsFacesEdgesAndVertices) {
 // its vertices, edges and faces (1e-15 to 1e-3 away) and anywhere in its box, and is 0 or 1 at
 // the vertices themselves, 1 where the displacement along +x goes in.
 TEST(Meshes, TheExactWindingNumberAgreesWithSideOfTriangleMeshNearTheSurface) {
-  std::vector<Vec3> v;
-  std::vector<Tri> t;
-  icosphere(0.6, 3, v, t);
+  auto [v, t] = icosphere(0.6, 3);
   std::vector<Face> f;
   for (const Tri& x : t) f.push_back({size_t(x[0]), size_t(x[1]), size_t(x[2])});
   const fs::path d = temp_dir("winding_sphere");
@@ -606,9 +604,7 @@ std::vector<Vec3> points_on_and_near(const std::vector<Vec3>& v, const std::vect
 TEST(WindingNumber, OfAClosedMeshIsTheExactCrossingTestOnAndNearFacesEdgesAndVertices) {
   std::vector<std::pair<std::string, std::pair<std::vector<Vec3>, std::vector<Face>>>> meshes;
   {
-    std::vector<Vec3> v;
-    std::vector<Tri> t;
-    icosphere(0.6, 3, v, t);
+    auto [v, t] = icosphere(0.6, 3);
     meshes.push_back({"sphere", {v, faces_of(t)}});
     const Transform turn{{0.01, 0.02, 0.03}, {17, 29, 41}, 1.0};
     for (Vec3& p : v) p = turn.apply(p);
@@ -664,9 +660,7 @@ TEST(WindingNumber, OfAClosedMeshIsTheExactCrossingTestOnAndNearFacesEdgesAndVer
 // caps' solid angle is taken off again. A sphere with a 5% hole and a missing triangle,
 // at points anywhere in its box, near the holes too.
 TEST(WindingNumber, OfAMeshWithHolesIsTheSumOfItsSolidAngles) {
-  std::vector<Vec3> v;
-  std::vector<Tri> t;
-  icosphere(0.6, 3, v, t);
+  auto [v, t] = icosphere(0.6, 3);
   std::vector<Face> f;
   for (const Face& x : faces_of(t))
     if ((v[x[0]].z + v[x[1]].z + v[x[2]].z) / 3 <= 0.9 * 0.6) f.push_back(x);
@@ -722,9 +716,7 @@ MaterialStats frame_zero(const std::string& path, double h, std::vector<ObjectSa
 // Euler characteristic and within 1% of its volume (the 5% hole's flat cap takes 0.73% off).
 TEST(Meshes, SmallHolesAreClosedByTheWindingNumberWithAWarning) {
   const fs::path d = temp_dir("mesh_holes");
-  std::vector<Vec3> v;
-  std::vector<Tri> t;
-  icosphere(0.6, 4, v, t);
+  auto [v, t] = icosphere(0.6, 4);
   std::ofstream(d / "closed.off") << off(v, t);
   std::vector<Tri> one = t, hole;
   one.erase(one.begin() + 100);
@@ -763,9 +755,8 @@ TEST(Meshes, SmallHolesAreClosedByTheWindingNumberWithAWarning) {
 // bound. Refused, naming the place and the reason, by check and by run (exit 2, no output).
 TEST(Meshes, AHemisphereShellIsRefused) {
   const fs::path d = temp_dir("mesh_hemisphere");
-  std::vector<Vec3> v;
-  std::vector<Tri> t, half;
-  icosphere(0.6, 3, v, t);
+  auto [v, t] = icosphere(0.6, 3);
+  std::vector<Tri> half;
   for (const Tri& x : t)
     if (v[x[0]].z + v[x[1]].z + v[x[2]].z <= 0) half.push_back(x);
   std::ofstream(d / "half.off") << off(v, half);
