@@ -117,8 +117,7 @@ TEST(BucketSort, GivesStdSortsOrderAndWhereEachKeyBegins) {
   }
   auto expected = items;
   std::sort(expected.begin(), expected.end());
-  const auto start = bucket_sort(
-      items, kKeys, [](const auto& e) { return e[0]; }, std::less<>());
+  const auto start = bucket_sort(items, kKeys, [](const auto& e) { return e[0]; });
   EXPECT_EQ(items, expected);
   ASSERT_EQ(start.size(), kKeys + 1);
   for (uint32_t k = 0; k < kKeys; ++k) {

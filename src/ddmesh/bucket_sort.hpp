@@ -7,15 +7,18 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace ddmesh {
 
 // Sorts `items` by key(item) (each below key_count), the items of one key by `less`: the order
-// of std::sort(items, less) when `less` orders by the key first. Returns where each key's
-// items begin (key_count + 1 offsets, the last one items.size()).
-template <typename T, typename Key, typename Less>
-std::vector<uint32_t> bucket_sort(std::vector<T>& items, size_t key_count, Key key, Less less) {
+// of std::sort(items, less) when `less` orders by the key first (as std::less does for the
+// edges, arrays and pairs keyed by their first vertex). Returns where each key's items begin
+// (key_count + 1 offsets, the last one items.size()).
+template <typename T, typename Key, typename Less = std::less<>>
+std::vector<uint32_t> bucket_sort(std::vector<T>& items, size_t key_count, Key key,
+                                  Less less = {}) {
   std::vector<uint32_t> start(key_count + 1, 0);
   for (const T& x : items) ++start[key(x) + 1];
   for (size_t k = 0; k < key_count; ++k) start[k + 1] += start[k];

@@ -141,6 +141,19 @@ struct GrowingDelaunay::Impl {
   std::vector<cgal::CompactDelaunay::Cell_handle> slot_cell;  // the cell in each mesh slot
 };
 
+namespace {
+
+// Writes a finite cell's vertices and neighbors (their infos: slots, -1 when infinite) into
+// its slot of `mesh`.
+void copy_cell(cgal::CompactDelaunay::Cell_handle c, TetMesh& mesh) {
+  for (int i = 0; i < 4; ++i) {
+    mesh.cells[c->info()][i] = c->vertex(i)->info();
+    mesh.neighbors[c->info()][i] = c->neighbor(i)->info();
+  }
+}
+
+}  // namespace
+
 GrowingDelaunay::GrowingDelaunay() : impl_(std::make_unique<Impl>()) {}
 GrowingDelaunay::~GrowingDelaunay() = default;
 
@@ -167,11 +180,7 @@ void GrowingDelaunay::cells(TetMesh& out) {
   out.cells.resize(n);
   out.neighbors.resize(n);
   out.labels.clear();
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
-    for (int i = 0; i < 4; ++i) {
-      out.cells[c->info()][i] = c->vertex(i)->info();
-      out.neighbors[c->info()][i] = c->neighbor(i)->info();
-    }
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) copy_cell(c, out);
 }
 
 bool GrowingDelaunay::update(const std::vector<Vec3>& points, size_t first, TetMesh& mesh,
@@ -216,14 +225,11 @@ bool GrowingDelaunay::update(const std::vector<Vec3>& points, size_t first, TetM
       placed.end());
   mesh.cells.resize(size);
   mesh.neighbors.resize(size);
-  for (int32_t s : placed) {
+  for (int32_t s : placed) {  // and the neighbors' entries towards it
     const Cell c = slot_cell[s];
-    for (int i = 0; i < 4; ++i) {
-      mesh.cells[s][i] = c->vertex(i)->info();
-      const Cell n = c->neighbor(i);
-      mesh.neighbors[s][i] = dt.is_infinite(n) ? -1 : n->info();
-      if (!dt.is_infinite(n)) mesh.neighbors[n->info()][n->index(c)] = s;
-    }
+    copy_cell(c, mesh);
+    for (int i = 0; i < 4; ++i)
+      if (const Cell n = c->neighbor(i); n->info() >= 0) mesh.neighbors[n->info()][n->index(c)] = s;
   }
   return true;
 }

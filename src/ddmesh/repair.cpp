@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <numeric>
 
 #include "ddmesh/bucket_sort.hpp"
@@ -25,8 +24,7 @@ std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh
       edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
     }
   });
-  bucket_sort(
-      edges, vertex_count, [](const auto& e) { return e[0]; }, std::less<>());
+  bucket_sort(edges, vertex_count, [](const auto& e) { return e[0]; });
   std::vector<std::pair<uint32_t, uint32_t>> out;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;

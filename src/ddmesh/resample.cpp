@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
-#include <functional>
 
 #include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/disk_grid.hpp"
@@ -123,8 +122,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
         on_surface[a] = 1;
         edges.emplace_back(std::min(a, b), std::max(a, b));
       }
-  bucket_sort(
-      edges, old.size(), [](const auto& e) { return e.first; }, std::less<>());
+  bucket_sort(edges, old.size(), [](const auto& e) { return e.first; });
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
 
   // Split: the midpoint of each long edge between two moved object points.

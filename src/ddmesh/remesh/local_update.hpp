@@ -37,8 +37,8 @@ struct LocalUpdateStats {
 //   locator        built over old_positions and old_mesh: finds the old cell of an inserted
 //                  point
 //   max_dead_share the cavity's largest share of the old cells before giving up
-//   threads        OpenMP threads of the search for changed cells (the result does not
-//                  depend on them)
+//   threads        OpenMP threads of the search for changed cells and of the splice (the
+//                  result does not depend on them)
 // Returns nullopt, with stats.fallback saying why, where a full rebuild is needed: the convex
 // hull changed, two points coincide, the cavity grew beyond max_dead_share, or an inserted
 // point was not located.

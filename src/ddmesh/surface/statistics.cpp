@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <numeric>
 
 #include "ddmesh/bucket_sort.hpp"
@@ -36,8 +35,7 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       for (int k = 0; k < 3; ++k)
         edges.push_back({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]), f});
     }
-    bucket_sort(
-        edges, s.vertices.size(), [](const auto& e) { return e[0]; }, std::less<>());
+    bucket_sort(edges, s.vertices.size(), [](const auto& e) { return e[0]; });
     std::vector<uint32_t> parent(s.faces.size());
     std::iota(parent.begin(), parent.end(), 0u);
     int64_t unique_edges = 0;
