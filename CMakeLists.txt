@@ -97,6 +97,7 @@ ddmesh_layer(ddmesh_scene
   src/ddmesh/motion/collision.cpp
   src/ddmesh/motion/motion.cpp
   src/ddmesh/motion/rigid.cpp
+  src/ddmesh/motion/velocity_field.cpp
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/scene.cpp
   src/ddmesh/shapes/delaunay_refinement.cpp
@@ -105,6 +106,7 @@ ddmesh_layer(ddmesh_scene
   src/ddmesh/shapes/sampling.cpp
   src/ddmesh/shapes/solid.cpp
   src/ddmesh/shapes/winding_number.cpp
+  src/ddmesh/surface/fidelity.cpp
   ${DDMESH_SCENES_CPP})
 target_compile_definitions(ddmesh_scene PRIVATE
                            DDMESH_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
@@ -129,10 +131,28 @@ target_link_libraries(ddmesh_run PUBLIC ddmesh_frame)
 add_library(ddmesh_lib INTERFACE)
 target_link_libraries(ddmesh_lib INTERFACE ddmesh_run)
 
-# The benchmarks behind `ddmesh bench`.
-add_library(ddmesh_bench STATIC bench/side_by_side.cpp bench/inside_test.cpp)
+# The benchmarks behind `ddmesh bench`; `bench enright` and `bench zalesak` run OpenVDB beside
+# ddmesh when Debian's libopenvdb-dev is installed (scripts/setup.sh --bench).
+# (Debian's FindOpenVDB.cmake insists on boost_iostreams' CMake files: found by hand instead.)
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_library(OPENVDB_LIBRARY openvdb)
+if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
+  set(DDMESH_OPENVDB ON)
+  set(DDMESH_LEVEL_SET_CPP bench/openvdb_advection.cpp)
+else()
+  set(DDMESH_OPENVDB OFF)
+  set(DDMESH_LEVEL_SET_CPP bench/openvdb_absent.cpp)
+endif()
+add_library(ddmesh_bench STATIC bench/side_by_side.cpp bench/inside_test.cpp bench/fidelity.cpp
+                                ${DDMESH_LEVEL_SET_CPP})
 target_include_directories(ddmesh_bench PUBLIC bench)
 target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib CGAL::CGAL)
+if(DDMESH_OPENVDB)
+  target_include_directories(ddmesh_bench PRIVATE ${OPENVDB_INCLUDE_DIR})
+  # OpenVDB's half-float tables (its mesher's headers use them) come from Imath.
+  find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath)
+  target_link_libraries(ddmesh_bench PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
+endif()
 
 add_executable(ddmesh apps/ddmesh.cpp apps/blender_bridge.cpp)
 target_link_libraries(ddmesh PRIVATE ddmesh_lib ddmesh_bench CLI11::CLI11)
@@ -151,10 +171,7 @@ target_link_libraries(user_motion PRIVATE ddmesh_lib)
 
 # ddmesh versus OpenVDB's mean-curvature flow on the weathering cube, built when Debian's
 # libopenvdb-dev is installed (scripts/setup.sh --bench).
-# (Debian's FindOpenVDB.cmake insists on boost_iostreams' CMake files: found by hand instead.)
-find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
-find_library(OPENVDB_LIBRARY openvdb)
-if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
+if(DDMESH_OPENVDB)
   add_executable(ddmesh_vs_openvdb bench/vs_openvdb.cpp)
   target_include_directories(ddmesh_vs_openvdb PRIVATE ${OPENVDB_INCLUDE_DIR})
   target_link_libraries(ddmesh_vs_openvdb PRIVATE ddmesh_lib ${OPENVDB_LIBRARY} TBB::tbb

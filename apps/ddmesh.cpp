@@ -20,6 +20,7 @@
 #include "ddmesh/run/run.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
+#include "fidelity.hpp"
 #include "inside_test.hpp"
 #include "side_by_side.hpp"
 
@@ -238,11 +239,12 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
 
 // `ddmesh bench relabel|frame|remesh`.
 struct BenchCommands {
-  CLI::App *relabel, *frame, *remesh, *inside;
+  CLI::App *relabel, *frame, *remesh, *inside, *enright, *zalesak;
 };
 
 BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
-                                 ddmesh::InsideBenchOptions& inside) {
+                                 ddmesh::InsideBenchOptions& inside,
+                                 ddmesh::FidelityOptions& fidelity) {
   auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks");
   bench_cmd->require_subcommand(1);
   auto* bench_relabel = bench_cmd->add_subcommand(
@@ -282,7 +284,28 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
   bench_inside->add_option("--repeat", inside.repeat, "runs per measurement (median)")
       ->check(CLI::Range(1, 1000));
 
-  return {bench_relabel, bench_frame, bench_remesh, bench_inside};
+  auto* bench_enright = bench_cmd->add_subcommand(
+      "enright", "Enright's deformation of a sphere: ddmesh against OpenVDB's level set");
+  auto* bench_zalesak = bench_cmd->add_subcommand(
+      "zalesak", "Zalesak's slotted sphere turned once: ddmesh against OpenVDB's level set");
+  for (auto* cmd : {bench_enright, bench_zalesak}) {
+    cmd->add_option("--h", fidelity.h, "spacing and voxel size (default: the scene's, 0.01)")
+        ->check(CLI::Range(0.002, 0.2));
+    cmd->add_option("--frames", fidelity.frames, "frames a period (default: the scene's)")
+        ->check(CLI::Range(2, 100000));
+    cmd->add_option("--threads", fidelity.threads, "thread counts, e.g. 1,2")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 1024));
+    cmd->add_flag("!--no-openvdb", fidelity.openvdb, "run ddmesh only");
+    cmd->add_option("--scene", fidelity.scene,
+                    "a scene file to run instead of the test's built-in one (one object, a "
+                    "velocity_field motion)");
+    cmd->add_option("--json", fidelity.json, "write the results as JSON");
+    cmd->add_option("--pictures", fidelity.pictures,
+                    "a folder for TEST.png: both surfaces at T/2 and T");
+  }
+
+  return {bench_relabel, bench_frame, bench_remesh, bench_inside, bench_enright, bench_zalesak};
 }
 
 }  // namespace
@@ -332,7 +355,8 @@ int main(int argc, char** argv) {
 
   ddmesh::BenchOptions bench;
   ddmesh::InsideBenchOptions inside;
-  const BenchCommands benches = add_bench_commands(app, bench, inside);
+  ddmesh::FidelityOptions fidelity;
+  const BenchCommands benches = add_bench_commands(app, bench, inside, fidelity);
 
   try {
     app.parse(argc, argv);
@@ -352,6 +376,11 @@ int main(int argc, char** argv) {
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
     if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
     if (benches.inside->parsed()) return ddmesh::bench_inside(inside);
+    for (auto* cmd : {benches.enright, benches.zalesak})
+      if (cmd->parsed()) {
+        fidelity.test = cmd->get_name();
+        return ddmesh::bench_fidelity(fidelity);
+      }
     auto chosen = [&](const char* f) {
       return std::find(args.formats.begin(), args.formats.end(), f) != args.formats.end();
     };

@@ -282,19 +282,59 @@ Simulation growing_sphere(const Scene& s) {
 
 }  // namespace
 
-TEST(Resampling, ALongSurfaceEdgeGetsItsMidpointWithAPreviousPosition) {
+// A long edge of the growing sphere (radius 0.5 -> 0.75) gets a new point on the sphere
+// through its ends (curved_midpoint), not at its midpoint, which lies inside by L^2 / (8 R):
+// at least 6.7e-3 (the shortest edge split is 2 h), against the 2e-3 allowed here on average
+// (the coarse mesh's vertex normals are a few degrees off). Its previous position moves with
+// the edge's ends: by their mean displacement, half the midpoint of their previous positions
+// (radially, 0.25 less the chord's sag).
+TEST(Resampling, ALongSurfaceEdgeGetsAPointOnTheSmoothSurfaceWithAPreviousPosition) {
   const Scene s = growing_sphere_scene();
   Simulation sim = growing_sphere(s);
   const size_t before = sim.frame().points.size();
+  uint64_t first_new_id = 0;
+  for (uint64_t id : sim.frame().points.ids) first_new_id = std::max(first_new_id, id + 1);
   const FrameMetrics m = sim.step();
   EXPECT_GT(m.resample.inserted, 100u);
   EXPECT_GT(m.resample.lattice_removed, 0u);  // the lattice points the sphere grew into
   const auto& p = sim.frame().points;
   EXPECT_GT(p.size(), before);
   const auto& prev = sim.previous_positions();
-  for (size_t v = 0; v < p.size(); ++v)
-    if (p.object[v] >= 0) EXPECT_NEAR(norm(p.positions[v]), 1.5 * norm(prev[v]), 1e-9);
+  size_t created = 0;
+  double off_sphere = 0;
+  for (size_t v = 0; v < p.size(); ++v) {
+    if (p.object[v] < 0) continue;
+    if (p.ids[v] < first_new_id) {
+      EXPECT_NEAR(norm(p.positions[v]), 1.5 * norm(prev[v]), 1e-9);
+    } else {
+      ++created;
+      off_sphere += std::fabs(norm(p.positions[v]) - 0.75);
+      EXPECT_NEAR(norm(p.positions[v]), 0.75, 8e-3);
+      const Vec3 d = p.positions[v] - prev[v];
+      EXPECT_NEAR(norm(d), 0.25, 8e-3);
+      EXPECT_LT(norm(cross(d / norm(d), p.positions[v] / norm(p.positions[v]))), 0.03);
+    }
+  }
+  EXPECT_GT(created, 100u);
+  EXPECT_LT(off_sphere / double(created), 2e-3) << created;
   EXPECT_TRUE(m.materials.at(1).closed);
+}
+
+// With "split_at": "midpoint", the new point is the edge's midpoint, inside the sphere.
+TEST(Resampling, SplitAtMidpointPutsTheNewPointOnTheChord) {
+  Scene s = growing_sphere_scene();
+  s.resample.split_on_curve = false;
+  Simulation sim = growing_sphere(s);
+  uint64_t first_new_id = 0;
+  for (uint64_t id : sim.frame().points.ids) first_new_id = std::max(first_new_id, id + 1);
+  sim.step();
+  const auto& p = sim.frame().points;
+  const auto& prev = sim.previous_positions();
+  for (size_t v = 0; v < p.size(); ++v)
+    if (p.object[v] >= 0 && p.ids[v] >= first_new_id) {
+      EXPECT_LT(norm(p.positions[v]), 0.75 - 5e-3);
+      EXPECT_NEAR(norm(p.positions[v]), 1.5 * norm(prev[v]), 1e-9);
+    }
 }
 
 // The air lattice's upkeep against brute force: after a sphere grows by half into the

@@ -11,7 +11,9 @@ from conftest import small_cube
 
 
 def finer_cube():
-    return dict(small_cube(), spacing=0.03)  # about 60 000 cells, 0.1 s a frame
+    # About 60 000 cells, 0.1 s a frame, turning slowly enough for its spacing (at most 0.75
+    # of the air lattice's 0.09 a frame).
+    return dict(small_cube(type="rigid", rotate_deg_per_frame=[1, 1, 2]), spacing=0.03)
 
 
 def test_other_python_threads_run_while_a_frame_is_made():

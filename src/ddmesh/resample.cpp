@@ -96,6 +96,36 @@ class NearMask {
   bool active_ = false;
 };
 
+// Unit normals of a surface's vertices (by its local index) at the moved positions: the sum
+// of their faces' area-weighted normals. A face with a vertex that the motion dropped is left
+// out; a vertex on no face kept gets 0.
+std::vector<Vec3> vertex_normals(const MaterialSurface& s, const std::vector<int32_t>& moved_of,
+                                 const std::vector<Vec3>& moved) {
+  std::vector<Vec3> n(s.vertices.size());
+  for (const auto& f : s.faces) {
+    const int32_t i = moved_of[s.vertices[f[0]]], j = moved_of[s.vertices[f[1]]],
+                  k = moved_of[s.vertices[f[2]]];
+    if (i < 0 || j < 0 || k < 0) continue;
+    const Vec3 a = cross(moved[j] - moved[i], moved[k] - moved[i]);
+    for (int c = 0; c < 3; ++c) n[f[c]] += a;
+  }
+  for (Vec3& v : n)
+    if (const double len = norm(v); len > 0) v = v / len;
+  return n;
+}
+
+// Where a new point between surface points a and b (unit normals na, nb) goes: the middle of
+// the cubic through them that is tangent to their tangent planes, as PN triangles (Vlachos et
+// al. 2001) curve an edge: (a + b) / 2 - ((b - a).na na + (a - b).nb nb) / 8. On a sphere it
+// lies on the sphere to O(L^4); the edge's midpoint lies inside by about kappa L^2 / 8. Where
+// the normals differ by more than 60 degrees (a crease, a sharp rim), the edge is taken as
+// a feature line and the midpoint is kept.
+Vec3 curved_midpoint(Vec3 a, Vec3 b, Vec3 na, Vec3 nb) {
+  const Vec3 mid = 0.5 * (a + b);
+  if (dot(na, nb) < 0.5) return mid;
+  return mid - 0.125 * (dot(b - a, na) * na + dot(a - b, nb) * nb);
+}
+
 }  // namespace
 
 ResampleStats Resampler::apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
@@ -114,30 +144,48 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   for (size_t i = 0; i < old_of.size(); ++i)
     if (old_of[i] >= 0) moved_of[old_of[i]] = int32_t(i);
   std::vector<uint8_t> on_surface(old.size(), 0);
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  for (const MaterialSurface& s : surfaces)
+  // Each surface edge once (from the first surface that has it), with its vertices' normals
+  // there: a face between two materials is in both surfaces, facing opposite ways.
+  struct Edge {
+    uint32_t a, b;  // old vertex indices, a < b
+    Vec3 na, nb;
+    bool operator<(const Edge& o) const { return a != o.a ? a < o.a : b < o.b; }
+    bool operator==(const Edge& o) const { return a == o.a && b == o.b; }
+  };
+  std::vector<Edge> edges;
+  for (const MaterialSurface& s : surfaces) {
+    const std::vector<Vec3> normals = vertex_normals(s, moved_of, moved.points.positions);
     for (const auto& f : s.faces)
       for (int k = 0; k < 3; ++k) {
-        const uint32_t a = s.vertices[f[k]], b = s.vertices[f[(k + 1) % 3]];
+        const uint32_t la = f[k], lb = f[(k + 1) % 3];
+        const uint32_t a = s.vertices[la], b = s.vertices[lb];
         on_surface[a] = 1;
-        edges.emplace_back(std::min(a, b), std::max(a, b));
+        if (a < b)
+          edges.push_back({a, b, normals[la], normals[lb]});
+        else
+          edges.push_back({b, a, normals[lb], normals[la]});
       }
-  bucket_sort(edges, old.size(), [](const auto& e) { return e.first; });
+  }
+  bucket_sort(edges, old.size(), [](const Edge& e) { return e.a; });
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
 
-  // Split: the midpoint of each long edge between two moved object points.
+  // Split: a new point on each long edge between two moved object points, on the smooth
+  // surface through them (curved_midpoint). Its previous position is the old edge's midpoint
+  // moved by the same offset, so that it moves as its edge's ends do on average.
   PointSet& p = moved.points;
   const size_t before = p.size();
-  for (const auto& [a, b] : edges) {
-    const int32_t i = moved_of[a], j = moved_of[b];
+  for (const Edge& e : edges) {
+    const int32_t i = moved_of[e.a], j = moved_of[e.b];
     if (i < 0 || j < 0 || ((p.flags[i] | p.flags[j]) & kAnyLattice)) continue;
     const Vec3 d = p.positions[i] - p.positions[j];
     if (dot(d, d) <= s_.split_above * s_.split_above * h_ * h_) continue;
-    p.push_back(0.5 * (p.positions[i] + p.positions[j]), kNewId,
-                p.object[i] >= 0 ? p.object[i] : p.object[j],
+    const Vec3 at = s_.split_on_curve ? curved_midpoint(p.positions[i], p.positions[j], e.na, e.nb)
+                                      : 0.5 * (p.positions[i] + p.positions[j]);
+    const Vec3 offset = at - 0.5 * (p.positions[i] + p.positions[j]);
+    p.push_back(at, kNewId, p.object[i] >= 0 ? p.object[i] : p.object[j],
                 uint8_t(p.flags[i] & p.flags[j] & kShared),
                 0.5f * (p.durability[i] + p.durability[j]));
-    moved.previous.push_back(0.5 * (moved.previous[i] + moved.previous[j]));
+    moved.previous.push_back(0.5 * (moved.previous[i] + moved.previous[j]) + offset);
   }
   stats.inserted = p.size() - before;
 

@@ -46,6 +46,16 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     const Vec3 size = obj.vec3("size", {1, 1, 1});
     if (!(size.x > 0 && size.y > 0 && size.z > 0)) obj.fail("size", "must be positive");
     out.solid = make_box(size, transform);
+  } else if (shape == "slotted_sphere") {
+    obj.only_keys(kObjectKeys, {"radius", "slot_width", "slot_depth"});
+    const double r = obj.positive("radius"), w = obj.positive("slot_width", 1.0 / 3.0 * r);
+    const double depth = obj.positive("slot_depth", 5.0 / 3.0 * r);
+    if (!(w < 2 * r)) obj.fail("slot_width", "must be smaller than the sphere's diameter");
+    if (!(depth < 2 * r)) obj.fail("slot_depth", "must be smaller than the sphere's diameter");
+    const double b = depth - r;
+    if (!(0.25 * w * w + b * b < r * r))
+      obj.fail("slot_depth", "the slot's inner edges must lie inside the sphere");
+    out.solid = make_slotted_sphere(r, w, depth, transform);
   } else if (shape == "torus") {
     obj.only_keys(kObjectKeys, {"major_radius", "minor_radius"});
     const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
@@ -92,10 +102,11 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     }
     for (const std::string& w : report.warnings) out.warnings.push_back(obj.where() + ": " + w);
   } else if (!obj.has("shape")) {
-    obj.fail("shape", "missing (one of: sphere, box, torus, capsule, y, gear, mesh)");
-  } else {
     obj.fail("shape",
-             "unknown shape '" + shape + "' (known: sphere, box, torus, capsule, y, gear, mesh)");
+             "missing (one of: sphere, slotted_sphere, box, torus, capsule, y, gear, mesh)");
+  } else {
+    obj.fail("shape", "unknown shape '" + shape +
+                          "' (known: sphere, slotted_sphere, box, torus, capsule, y, gear, mesh)");
   }
   const std::string sampling = obj.string("sampling", "auto");
   if (sampling == "auto")
@@ -242,7 +253,11 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
       s.resample.surface = v.get<bool>();
     } else {
       const JsonReader q = r.child("resample");
-      q.only_keys({"split_above", "merge_below", "floater_distance"});
+      q.only_keys({"split_above", "merge_below", "floater_distance", "split_at"});
+      const std::string at = q.string("split_at", "curve");
+      if (at != "curve" && at != "midpoint")
+        q.fail("split_at", "unknown '" + at + "' (known: curve, midpoint)");
+      s.resample.split_on_curve = at == "curve";
       s.resample.split_above = q.positive("split_above", s.resample.split_above);
       s.resample.merge_below = q.positive("merge_below", s.resample.merge_below);
       s.resample.floater_distance = q.positive("floater_distance", s.resample.floater_distance);

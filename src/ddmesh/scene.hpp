@@ -34,6 +34,8 @@ struct ResampleSettings {
   bool surface = true;            // split, merge and drop surface points (the lattice is kept in
                                   // any case)
   double split_above = 2.0;       // split surface edges longer than this (units of h)
+  bool split_on_curve = true;     // the new point on the smooth surface through the edge's ends
+                                  // ("split_at": "curve"), or at its midpoint ("midpoint")
   double merge_below = 0.6;       // drop a surface point this close to another (units of h)
   double floater_distance = 2.0;  // drop object points this far from every surface (units of h)
 };

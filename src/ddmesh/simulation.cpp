@@ -67,6 +67,10 @@ constexpr double kLocalRemeshMaxShare = 0.25;
 
 }  // namespace
 
+double max_step(const Scene& scene) {
+  return kMaxStepInLatticeSpacings * scene.lattice_spacing * scene.spacing;
+}
+
 double StepTimings::total() const {
   double sum = 0;
   for (const auto& [name, field] : kStages) sum += this->*field;
@@ -242,6 +246,7 @@ Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSet
                  settings.threads,
                  Resampler(scene.resample, scene.spacing, lattice_clearance(scene)), true) {
   sampling_ = std::move(parts.zero.sampling);
+  max_step_ = max_step(scene);
   local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   build_first(*locator_, settings, frame_);
   located_ = &frame_;
@@ -292,6 +297,7 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
                  make_locator(settings.locator, settings.grid_density), settings.threads,
                  std::move(resampler), false);
   sim.local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
+  sim.max_step_ = max_step(scene);
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);
@@ -321,9 +327,32 @@ void Simulation::build_locator(StepTimings& timings) {
   timings.locator_build += clock.lap();
 }
 
+void Simulation::check_step(const MovedPoints& moved) const {
+  size_t longest = 0;
+  double step2 = -1;
+  for (size_t i = 0; i < moved.points.size(); ++i) {
+    const Vec3 d = moved.points.positions[i] - moved.previous[i];
+    if (dot(d, d) > step2) step2 = dot(d, d), longest = i;
+  }
+  if (!(step2 > max_step_ * max_step_)) return;
+  const auto position = [](Vec3 p) {
+    std::ostringstream s;
+    s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+    return s.str();
+  };
+  std::ostringstream msg;
+  msg << "frame " << index_ + 1 << ": the motion moved point " << moved.points.ids[longest]
+      << " by " << std::sqrt(step2) << " in one frame, from " << position(moved.previous[longest])
+      << " to " << position(moved.points.positions[longest])
+      << ", more than the relabel can follow (" << max_step_ << ": " << kMaxStepInLatticeSpacings
+      << " of the air lattice's spacing); move it in more, shorter frames";
+  throw InputError(msg.str());
+}
+
 NextFrame Simulation::finish_motion(MovedPoints moved, StepTimings timings) {
   Stopwatch clock;
   check_moved(moved);
+  check_step(moved);
   NextFrame next;
   if (resampler_) next.metrics.resample = resampler_->apply(frame_, surfaces_, *locator_, moved);
   for (uint64_t& id : moved.points.ids)

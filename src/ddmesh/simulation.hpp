@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -94,6 +95,16 @@ struct SimulationSettings {
                        // locator always rebuilds
 };
 
+// The longest step a motion may give a point in one frame and still be followed by the
+// relabel: reverse advection finds a cell's old label only while its points moved less than
+// about the cells around them, the air lattice's near the surface. Measured with a rigid
+// translation of a sphere (h 0.05, 16 h in all): with a lattice spacing of 2, 3, 4, 6 h the
+// volume kept to 0.1% up to 1.5, 3, 4, 6 h a frame and lost 4%, 16%, 2%, - beyond
+// (docs/performance.md, "Steps the method can take").
+constexpr double kMaxStepInLatticeSpacings = 0.75;
+// kMaxStepInLatticeSpacings times the scene's lattice spacing, in scene units.
+double max_step(const Scene& scene);
+
 // The frame being made from the current one, handed from stage to stage by step().
 struct NextFrame {
   Frame frame;                 // the moved points; remesh() adds the cells, relabel() labels
@@ -143,6 +154,11 @@ class Simulation {
   // over the current frame: resampling and relabeling use it), then resampling; created
   // points get fresh ids.
   NextFrame move();
+  // A scene's simulation refuses a motion that moves a point farther than max_step(scene) in
+  // one frame (InputError naming the point, how far it went and the limit); the simulation
+  // is then unchanged. A point may leave the scene's domain: the mesh's hull grows with it,
+  // without air lattice beyond the domain.
+  //
   // Motion with positions the caller computed: #V, one for each point of the current frame,
   // in its order; then resampling as move(). Throws std::invalid_argument, naming what is
   // wrong, when positions has the wrong length or a non-finite value; the simulation is then
@@ -177,6 +193,8 @@ class Simulation {
              int threads, std::optional<Resampler> resampler, bool initialize);
   // Builds the locator over the current frame unless it already indexes it.
   void build_locator(StepTimings& timings);
+  // Throws InputError when `moved` moves a point farther than max_step_.
+  void check_step(const MovedPoints& moved) const;
   // Resampling and fresh ids after a motion: the rest of the motion stage.
   NextFrame finish_motion(MovedPoints moved, StepTimings timings);
   FrameMetrics run_stages(NextFrame next);
@@ -189,6 +207,7 @@ class Simulation {
   bool hierarchy_;            // remesh with CGAL's Delaunay hierarchy kept (for the `cgal` locator)
   bool local_remesh_ = true;  // SimulationSettings::remesh is "local"
   std::optional<Resampler> resampler_;
+  double max_step_ = INFINITY;  // max_step(scene) for a scene's simulation; none from parts
   int index_ = 0;
   uint64_t next_id_ = 0;
   std::vector<MaterialSurface> surfaces_;

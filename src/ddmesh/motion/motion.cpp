@@ -6,6 +6,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/motion/collision.hpp"
 #include "ddmesh/motion/rigid.hpp"
+#include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/motion/weathering.hpp"
 #include "ddmesh/scene.hpp"
 
@@ -20,6 +21,7 @@ struct Registry {
       {"jitter", [](const Scene& s, const JsonReader& r) { return make_rigid_motion(s, r, true); }},
       {"weathering", make_weathering_motion},
       {"collision", make_collision_motion},
+      {"velocity_field", make_velocity_field_motion},
   };
 };
 

@@ -249,6 +249,107 @@ class SmoothUnion final : public Solid {
   double parts_area_ = 0, area_ = 0, volume_ = 0;
 };
 
+// Zalesak's slotted sphere: a sphere of radius r with a slot of width 2a along x, cut from
+// its bottom (-y) up to y = b, through all of z. Its surface has three parts: the sphere
+// outside the slot, the slot's two walls x = +-a, and its ceiling y = b; the rims where they
+// meet are sharp. Areas and volume are exact integrals (Archimedes for the sphere's part),
+// the ones over x by the midpoint rule.
+class SlottedSphere final : public Solid {
+ public:
+  SlottedSphere(double r, double width, double depth, Transform t)
+      : Solid(t), r_(r), a_(0.5 * width), b_(depth - r) {
+    wall_rho_ = std::sqrt(r_ * r_ - a_ * a_);
+    ceiling_rho_ = std::sqrt(r_ * r_ - b_ * b_);
+    corner_z_ = std::sqrt(r_ * r_ - a_ * a_ - b_ * b_);
+    wall_area_ = disk_below(wall_rho_, b_);
+    ceiling_area_ = chord_integral(ceiling_rho_, a_) - chord_integral(ceiling_rho_, -a_);
+    const int n = 4000;
+    double removed_area = 0, removed_volume = 0;
+    for (int i = 0; i < n; ++i) {
+      const double x = -a_ + (i + 0.5) * 2 * a_ / n, rho = std::sqrt(r_ * r_ - x * x);
+      removed_area += 2 * kPi * r_ * (1 - std::acos(std::clamp(b_ / rho, -1.0, 1.0)) / kPi);
+      removed_volume += disk_below(rho, b_);
+    }
+    sphere_area_ = 4 * kPi * r_ * r_ - removed_area * 2 * a_ / n;
+    volume_ = 4.0 / 3.0 * kPi * r_ * r_ * r_ - removed_volume * 2 * a_ / n;
+  }
+  bool smooth() const override { return false; }
+
+  std::vector<Vec3> feature_points(double spacing) const override {
+    const double s = spacing / transform_.scale;
+    std::vector<Vec3> pts;
+    const auto arc = [&](double rho, double from, double to, bool ends, auto point) {
+      const int n = std::max(1, int(std::ceil(rho * (to - from) / s - 1e-9)));
+      for (int k = ends ? 0 : 1; k <= (ends ? n : n - 1); ++k)
+        pts.push_back(transform_.apply(point(from + (to - from) * k / n)));
+    };
+    // The walls' rims, from corner to corner under the ceiling: y = rho cos(t) <= b.
+    const double t0 = std::acos(b_ / wall_rho_);
+    for (const double sx : {-a_, a_})
+      arc(wall_rho_, t0, 2 * kPi - t0, true, [&](double t) {
+        return Vec3{sx, wall_rho_ * std::cos(t), wall_rho_ * std::sin(t)};
+      });
+    // The ceiling's rims, x = rho cos(t) in [-a, a], on either side of z = 0.
+    const double c0 = std::acos(a_ / ceiling_rho_);
+    for (const double sz : {-1.0, 1.0})
+      arc(ceiling_rho_, c0, kPi - c0, false, [&](double t) {
+        return Vec3{ceiling_rho_ * std::cos(t), b_, sz * ceiling_rho_ * std::sin(t)};
+      });
+    // The slot's two inner edges, x = +-a, y = b.
+    for (const double sx : {-a_, a_})
+      arc(1.0, -corner_z_, corner_z_, false, [&](double z) { return Vec3{sx, b_, z}; });
+    return pts;
+  }
+
+ protected:
+  double local_signed_distance(Vec3 p) const override {
+    const double dx = std::fabs(p.x) - a_, dy = p.y - b_;
+    const double slot = std::hypot(std::max(dx, 0.0), std::max(dy, 0.0)) +
+                        std::min(std::max(dx, dy), 0.0);  // the slot's, infinite below and in z
+    return std::max(norm(p) - r_, -slot);
+  }
+  double local_area() const override { return sphere_area_ + 2 * wall_area_ + ceiling_area_; }
+  double local_volume() const override { return volume_; }
+  Vec3 local_half_extent() const override { return {r_, r_, r_}; }
+  SurfacePoint local_sample(Rng& rng) const override {
+    for (;;) {
+      const double pick = rng.uniform(0, local_area());
+      if (pick < sphere_area_) {  // Archimedes, as Sphere's, but outside the slot
+        const double z = rng.uniform(-1, 1), phi = rng.uniform(0, 2 * kPi);
+        const double s = std::sqrt(std::max(0.0, 1 - z * z));
+        const Vec3 n{s * std::cos(phi), s * std::sin(phi), z};
+        if (std::fabs(r_ * n.x) < a_ && r_ * n.y < b_) continue;
+        return {r_ * n, n};
+      }
+      if (pick < sphere_area_ + 2 * wall_area_) {  // a wall, facing into the slot
+        const double y = rng.uniform(-wall_rho_, b_), z = rng.uniform(-wall_rho_, wall_rho_);
+        if (y * y + z * z > wall_rho_ * wall_rho_) continue;
+        const double side = pick < sphere_area_ + wall_area_ ? -1 : 1;
+        return {{side * a_, y, z}, {-side, 0, 0}};
+      }
+      const double x = rng.uniform(-a_, a_), z = rng.uniform(-ceiling_rho_, ceiling_rho_);
+      if (x * x + z * z > ceiling_rho_ * ceiling_rho_) continue;
+      return {{x, b_, z}, {0, -1, 0}};  // the ceiling, facing down into the slot
+    }
+  }
+
+ private:
+  // The integral of 2 sqrt(rho^2 - y^2) dy up to y (|y| <= rho): a disk's area below y,
+  // less its lower half's.
+  static double chord_integral(double rho, double y) {
+    return y * std::sqrt(std::max(rho * rho - y * y, 0.0)) + rho * rho * std::asin(y / rho);
+  }
+  // The area of the disk of radius rho about the origin below the line y = b.
+  static double disk_below(double rho, double b) {
+    if (b <= -rho) return 0;
+    return chord_integral(rho, std::min(b, rho)) - chord_integral(rho, -rho);
+  }
+
+  double r_, a_, b_;
+  double wall_rho_, ceiling_rho_, corner_z_;
+  double sphere_area_, wall_area_, ceiling_area_, volume_;
+};
+
 // A gear: a star-shaped toothed outline in the xy plane, extruded along z over a thickness,
 // with a round hole along its axis. Each of the n teeth spans one period P = 2 pi / n: a
 // root arc (radius root) over [-P/4, P/4], a straight flank up to the tip radius over
@@ -483,6 +584,10 @@ std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Tran
 std::unique_ptr<Solid> make_gear(int teeth, double root_radius, double tip_radius,
                                  double hole_radius, double thickness, Transform t) {
   return std::make_unique<Gear>(teeth, root_radius, tip_radius, hole_radius, thickness, t);
+}
+std::unique_ptr<Solid> make_slotted_sphere(double radius, double slot_width, double slot_depth,
+                                           Transform t) {
+  return std::make_unique<SlottedSphere>(radius, slot_width, slot_depth, t);
 }
 std::unique_ptr<Solid> make_capsule(double length, double radius, Transform t) {
   return std::make_unique<Capsule>(Vec3{0, 0, -0.5 * length}, Vec3{0, 0, 0.5 * length}, radius, t);

@@ -89,6 +89,12 @@ class Solid {
 std::unique_ptr<Solid> make_sphere(double radius, Transform t);
 // Axis-aligned box of a size (full edge lengths), centered at the local origin.
 std::unique_ptr<Solid> make_box(Vec3 size, Transform t);
+// Zalesak's slotted sphere: a sphere of a radius with a slot of slot_width along x, cut from
+// the sphere's bottom (-y) up to slot_depth above it, through the whole sphere along z. Its
+// slot's rims are sharp. Needs slot_width / 2 < radius, slot_depth in (0, 2 radius), and
+// the slot's inner edges inside the sphere.
+std::unique_ptr<Solid> make_slotted_sphere(double radius, double slot_width, double slot_depth,
+                                           Transform t);
 // Torus around the local z axis: ring of major_radius in the xy plane, tube of minor_radius.
 std::unique_ptr<Solid> make_torus(double major_radius, double minor_radius, Transform t);
 // Gear around the local z axis: `teeth` trapezoidal teeth between root_radius and

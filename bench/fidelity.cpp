@@ -1,0 +1,195 @@
+#include "fidelity.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "ddmesh/error.hpp"
+#include "ddmesh/io/atomic_file.hpp"
+#include "ddmesh/io/png.hpp"
+#include "ddmesh/motion/velocity_field.hpp"
+#include "ddmesh/run/frame_writers.hpp"
+#include "ddmesh/simulation.hpp"
+#include "ddmesh/surface/fidelity.hpp"
+#include "openvdb_advection.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+// One method's run on one thread count.
+struct FidelityRow {
+  std::string method;
+  int threads = 1;
+  double seconds = 0;
+  SurfaceFidelity half, end;              // at T/2 and T
+  int64_t most_pieces = 0;                // ddmesh: the most pieces of any frame (-1: not measured)
+  std::vector<TriangleSurface> pictured;  // the surfaces at T/2 and T
+};
+
+// The test's scene (its built-in one, or o.scene's), at spacing h and `frames` frames a
+// period (0: the scene's).
+Scene test_scene(const FidelityOptions& o) {
+  const Scene given = load_scene(o.scene.empty() ? o.test : o.scene);
+  nlohmann::json j = given.source;
+  if (o.h > 0) j["spacing"] = o.h;
+  if (o.frames > 0) j["frames"] = o.frames;
+  Scene s = parse_scene(j, o.scene.empty() ? o.test : o.scene);
+  if (s.objects.size() != 1 || !s.motion.is_object() ||
+      s.motion.value("type", "") != "velocity_field")
+    throw InputError((o.scene.empty() ? o.test : o.scene) + ": bench " + o.test +
+                     " needs one object and a velocity_field motion");
+  return s;
+}
+
+TriangleSurface surface_of(const Frame& frame, const std::vector<MaterialSurface>& surfaces) {
+  TriangleSurface s;
+  for (const MaterialSurface& m : surfaces) {
+    const uint32_t base = uint32_t(s.vertices.size());
+    for (uint32_t v : m.vertices) s.vertices.push_back(frame.points.positions[v]);
+    for (const auto& f : m.faces) s.faces.push_back({base + f[0], base + f[1], base + f[2]});
+  }
+  return s;
+}
+
+FidelityRow run_ddmesh(const Scene& scene, int threads) {
+  FidelityRow row{"ddmesh", threads};
+  const auto start = std::chrono::steady_clock::now();
+  SimulationSettings settings;  // as `ddmesh run` steps it
+  settings.threads = threads;
+  Simulation sim(scene, "bench " + scene.name, settings);
+  const Solid& exact = *scene.objects[0].solid;
+  for (int k = 1; k <= scene.frames; ++k) {
+    const FrameMetrics m = sim.step();
+    int64_t pieces = 0;
+    for (const auto& [material, s] : m.materials) pieces += s.components;
+    row.most_pieces = std::max(row.most_pieces, pieces);
+    if (k == scene.frames / 2 || k == scene.frames) {
+      row.pictured.push_back(surface_of(sim.frame(), sim.surfaces()));
+      (k == scene.frames ? row.end : row.half) =
+          surface_fidelity(row.pictured.back().vertices, row.pictured.back().faces, exact);
+    }
+  }
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return row;
+}
+
+std::optional<FidelityRow> run_openvdb(const Scene& scene, int threads) {
+  const VelocityFieldParams field =
+      velocity_field_params(scene, JsonReader(scene.motion, scene.name + ": motion"));
+  const Solid& exact = *scene.objects[0].solid;
+  const auto run = openvdb_advection(exact, scene.spacing, field, scene.frames,
+                                     {scene.frames / 2, scene.frames}, threads);
+  if (!run) return std::nullopt;
+  FidelityRow row{"openvdb", threads, run->seconds};
+  row.most_pieces = -1;
+  row.half = surface_fidelity(run->surfaces[0].vertices, run->surfaces[0].faces, exact);
+  row.end = surface_fidelity(run->surfaces[1].vertices, run->surfaces[1].faces, exact);
+  row.pictured = run->surfaces;
+  return row;
+}
+
+// The surfaces at T/2 and T, a row a method, one picture.
+void write_pictures(const std::string& path, const Scene& scene,
+                    const std::vector<const FidelityRow*>& rows) {
+  const int w = 640, hgt = 480;
+  const Camera camera = Camera::framing(scene.domain_box(), w, hgt);
+  std::vector<std::vector<uint8_t>> pictures;
+  for (const FidelityRow* r : rows)
+    for (const TriangleSurface& s : r->pictured) {
+      ColoredTriangleMesh mesh;
+      mesh.vertices = s.vertices;
+      mesh.faces = s.faces;
+      const std::array<uint8_t, 3> color = r->method == "ddmesh"
+                                               ? std::array<uint8_t, 3>{217, 140, 77}
+                                               : std::array<uint8_t, 3>{120, 150, 200};
+      mesh.colors.assign(s.vertices.size(), color);
+      mesh.materials.assign(s.faces.size(), 1);
+      pictures.push_back(render(mesh, camera));
+    }
+  int sw = 0, sh = 0;
+  const auto sheet = contact_sheet(pictures, w, hgt, 2, 1, sw, sh);
+  write_file_atomic(path, encode_png(sheet, sw, sh));
+}
+
+nlohmann::json to_json(const SurfaceFidelity& f, double exact_volume, double h) {
+  return {{"volume_share", f.volume / exact_volume},
+          {"rms_distance_h", f.rms_distance / h},
+          {"max_distance_h", f.max_distance / h},
+          {"pieces", f.piece_faces.size()},
+          {"stray_face_share", f.stray_share()},
+          {"crease_p99_deg", f.crease_p99_deg},
+          {"faces", f.faces}};
+}
+
+}  // namespace
+
+int bench_fidelity(const FidelityOptions& o) {
+  const Scene scene = test_scene(o);
+  const double h = scene.spacing, exact_volume = scene.objects[0].solid->volume();
+  std::printf("bench %s: h %g, %d frames (T/2 at frame %d), exact volume %.6g\n", o.test.c_str(), h,
+              scene.frames, scene.frames / 2, exact_volume);
+  if (o.openvdb && !have_openvdb())
+    std::printf(
+        "(no OpenVDB row: this ddmesh was built without OpenVDB; scripts/setup.sh --bench "
+        "installs libopenvdb-dev, then rebuild)\n");
+  std::printf("%-8s %7s %9s %9s %8s %8s %7s %8s %9s %9s %9s\n", "method", "threads", "vol T/2",
+              "vol T", "rms (h)", "max (h)", "pieces", "most", "stray T/2", "crease99", "seconds");
+  std::vector<FidelityRow> rows;
+  nlohmann::json out = nlohmann::json::array();
+  for (int t : o.threads) {
+    std::vector<FidelityRow> these{run_ddmesh(scene, t)};
+    if (o.openvdb)
+      if (auto r = run_openvdb(scene, t)) these.push_back(std::move(*r));
+    for (const FidelityRow& r : these) {
+      const std::string most = r.most_pieces < 0 ? "-" : std::to_string(r.most_pieces);
+      std::printf("%-8s %7d %8.2f%% %8.2f%% %8.2f %8.2f %7zu %8s %8.3f%% %8.1f° %9.2f\n",
+                  r.method.c_str(), r.threads, 100 * r.half.volume / exact_volume,
+                  100 * r.end.volume / exact_volume, r.end.rms_distance / h, r.end.max_distance / h,
+                  r.end.piece_faces.size(), most.c_str(), 100 * r.half.stray_share(),
+                  r.end.crease_p99_deg, r.seconds);
+      std::fflush(stdout);
+      out.push_back({{"method", r.method},
+                     {"threads", r.threads},
+                     {"seconds", r.seconds},
+                     {"most_pieces", r.most_pieces},
+                     {"half", to_json(r.half, exact_volume, h)},
+                     {"end", to_json(r.end, exact_volume, h)}});
+      rows.push_back(r);
+    }
+  }
+  const auto by = [&](const char* method) -> const FidelityRow* {
+    for (const FidelityRow& r : rows)
+      if (r.method == method) return &r;
+    return nullptr;
+  };
+  for (const FidelityRow& r : rows)
+    if (r.method == "ddmesh")
+      if (const FidelityRow* v = by("openvdb"); v && v->threads == r.threads)
+        std::printf("ddmesh's time on %d thread%s: %.2fx OpenVDB's\n", r.threads,
+                    r.threads == 1 ? "" : "s", r.seconds / v->seconds);
+  if (!o.pictures.empty()) {
+    std::filesystem::create_directories(o.pictures);
+    std::vector<const FidelityRow*> pictured;
+    for (const char* m : {"ddmesh", "openvdb"})
+      if (const FidelityRow* r = by(m)) pictured.push_back(r);
+    const std::string path = (std::filesystem::path(o.pictures) / (o.test + ".png")).string();
+    write_pictures(path, scene, pictured);
+    std::printf("pictures: %s (columns T/2, T; a row a method: %s)\n", path.c_str(),
+                pictured.size() > 1 ? "ddmesh, OpenVDB" : "ddmesh");
+  }
+  if (!o.json.empty())
+    write_file_atomic(o.json, nlohmann::json{{"test", o.test},
+                                             {"h", h},
+                                             {"frames", scene.frames},
+                                             {"exact_volume", exact_volume},
+                                             {"results", out}}
+                                      .dump(2) +
+                                  "\n");
+  return 0;
+}
+
+}  // namespace ddmesh

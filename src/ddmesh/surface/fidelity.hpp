@@ -1,0 +1,33 @@
+// ddmesh: how true a surface is to a shape, the figures of Enright et al. (2002)'s tests and
+// of their followers: volume, distance from the exact shape, pieces, and roughness.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ddmesh/shapes/solid.hpp"
+#include "ddmesh/vec3.hpp"
+
+namespace ddmesh {
+
+struct SurfaceFidelity {
+  double volume = 0;                 // enclosed by the surface (divergence theorem, |sum|)
+  double rms_distance = 0;           // of the vertices and face centroids from the exact shape
+  double max_distance = 0;           //   (|signed distance|, scene units)
+  std::vector<int64_t> piece_faces;  // faces of each connected piece, largest first
+  double crease_p99_deg = 0;         // 99th percentile of the angle between the normals of two
+                                     // faces that share an edge
+  int64_t faces = 0;
+
+  // The share of the faces in pieces other than the largest.
+  double stray_share() const;
+};
+
+// The figures of a triangle surface V (#V by 3), F (#F by 3, consistently oriented), against
+// `exact` (the shape it should be). Pieces are faces connected through shared vertices; a
+// crease is measured across each edge of exactly two faces.
+SurfaceFidelity surface_fidelity(const std::vector<Vec3>& V,
+                                 const std::vector<std::array<uint32_t, 3>>& F, const Solid& exact);
+
+}  // namespace ddmesh
