@@ -1,11 +1,13 @@
 #include "fidelity.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <tuple>
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
@@ -96,7 +98,13 @@ std::optional<FidelityRow> run_openvdb(const Scene& scene, int threads) {
 void write_pictures(const std::string& path, const Scene& scene,
                     const std::vector<const FidelityRow*>& rows) {
   const int w = 640, hgt = 480;
-  const Camera camera = Camera::framing(scene.domain_box(), w, hgt);
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi = -lo;  // the surfaces' box, a tenth larger
+  for (const FidelityRow* r : rows)
+    for (const TriangleSurface& s : r->pictured)
+      for (const Vec3& v : s.vertices) lo = min(lo, v), hi = max(hi, v);
+  if (!(lo.x <= hi.x)) std::tie(lo, hi) = std::tuple(scene.domain_box()[0], scene.domain_box()[1]);
+  const Vec3 margin = 0.1 * (hi - lo);
+  const Camera camera = Camera::framing({lo - margin, hi + margin}, w, hgt);
   std::vector<std::vector<uint8_t>> pictures;
   for (const FidelityRow* r : rows)
     for (const TriangleSurface& s : r->pictured) {

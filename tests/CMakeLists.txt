@@ -9,7 +9,8 @@ add_executable(ddmesh_tests
   test_frames.cpp
   exact_oracle.cpp
   test_remesh.cpp
-  test_blender.cpp)
+  test_blender.cpp
+  test_fidelity.cpp)
 # CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE
@@ -17,6 +18,9 @@ target_compile_definitions(ddmesh_tests PRIVATE
   DDMESH_USER_MOTION_EXE="$<TARGET_FILE:user_motion>"
   DDMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ddmesh_tests ddmesh user_motion)
+if(DDMESH_OPENVDB)
+  target_compile_definitions(ddmesh_tests PRIVATE DDMESH_HAVE_OPENVDB)
+endif()
 if(TARGET ddmesh_vs_openvdb)
   target_compile_definitions(ddmesh_tests PRIVATE
     DDMESH_VS_OPENVDB_EXE="$<TARGET_FILE:ddmesh_vs_openvdb>")
@@ -38,7 +42,8 @@ set(DDMESH_LONG_TESTS
   Cli.AKilledRunResumesToTheSameFrames
   Collision.TwoSpheresOfOneMaterialMergeAndSplit
   Locators.MatchTheExactOracleOnRandomMesh
-  LocalUpdate.BuiltinScenesMakeTheFramesOfAFullRebuild)
+  LocalUpdate.BuiltinScenesMakeTheFramesOfAFullRebuild
+  FidelityBench.ZalesakKeepsTheSlottedSphereThroughATurn)
 list(JOIN DDMESH_LONG_TESTS ":" long_tests)
 # ctest runs two tests at a time on 2 cores, each with 2 threads: OpenMP workers that spin
 # while they wait starve the other process (and CGAL's TBB workers in the same one; the soak

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "ddmesh/bucket_sort.hpp"
@@ -255,6 +256,59 @@ size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh) {
   if (const size_t pinches = repair_pinched_vertices(positions, mesh))
     changed += pinches + repair_nonmanifold_edges(positions, mesh);
   return changed;
+}
+
+size_t remove_shards(TetMesh& mesh, size_t min_faces) {
+  struct Piece {
+    Label label;
+    size_t faces = 0, begin = 0, end = 0;  // its cells are order[begin, end)
+    Label to = kAir;                       // the label most of its boundary has across it
+  };
+  const size_t n = mesh.size();
+  std::vector<uint8_t> seen(n, 0);
+  std::vector<uint32_t> order, stack;
+  order.reserve(n);
+  std::vector<Piece> pieces;
+  std::map<Label, size_t> across, largest;  // largest: each label's piece of most faces
+  for (size_t seed = 0; seed < n; ++seed) {
+    if (seen[seed]) continue;
+    Piece p{mesh.labels[seed]};
+    p.begin = order.size();
+    seen[seed] = 1;
+    stack.assign(1, uint32_t(seed));
+    across.clear();
+    while (!stack.empty()) {  // the piece of `seed`, and the labels across its boundary
+      const uint32_t c = stack.back();
+      stack.pop_back();
+      order.push_back(c);
+      for (int i = 0; i < 4; ++i) {
+        const int32_t o = mesh.neighbors[c][i];
+        const Label other = o < 0 ? kAir : mesh.labels[o];
+        if (other != p.label) {
+          ++p.faces;
+          ++across[other];
+        } else if (o >= 0 && !seen[o]) {
+          seen[o] = 1;
+          stack.push_back(uint32_t(o));
+        }
+      }
+    }
+    p.end = order.size();
+    size_t most = 0;
+    for (const auto& [l, count] : across)
+      if (count > most) most = count, p.to = l;
+    const auto [it, first] = largest.try_emplace(p.label, pieces.size());
+    if (!first && pieces[it->second].faces < p.faces) it->second = pieces.size();
+    pieces.push_back(p);
+  }
+  size_t relabeled = 0;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const Piece& p = pieces[i];
+    if (p.faces == 0 || p.faces >= min_faces || largest.at(p.label) == i) continue;
+    for (size_t k = p.begin; k < p.end; ++k) mesh.labels[order[k]] = p.to;
+    relabeled += p.end - p.begin;
+  }
+  return relabeled;
 }
 
 }  // namespace ddmesh

@@ -31,6 +31,18 @@ size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mes
 size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh,
                                int max_rounds = 8);
 
+// Shards: a piece of cells of one label (cells joined across faces) whose boundary has fewer
+// than `min_faces` faces, beside a larger piece of that label, takes the label that most of
+// its boundary faces have across them (the hull counts as air; ties to the lowest label).
+// These are what relabeling leaves where a surface is thinner than the mesh resolves:
+// splinters of an object in the air, bubbles of air in an object, too small to be a feature
+// at this spacing (a sphere of 50 faces has a radius of about 1.7 h). A label's largest piece
+// is never a shard, however small: an object that shrinks stays. Pieces are found in cell
+// order, each label across them as relabeling found it: the same result on any thread count.
+// Returns the number of cells relabeled.
+//   mesh  labeled cells with neighbors; labels are changed in place
+size_t remove_shards(TetMesh& mesh, size_t min_faces);
+
 // Both repairs: edges, then vertices, then edges again where mending a vertex broke one.
 size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh);
 

@@ -253,7 +253,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
       s.resample.surface = v.get<bool>();
     } else {
       const JsonReader q = r.child("resample");
-      q.only_keys({"split_above", "merge_below", "floater_distance", "split_at"});
+      q.only_keys(
+          {"split_above", "merge_below", "floater_distance", "split_at", "min_piece_faces"});
+      s.resample.min_piece_faces =
+          int(q.integer("min_piece_faces", s.resample.min_piece_faces, 0, 1000000));
       const std::string at = q.string("split_at", "curve");
       if (at != "curve" && at != "midpoint")
         q.fail("split_at", "unknown '" + at + "' (known: curve, midpoint)");

@@ -119,6 +119,7 @@ nlohmann::json FrameMetrics::to_json() const {
                         {"lattice_removed", resample.lattice_removed},
                         {"lattice_restored", resample.lattice_restored}}},
                       {"repaired_cells", repaired_cells},
+                      {"shard_cells", shard_cells},
                       {"border_vertices", border_vertices},
                       {"floaters", floaters},
                       {"shared", shared},
@@ -247,6 +248,7 @@ Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSet
                  Resampler(scene.resample, scene.spacing, lattice_clearance(scene)), true) {
   sampling_ = std::move(parts.zero.sampling);
   max_step_ = max_step(scene);
+  min_piece_faces_ = size_t(scene.resample.min_piece_faces);
   local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   build_first(*locator_, settings, frame_);
   located_ = &frame_;
@@ -298,6 +300,7 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
                  std::move(resampler), false);
   sim.local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   sim.max_step_ = max_step(scene);
+  sim.min_piece_faces_ = size_t(scene.resample.min_piece_faces);
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);
@@ -432,6 +435,8 @@ void Simulation::relabel(NextFrame& next) const {
 
 void Simulation::repair(NextFrame& next) const {
   Stopwatch clock;
+  if (min_piece_faces_ > 0)
+    next.metrics.shard_cells += remove_shards(next.frame.mesh, min_piece_faces_);
   next.metrics.repaired_cells += repair_surface(next.frame.points.positions, next.frame.mesh);
   next.metrics.timings.repair += clock.lap();
 }
@@ -452,6 +457,7 @@ FrameMetrics Simulation::advance(NextFrame next) {
   m.merged_points = next.metrics.merged_points;
   m.resample = next.metrics.resample;
   m.repaired_cells = next.metrics.repaired_cells;
+  m.shard_cells = next.metrics.shard_cells;
   m.remesh_mode = next.metrics.remesh_mode;
   m.cells_kept = next.metrics.cells_kept;
   m.remesh_parts = next.metrics.remesh_parts;

@@ -55,6 +55,7 @@ struct FrameMetrics {
   size_t merged_points = 0;  // points the motion put onto another point, dropped
   ResampleStats resample;
   size_t repaired_cells = 0;  // cells relabeled by repair_surface
+  size_t shard_cells = 0;     // cells relabeled by remove_shards
   size_t border_vertices = 0, floaters = 0, shared = 0;
   size_t resident_bytes = 0;  // the process's resident memory after the frame (0: unknown)
   std::map<Label, MaterialStats> materials;
@@ -171,7 +172,8 @@ class Simulation {
   void remesh(NextFrame& next) const;
   // Relabel: each new cell's label from the current frame (relabel_cells).
   void relabel(NextFrame& next) const;
-  // Repair: the non-manifold edges and pinched vertices that relabeling left (repair_surface).
+  // Repair: the shards that relabeling left (remove_shards, in a scene's simulation), then
+  // the non-manifold edges and pinched vertices (repair_surface).
   void repair(NextFrame& next) const;
   // Surface: next becomes the current frame; its material surfaces are extracted and measured.
   // Returns its metrics.
@@ -208,6 +210,7 @@ class Simulation {
   bool local_remesh_ = true;  // SimulationSettings::remesh is "local"
   std::optional<Resampler> resampler_;
   double max_step_ = INFINITY;  // max_step(scene) for a scene's simulation; none from parts
+  size_t min_piece_faces_ = 0;  // the scene's resample.min_piece_faces (remove_shards); 0: off
   int index_ = 0;
   uint64_t next_id_ = 0;
   std::vector<MaterialSurface> surfaces_;

@@ -58,7 +58,16 @@ class Run {
         return stop;
       }
       if (sim_->index() >= frames_) break;
-      finish_frame(sim_->step(), hooks);
+      FrameMetrics m;
+      try {
+        m = sim_->step();
+      } catch (const InputError& e) {  // a motion the method cannot follow: say so in run.json
+        run_["status"] = "failed";
+        run_["error"] = e.what();
+        write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
+        throw;
+      }
+      finish_frame(std::move(m), hooks);
       if (checkpoint_every_ > 0 && sim_->index() % checkpoint_every_ == 0) write_checkpoint();
     }
     complete();

@@ -86,7 +86,10 @@ SurfaceFidelity surface_fidelity(const std::vector<Vec3>& V,
     out.max_distance = std::max(out.max_distance, d);
     ++samples;
   };
-  for (const Vec3& v : V) measure(v);
+  std::vector<uint8_t> on_face(V.size(), 0);
+  for (const auto& t : F) on_face[t[0]] = on_face[t[1]] = on_face[t[2]] = 1;
+  for (size_t v = 0; v < V.size(); ++v)
+    if (on_face[v]) measure(V[v]);
   for (const auto& t : F) {
     six_volume += dot(V[t[0]], cross(V[t[1]], V[t[2]]));
     measure((V[t[0]] + V[t[1]] + V[t[2]]) / 3.0);

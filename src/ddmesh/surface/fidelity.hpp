@@ -13,7 +13,7 @@ namespace ddmesh {
 
 struct SurfaceFidelity {
   double volume = 0;                 // enclosed by the surface (divergence theorem, |sum|)
-  double rms_distance = 0;           // of the vertices and face centroids from the exact shape
+  double rms_distance = 0;           // of the faces' vertices and centroids from the exact shape
   double max_distance = 0;           //   (|signed distance|, scene units)
   std::vector<int64_t> piece_faces;  // faces of each connected piece, largest first
   double crease_p99_deg = 0;         // 99th percentile of the angle between the normals of two
