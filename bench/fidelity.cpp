@@ -169,14 +169,15 @@ int bench_fidelity(const FidelityOptions& o) {
       rows.push_back(r);
     }
   }
-  const auto by = [&](const char* method) -> const FidelityRow* {
+  // The first row of a method (on `threads` threads, when given).
+  const auto by = [&](const char* method, int threads = 0) -> const FidelityRow* {
     for (const FidelityRow& r : rows)
-      if (r.method == method) return &r;
+      if (r.method == method && (threads == 0 || r.threads == threads)) return &r;
     return nullptr;
   };
   for (const FidelityRow& r : rows)
     if (r.method == "ddmesh")
-      if (const FidelityRow* v = by("openvdb"); v && v->threads == r.threads)
+      if (const FidelityRow* v = by("openvdb", r.threads))
         std::printf("ddmesh's time on %d thread%s: %.2fx OpenVDB's\n", r.threads,
                     r.threads == 1 ? "" : "s", r.seconds / v->seconds);
   if (!o.pictures.empty()) {
