@@ -34,6 +34,19 @@ Transform parse_transform(const JsonReader& obj) {
 constexpr std::initializer_list<const char*> kObjectKeys = {"shape",     "material",   "color",
                                                             "transform", "durability", "sampling"};
 
+// Zalesak's slotted sphere of an object's keys.
+std::unique_ptr<Solid> parse_slotted_sphere(const JsonReader& obj, const Transform& transform) {
+  obj.only_keys(kObjectKeys, {"radius", "slot_width", "slot_depth"});
+  const double r = obj.positive("radius"), w = obj.positive("slot_width", 1.0 / 3.0 * r);
+  const double depth = obj.positive("slot_depth", 5.0 / 3.0 * r);
+  if (!(w < 2 * r)) obj.fail("slot_width", "must be smaller than the sphere's diameter");
+  if (!(depth < 2 * r)) obj.fail("slot_depth", "must be smaller than the sphere's diameter");
+  const double b = depth - r;
+  if (!(0.25 * w * w + b * b < r * r))
+    obj.fail("slot_depth", "the slot's inner edges must lie inside the sphere");
+  return make_slotted_sphere(r, w, depth, transform);
+}
+
 SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   SceneObject out;
   const std::string shape = obj.string("shape", "");
@@ -47,15 +60,7 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(size.x > 0 && size.y > 0 && size.z > 0)) obj.fail("size", "must be positive");
     out.solid = make_box(size, transform);
   } else if (shape == "slotted_sphere") {
-    obj.only_keys(kObjectKeys, {"radius", "slot_width", "slot_depth"});
-    const double r = obj.positive("radius"), w = obj.positive("slot_width", 1.0 / 3.0 * r);
-    const double depth = obj.positive("slot_depth", 5.0 / 3.0 * r);
-    if (!(w < 2 * r)) obj.fail("slot_width", "must be smaller than the sphere's diameter");
-    if (!(depth < 2 * r)) obj.fail("slot_depth", "must be smaller than the sphere's diameter");
-    const double b = depth - r;
-    if (!(0.25 * w * w + b * b < r * r))
-      obj.fail("slot_depth", "the slot's inner edges must lie inside the sphere");
-    out.solid = make_slotted_sphere(r, w, depth, transform);
+    out.solid = parse_slotted_sphere(obj, transform);
   } else if (shape == "torus") {
     obj.only_keys(kObjectKeys, {"major_radius", "minor_radius"});
     const double R = obj.positive("major_radius"), r = obj.positive("minor_radius");
