@@ -34,6 +34,9 @@ Transform parse_transform(const JsonReader& obj) {
 constexpr std::initializer_list<const char*> kObjectKeys = {"shape",     "material",   "color",
                                                             "transform", "durability", "sampling"};
 
+// The shapes an object may have, for messages.
+constexpr const char* kShapes = "sphere, slotted_sphere, box, torus, capsule, y, gear, mesh";
+
 // Zalesak's slotted sphere of an object's keys.
 std::unique_ptr<Solid> parse_slotted_sphere(const JsonReader& obj, const Transform& transform) {
   obj.only_keys(kObjectKeys, {"radius", "slot_width", "slot_depth"});
@@ -45,6 +48,32 @@ std::unique_ptr<Solid> parse_slotted_sphere(const JsonReader& obj, const Transfo
   if (!(0.25 * w * w + b * b < r * r))
     obj.fail("slot_depth", "the slot's inner edges must lie inside the sphere");
   return make_slotted_sphere(r, w, depth, transform);
+}
+
+// A mesh object's solid and the warnings about its file, from its keys.
+void parse_mesh_object(const JsonReader& obj, const std::string& base_dir,
+                       const Transform& transform, SceneObject& out) {
+  obj.only_keys(kObjectKeys, {"path", "fit", "strict", "allow_self_intersections"});
+  std::string path = obj.string("path", "");
+  if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
+  if (!base_dir.empty() && std::filesystem::path(path).is_relative())
+    path = (std::filesystem::path(base_dir) / path).string();
+  std::optional<double> fit;
+  if (obj.has("fit")) fit = obj.positive("fit");
+  MeshRules rules;
+  for (const auto& [key, value] : {std::pair{"strict", &rules.strict},
+                                   {"allow_self_intersections", &rules.allow_self_intersections}})
+    if (obj.has(key)) {
+      if (!obj.at(key).is_boolean()) obj.fail(key, "must be true or false");
+      *value = obj.at(key).get<bool>();
+    }
+  MeshReport report;
+  try {
+    out.solid = make_mesh_solid(path, fit, transform, rules, &report);
+  } catch (const InputError& e) {
+    throw InputError(obj.where() + ": " + e.what());
+  }
+  for (const std::string& w : report.warnings) out.warnings.push_back(obj.where() + ": " + w);
 }
 
 SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
@@ -85,33 +114,11 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
     if (!(hole < root)) obj.fail("hole_radius", "must be smaller than root_radius");
     out.solid = make_gear(teeth, root, tip, hole, thick, transform);
   } else if (shape == "mesh") {
-    obj.only_keys(kObjectKeys, {"path", "fit", "strict", "allow_self_intersections"});
-    std::string path = obj.string("path", "");
-    if (path.empty()) obj.fail("path", "missing (a mesh file: OFF, OBJ, STL or PLY)");
-    if (!base_dir.empty() && std::filesystem::path(path).is_relative())
-      path = (std::filesystem::path(base_dir) / path).string();
-    std::optional<double> fit;
-    if (obj.has("fit")) fit = obj.positive("fit");
-    MeshRules rules;
-    for (const auto& [key, value] : {std::pair{"strict", &rules.strict},
-                                     {"allow_self_intersections", &rules.allow_self_intersections}})
-      if (obj.has(key)) {
-        if (!obj.at(key).is_boolean()) obj.fail(key, "must be true or false");
-        *value = obj.at(key).get<bool>();
-      }
-    MeshReport report;
-    try {
-      out.solid = make_mesh_solid(path, fit, transform, rules, &report);
-    } catch (const InputError& e) {
-      throw InputError(obj.where() + ": " + e.what());
-    }
-    for (const std::string& w : report.warnings) out.warnings.push_back(obj.where() + ": " + w);
+    parse_mesh_object(obj, base_dir, transform, out);
   } else if (!obj.has("shape")) {
-    obj.fail("shape",
-             "missing (one of: sphere, slotted_sphere, box, torus, capsule, y, gear, mesh)");
+    obj.fail("shape", std::string("missing (one of: ") + kShapes + ")");
   } else {
-    obj.fail("shape", "unknown shape '" + shape +
-                          "' (known: sphere, slotted_sphere, box, torus, capsule, y, gear, mesh)");
+    obj.fail("shape", "unknown shape '" + shape + "' (known: " + kShapes + ")");
   }
   const std::string sampling = obj.string("sampling", "auto");
   if (sampling == "auto")
