@@ -144,26 +144,26 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   for (size_t i = 0; i < old_of.size(); ++i)
     if (old_of[i] >= 0) moved_of[old_of[i]] = int32_t(i);
   std::vector<uint8_t> on_surface(old.size(), 0);
-  // Each surface edge once (from the first surface that has it), with its vertices' normals
-  // there: a face between two materials is in both surfaces, facing opposite ways.
+  // Each surface edge once (from the first surface that has it), with where its vertices'
+  // normals are there: a face between two materials is in both surfaces, facing opposite ways.
   struct Edge {
-    uint32_t a, b;  // old vertex indices, a < b
-    Vec3 na, nb;
+    uint32_t a, b;             // old vertex indices, a < b
+    uint32_t surface, la, lb;  // the surface, and a's and b's indices in it
     bool operator<(const Edge& o) const { return a != o.a ? a < o.a : b < o.b; }
     bool operator==(const Edge& o) const { return a == o.a && b == o.b; }
   };
   std::vector<Edge> edges;
-  for (const MaterialSurface& s : surfaces) {
-    const std::vector<Vec3> normals = vertex_normals(s, moved_of, moved.points.positions);
+  for (uint32_t k = 0; k < surfaces.size(); ++k) {
+    const MaterialSurface& s = surfaces[k];
     for (const auto& f : s.faces)
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t la = f[k], lb = f[(k + 1) % 3];
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t la = f[c], lb = f[(c + 1) % 3];
         const uint32_t a = s.vertices[la], b = s.vertices[lb];
         on_surface[a] = 1;
         if (a < b)
-          edges.push_back({a, b, normals[la], normals[lb]});
+          edges.push_back({a, b, k, la, lb});
         else
-          edges.push_back({b, a, normals[lb], normals[la]});
+          edges.push_back({b, a, k, lb, la});
       }
   }
   bucket_sort(edges, old.size(), [](const Edge& e) { return e.a; });
@@ -171,16 +171,22 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
 
   // Split: a new point on each long edge between two moved object points, on the smooth
   // surface through them (curved_midpoint). Its previous position is the old edge's midpoint
-  // moved by the same offset, so that it moves as its edge's ends do on average.
+  // moved by the same offset, so that it moves as its edge's ends do on average. A surface's
+  // vertex normals are computed when one of its edges is first split.
   PointSet& p = moved.points;
   const size_t before = p.size();
+  std::vector<std::vector<Vec3>> normals(surfaces.size());
   for (const Edge& e : edges) {
     const int32_t i = moved_of[e.a], j = moved_of[e.b];
     if (i < 0 || j < 0 || ((p.flags[i] | p.flags[j]) & kAnyLattice)) continue;
     const Vec3 d = p.positions[i] - p.positions[j];
     if (dot(d, d) <= s_.split_above * s_.split_above * h_ * h_) continue;
-    const Vec3 at = s_.split_on_curve ? curved_midpoint(p.positions[i], p.positions[j], e.na, e.nb)
-                                      : 0.5 * (p.positions[i] + p.positions[j]);
+    Vec3 at = 0.5 * (p.positions[i] + p.positions[j]);
+    if (s_.split_on_curve) {
+      std::vector<Vec3>& n = normals[e.surface];
+      if (n.empty()) n = vertex_normals(surfaces[e.surface], moved_of, p.positions);
+      at = curved_midpoint(p.positions[i], p.positions[j], n[e.la], n[e.lb]);
+    }
     const Vec3 offset = at - 0.5 * (p.positions[i] + p.positions[j]);
     p.push_back(at, kNewId, p.object[i] >= 0 ? p.object[i] : p.object[j],
                 uint8_t(p.flags[i] & p.flags[j] & kShared),
