@@ -47,14 +47,11 @@ Scene test_scene(const FidelityOptions& o) {
   return s;
 }
 
-TriangleSurface surface_of(const Frame& frame, const std::vector<MaterialSurface>& surfaces) {
-  TriangleSurface s;
-  for (const MaterialSurface& m : surfaces) {
-    const uint32_t base = uint32_t(s.vertices.size());
-    for (uint32_t v : m.vertices) s.vertices.push_back(frame.points.positions[v]);
-    for (const auto& f : m.faces) s.faces.push_back({base + f[0], base + f[1], base + f[2]});
-  }
-  return s;
+// The frame's surfaces as `ddmesh run` writes them (surface_mesh), without their colors.
+TriangleSurface surface_of(const Scene& scene, const Frame& frame,
+                           const std::vector<MaterialSurface>& surfaces) {
+  ColoredTriangleMesh m = surface_mesh(scene, frame, surfaces);
+  return {std::move(m.vertices), std::move(m.faces)};
 }
 
 FidelityRow run_ddmesh(const Scene& scene, int threads) {
@@ -70,7 +67,7 @@ FidelityRow run_ddmesh(const Scene& scene, int threads) {
     for (const auto& [material, s] : m.materials) pieces += s.components;
     row.most_pieces = std::max(row.most_pieces, pieces);
     if (k == scene.frames / 2 || k == scene.frames) {
-      row.pictured.push_back(surface_of(sim.frame(), sim.surfaces()));
+      row.pictured.push_back(surface_of(scene, sim.frame(), sim.surfaces()));
       (k == scene.frames ? row.end : row.half) =
           surface_fidelity(row.pictured.back().vertices, row.pictured.back().faces, exact);
     }
