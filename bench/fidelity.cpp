@@ -27,8 +27,9 @@ struct FidelityRow {
   std::string method;
   int threads = 1;
   double seconds = 0;
-  SurfaceFidelity half, end;              // at T/2 and T
-  int64_t most_pieces = 0;                // ddmesh: the most pieces of any frame (-1: not measured)
+  SurfaceFidelity half, end;  // at T/2 and T
+  int64_t most_pieces = 0;    // ddmesh: the most pieces of any frame (-1: not measured)
+  int64_t least_faces = -1;   // ddmesh: the fewest faces of a piece in any frame (-1: ditto)
   std::vector<TriangleSurface> pictured;  // the surfaces at T/2 and T
 };
 
@@ -64,7 +65,11 @@ FidelityRow run_ddmesh(const Scene& scene, int threads) {
   for (int k = 1; k <= scene.frames; ++k) {
     const FrameMetrics m = sim.step();
     int64_t pieces = 0;
-    for (const auto& [material, s] : m.materials) pieces += s.components;
+    for (const auto& [material, s] : m.materials) {
+      pieces += s.components;
+      if (s.components > 0 && (row.least_faces < 0 || s.smallest_piece_faces < row.least_faces))
+        row.least_faces = s.smallest_piece_faces;
+    }
     row.most_pieces = std::max(row.most_pieces, pieces);
     if (k == scene.frames / 2 || k == scene.frames) {
       row.pictured.push_back(surface_of(scene, sim.frame(), sim.surfaces()));
@@ -84,7 +89,7 @@ std::optional<FidelityRow> run_openvdb(const Scene& scene, int threads) {
                                      {scene.frames / 2, scene.frames}, threads);
   if (!run) return std::nullopt;
   FidelityRow row{"openvdb", threads, run->seconds};
-  row.most_pieces = -1;
+  row.most_pieces = row.least_faces = -1;
   row.half = surface_fidelity(run->surfaces[0].vertices, run->surfaces[0].faces, exact);
   row.end = surface_fidelity(run->surfaces[1].vertices, run->surfaces[1].faces, exact);
   row.pictured = run->surfaces;
@@ -124,7 +129,7 @@ nlohmann::json to_json(const SurfaceFidelity& f, double exact_volume, double h) 
   return {{"volume_share", f.volume / exact_volume},
           {"rms_distance_h", f.rms_distance / h},
           {"max_distance_h", f.max_distance / h},
-          {"pieces", f.piece_faces.size()},
+          {"pieces", f.pieces},
           {"stray_face_share", f.stray_share()},
           {"crease_p99_deg", f.crease_p99_deg},
           {"faces", f.faces}};
@@ -141,8 +146,9 @@ int bench_fidelity(const FidelityOptions& o) {
     std::printf(
         "(no OpenVDB row: this ddmesh was built without OpenVDB; scripts/setup.sh --bench "
         "installs libopenvdb-dev, then rebuild)\n");
-  std::printf("%-8s %7s %9s %9s %8s %8s %7s %8s %9s %9s %9s\n", "method", "threads", "vol T/2",
-              "vol T", "rms (h)", "max (h)", "pieces", "most", "stray T/2", "crease99", "seconds");
+  std::printf("%-8s %7s %9s %9s %8s %8s %7s %6s %6s %9s %9s %9s\n", "method", "threads", "vol T/2",
+              "vol T", "rms (h)", "max (h)", "pieces", "most", "least", "stray T/2", "crease99",
+              "seconds");
   std::vector<FidelityRow> rows;
   nlohmann::json out = nlohmann::json::array();
   for (int t : o.threads) {
@@ -150,17 +156,18 @@ int bench_fidelity(const FidelityOptions& o) {
     if (o.openvdb)
       if (auto r = run_openvdb(scene, t)) these.push_back(std::move(*r));
     for (const FidelityRow& r : these) {
-      const std::string most = r.most_pieces < 0 ? "-" : std::to_string(r.most_pieces);
-      std::printf("%-8s %7d %8.2f%% %8.2f%% %8.2f %8.2f %7zu %8s %8.3f%% %8.1f° %9.2f\n",
+      const auto text = [](int64_t n) { return n < 0 ? std::string("-") : std::to_string(n); };
+      std::printf("%-8s %7d %8.2f%% %8.2f%% %8.2f %8.2f %7lld %6s %6s %8.3f%% %8.1f° %9.2f\n",
                   r.method.c_str(), r.threads, 100 * r.half.volume / exact_volume,
                   100 * r.end.volume / exact_volume, r.end.rms_distance / h, r.end.max_distance / h,
-                  r.end.piece_faces.size(), most.c_str(), 100 * r.half.stray_share(),
-                  r.end.crease_p99_deg, r.seconds);
+                  (long long)r.end.pieces, text(r.most_pieces).c_str(), text(r.least_faces).c_str(),
+                  100 * r.half.stray_share(), r.end.crease_p99_deg, r.seconds);
       std::fflush(stdout);
       out.push_back({{"method", r.method},
                      {"threads", r.threads},
                      {"seconds", r.seconds},
                      {"most_pieces", r.most_pieces},
+                     {"least_piece_faces", r.least_faces},
                      {"half", to_json(r.half, exact_volume, h)},
                      {"end", to_json(r.end, exact_volume, h)}});
       rows.push_back(r);

@@ -232,7 +232,7 @@ TEST(SurfaceFidelity, FigureOfASampledSphere) {
   EXPECT_NEAR(f.volume / exact.volume(), 0.99, 0.01);  // the polyhedron lies inside
   EXPECT_LT(f.rms_distance, 0.1 * s.spacing);
   EXPECT_LT(f.max_distance, 0.3 * s.spacing);
-  EXPECT_EQ(f.piece_faces.size(), 1u);
+  EXPECT_EQ(f.pieces, 1);
   EXPECT_EQ(f.stray_share(), 0);
   EXPECT_GT(f.crease_p99_deg, 2);
   EXPECT_LT(f.crease_p99_deg, 25);
@@ -243,7 +243,7 @@ TEST(SurfaceFidelity, FigureOfASampledSphere) {
     F.push_back(
         {F[k][0] + uint32_t(P.size()), F[k][1] + uint32_t(P.size()), F[k][2] + uint32_t(P.size())});
   const SurfaceFidelity g = surface_fidelity(two, F, exact);
-  EXPECT_EQ(g.piece_faces.size(), 2u);
+  EXPECT_EQ(g.pieces, 2);
   EXPECT_DOUBLE_EQ(g.stray_share(), 0.5);
   EXPECT_NEAR(g.volume, 2 * f.volume, 1e-12);
 }

@@ -91,11 +91,17 @@ nlohmann::json StepTimings::to_json() const {
 nlohmann::json FrameMetrics::to_json() const {
   nlohmann::json mats = nlohmann::json::object();
   for (const auto& [m, s] : materials) {
-    auto& j = mats[std::to_string(m)] = {
-        {"volume", s.volume},         {"area", s.area},
-        {"components", s.components}, {"euler_characteristic", s.euler_characteristic},
-        {"closed", s.closed},         {"pinched_vertices", s.pinched_vertices},
-        {"faces", s.faces},           {"vertices", s.vertices}};
+    auto& j = mats[std::to_string(m)] = {{"volume", s.volume},
+                                         {"area", s.area},
+                                         {"components", s.components},
+                                         {"euler_characteristic", s.euler_characteristic},
+                                         {"closed", s.closed},
+                                         {"pinched_vertices", s.pinched_vertices},
+                                         {"faces", s.faces},
+                                         {"vertices", s.vertices},
+                                         {"largest_piece_faces", s.largest_piece_faces},
+                                         {"smallest_piece_faces", s.smallest_piece_faces},
+                                         {"crease_p99_deg", s.crease_p99_deg}};
     if (!s.closed && s.faces > 0)  // where to look: an edge not shared by two faces
       j["defect"] = {{"at", {s.defect.x, s.defect.y, s.defect.z}}, {"faces", s.defect_faces}};
   }

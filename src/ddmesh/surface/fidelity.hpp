@@ -12,12 +12,12 @@
 namespace ddmesh {
 
 struct SurfaceFidelity {
-  double volume = 0;                 // enclosed by the surface (divergence theorem, |sum|)
-  double rms_distance = 0;           // of the faces' vertices and centroids from the exact shape
-  double max_distance = 0;           //   (|signed distance|, scene units)
-  std::vector<int64_t> piece_faces;  // faces of each connected piece, largest first
-  double crease_p99_deg = 0;         // 99th percentile of the angle between the normals of two
-                                     // faces that share an edge
+  double volume = 0;                // enclosed by the surface (divergence theorem, |sum|)
+  double rms_distance = 0;          // of the faces' vertices and centroids from the exact shape
+  double max_distance = 0;          //   (|signed distance|, scene units)
+  int64_t pieces = 0;               // connected pieces (faces joined across edges)
+  int64_t largest_piece_faces = 0;  //   and the faces of the largest
+  double crease_p99_deg = 0;        // MaterialStats::crease_p99_deg
   int64_t faces = 0;
 
   // The share of the faces in pieces other than the largest.
@@ -25,8 +25,7 @@ struct SurfaceFidelity {
 };
 
 // The figures of a triangle surface V (#V by 3), F (#F by 3, consistently oriented), against
-// `exact` (the shape it should be). Pieces are faces connected through shared vertices; a
-// crease is measured across each edge of exactly two faces.
+// `exact` (the shape it should be); pieces and creases as material_stats counts them.
 SurfaceFidelity surface_fidelity(const std::vector<Vec3>& V,
                                  const std::vector<std::array<uint32_t, 3>>& F, const Solid& exact);
 

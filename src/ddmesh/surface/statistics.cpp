@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include "ddmesh/bucket_sort.hpp"
@@ -27,11 +29,15 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     // Edges as (low vertex, high vertex, face), sorted so that a run shares one edge.
     std::vector<std::array<uint32_t, 3>> edges;
     edges.reserve(3 * s.faces.size());
+    std::vector<Vec3> normals(s.faces.size());  // unit, or 0 for a face of no area
     for (uint32_t f = 0; f < s.faces.size(); ++f) {
       const auto& t = s.faces[f];
       const Vec3 a = positions[s.vertices[t[0]]], b = positions[s.vertices[t[1]]],
                  c = positions[s.vertices[t[2]]];
-      st.area += 0.5 * norm(cross(b - a, c - a));
+      const Vec3 n = cross(b - a, c - a);
+      const double twice_area = norm(n);
+      st.area += 0.5 * twice_area;
+      if (twice_area > 0) normals[f] = n / twice_area;
       for (int k = 0; k < 3; ++k)
         edges.push_back({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]), f});
     }
@@ -40,11 +46,16 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     std::iota(parent.begin(), parent.end(), 0u);
     int64_t unique_edges = 0;
     bool closed = true;
+    std::vector<double> creases;  // degrees, one an edge of exactly two faces
     for (size_t i = 0; i < edges.size();) {
       size_t j = i;
       while (j < edges.size() && edges[j][0] == edges[i][0] && edges[j][1] == edges[i][1]) {
         parent[find_root(parent, edges[j][2])] = find_root(parent, edges[i][2]);
         ++j;
+      }
+      if (j - i == 2) {
+        const double cosine = dot(normals[edges[i][2]], normals[edges[i + 1][2]]);
+        creases.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
       }
       if (j - i != 2 && closed) {
         closed = false;  // the first edge not shared by exactly two faces: where to look
@@ -62,7 +73,20 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
         links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
     st.pinched_vertices = int64_t(pinched_keys(std::move(links), s.vertices.size()).size());
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
-    for (uint32_t f = 0; f < parent.size(); ++f) st.components += find_root(parent, f) == f;
+    std::vector<int64_t> piece(parent.size(), 0);  // faces, at each root
+    for (uint32_t f = 0; f < parent.size(); ++f) ++piece[find_root(parent, f)];
+    for (uint32_t f = 0; f < parent.size(); ++f)
+      if (piece[f] > 0) {
+        ++st.components;
+        st.largest_piece_faces = std::max(st.largest_piece_faces, piece[f]);
+        st.smallest_piece_faces =
+            st.components == 1 ? piece[f] : std::min(st.smallest_piece_faces, piece[f]);
+      }
+    if (!creases.empty()) {
+      const size_t k = std::min(creases.size() - 1, size_t(0.99 * double(creases.size())));
+      std::nth_element(creases.begin(), creases.begin() + k, creases.end());
+      st.crease_p99_deg = creases[k];
+    }
   }
   return stats;
 }

@@ -21,6 +21,11 @@ struct MaterialStats {
   Vec3 defect;                       // when not closed: the middle of an edge that is not,
   int64_t defect_faces = 0;          // and how many of the surface's faces share it
   int64_t faces = 0, vertices = 0;
+  int64_t largest_piece_faces = 0, smallest_piece_faces = 0;  // faces of its largest and
+                                                              // smallest component
+  double crease_p99_deg = 0;  // 99th percentile of the angle between the normals of the two
+                              // faces of an edge (a roughness measure where the curvature is
+                              // known: curvature times edge length on a smooth surface)
 
   // A closed surface without pinched vertices: a 2-manifold.
   bool manifold() const { return closed && pinched_vertices == 0; }
