@@ -5,9 +5,12 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
+#include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
+#include "ddmesh/random.hpp"
 #include "ddmesh/repair.hpp"
 #include "ddmesh/simulation.hpp"
 #include "ddmesh/surface/fidelity.hpp"
@@ -267,4 +270,55 @@ TEST(FidelityBench, ZalesakKeepsTheSlottedSphereThroughATurn) {
   ASSERT_EQ(j["results"].size(), 2u);
   EXPECT_EQ(j["results"][1]["method"], "openvdb");
 #endif
+}
+
+// Thin air: two slabs of one material (spacing 1), an air gap between them one layer of cells.
+// Closing from 0.4 to 0.2, the gap fills from its sides; opening from 0.1 to 0.2 it stays, as
+// it does with lattice points at its corners or a threshold of 0.
+TEST(ThinAir, AClosingGapThinnerThanTheResolutionFillsAndAnOpeningOneStays) {
+  // Points on the planes z = -g/2 and z = +g/2, on a jittered 6 x 6 grid of spacing 1.
+  const auto slabs = [](double gap, double jitter) {
+    std::vector<Vec3> p;
+    Rng rng(5);
+    for (int side = -1; side <= 1; side += 2)
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          p.push_back({i + jitter * rng.uniform(-1, 1), j + jitter * rng.uniform(-1, 1),
+                       side * (0.5 * gap + 1.5)});
+    for (int side = -1; side <= 1; side += 2)
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          p.push_back({i + 0.5 + jitter * rng.uniform(-1, 1), j + 0.5 + jitter * rng.uniform(-1, 1),
+                       side * 0.5 * gap});
+    return p;
+  };
+  for (const auto& [gap_then, gap_now, closes] :
+       {std::tuple{0.4, 0.2, true}, std::tuple{0.1, 0.2, false}}) {
+    const std::vector<Vec3> now = slabs(gap_now, 0.1), then = slabs(gap_then, 0.1);
+    Tetrahedralization t = delaunay_tetrahedralize(now);
+    ASSERT_EQ(t.kept.size(), now.size());
+    TetMesh& mesh = t.mesh;
+    const auto& P = now;
+    mesh.labels.assign(mesh.size(), kAir);
+    size_t gap_cells = 0;
+    for (size_t c = 0; c < mesh.size(); ++c) {  // material outside the gap, air inside it
+      const auto& v = mesh.cells[c];
+      const double z = 0.25 * (P[v[0]].z + P[v[1]].z + P[v[2]].z + P[v[3]].z);
+      mesh.labels[c] = std::fabs(z) > 0.5 * gap_now ? 1 : kAir;
+      gap_cells += mesh.labels[c] == kAir;
+    }
+    ASSERT_GT(gap_cells, 20u);
+    const std::vector<uint8_t> no_lattice(P.size(), 0);
+    TetMesh filled = mesh;
+    const size_t n = close_thin_air(P, then, no_lattice, filled, 0.3);
+    if (closes)  // those beside the slabs, in one pass (the others in the frames after)
+      EXPECT_GT(n, gap_cells / 10) << "of " << gap_cells;
+    else
+      EXPECT_EQ(n, 0u);
+    if (closes) {  // lattice points at the corners keep it: that air is resolved
+      TetMesh kept = mesh;
+      EXPECT_EQ(close_thin_air(P, then, std::vector<uint8_t>(P.size(), 1), kept, 0.3), 0u);
+      EXPECT_EQ(close_thin_air(P, then, no_lattice, kept, 0), 0u);
+    }
+  }
 }

@@ -311,4 +311,44 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces) {
   return relabeled;
 }
 
+namespace {
+
+// A tetrahedron's least altitude: 3 V / the area of its largest face.
+double thickness(const std::array<Vec3, 4>& p) {
+  double largest = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 a = p[(i + 1) % 4], b = p[(i + 2) % 4], d = p[(i + 3) % 4];
+    largest = std::max(largest, 0.5 * norm(cross(b - a, d - a)));
+  }
+  return largest > 0 ? 3 * std::fabs(signed_volume(p)) / largest : 0;
+}
+
+}  // namespace
+
+size_t close_thin_air(const std::vector<Vec3>& positions, const std::vector<Vec3>& previous,
+                      const std::vector<uint8_t>& lattice, TetMesh& mesh, double max_thickness) {
+  size_t relabeled = 0;
+  for (size_t c = 0; c < mesh.size(); ++c) {
+    if (mesh.labels[c] != kAir) continue;
+    const auto& t = mesh.cells[c];
+    if (lattice[t[0]] || lattice[t[1]] || lattice[t[2]] || lattice[t[3]]) continue;
+    Label material = kAir;
+    int same = 0;
+    for (int i = 0; i < 4 && same < 2; ++i) {
+      const int32_t o = mesh.neighbors[c][i];
+      if (o < 0 || mesh.labels[o] == kAir) continue;
+      if (material == kAir || mesh.labels[o] == material) material = mesh.labels[o], ++same;
+    }
+    if (same < 2) continue;
+    const double now =
+        thickness({positions[t[0]], positions[t[1]], positions[t[2]], positions[t[3]]});
+    if (!(now < max_thickness)) continue;
+    if (!(now < thickness({previous[t[0]], previous[t[1]], previous[t[2]], previous[t[3]]})))
+      continue;  // a gap that opens (a tear) is left to open
+    mesh.labels[c] = material;
+    ++relabeled;
+  }
+  return relabeled;
+}
+
 }  // namespace ddmesh

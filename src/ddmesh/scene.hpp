@@ -38,6 +38,8 @@ struct ResampleSettings {
                                   // ("split_at": "curve"), or at its midpoint ("midpoint")
   double merge_below = 0.6;       // drop a surface point this close to another (units of h)
   double floater_distance = 2.0;  // drop object points this far from every surface (units of h)
+  double close_gaps_below = 1.2;  // after relabeling, air between object points thinner than
+                                  // this (units of h) and closing fills (close_thin_air); 0: never
   int min_piece_faces = 50;       // after relabeling, a piece of cells bounded by fewer faces
                                   // takes the label around it (remove_shards); 0: never
 };

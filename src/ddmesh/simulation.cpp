@@ -126,6 +126,7 @@ nlohmann::json FrameMetrics::to_json() const {
                         {"lattice_restored", resample.lattice_restored}}},
                       {"repaired_cells", repaired_cells},
                       {"shard_cells", shard_cells},
+                      {"gap_cells", gap_cells},
                       {"border_vertices", border_vertices},
                       {"floaters", floaters},
                       {"shared", shared},
@@ -255,6 +256,7 @@ Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSet
   sampling_ = std::move(parts.zero.sampling);
   max_step_ = max_step(scene);
   min_piece_faces_ = size_t(scene.resample.min_piece_faces);
+  close_gaps_below_ = scene.resample.close_gaps_below * scene.spacing;
   local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   build_first(*locator_, settings, frame_);
   located_ = &frame_;
@@ -307,6 +309,7 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
   sim.local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   sim.max_step_ = max_step(scene);
   sim.min_piece_faces_ = size_t(scene.resample.min_piece_faces);
+  sim.close_gaps_below_ = scene.resample.close_gaps_below * scene.spacing;
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);
@@ -441,6 +444,13 @@ void Simulation::relabel(NextFrame& next) const {
 
 void Simulation::repair(NextFrame& next) const {
   Stopwatch clock;
+  if (close_gaps_below_ > 0) {
+    std::vector<uint8_t> lattice(next.frame.points.size());
+    for (size_t v = 0; v < lattice.size(); ++v)
+      lattice[v] = next.frame.points.flags[v] & kLatticePoint;
+    next.metrics.gap_cells += close_thin_air(next.frame.points.positions, next.previous, lattice,
+                                             next.frame.mesh, close_gaps_below_);
+  }
   if (min_piece_faces_ > 0)
     next.metrics.shard_cells += remove_shards(next.frame.mesh, min_piece_faces_);
   next.metrics.repaired_cells += repair_surface(next.frame.points.positions, next.frame.mesh);
@@ -464,6 +474,7 @@ FrameMetrics Simulation::advance(NextFrame next) {
   m.resample = next.metrics.resample;
   m.repaired_cells = next.metrics.repaired_cells;
   m.shard_cells = next.metrics.shard_cells;
+  m.gap_cells = next.metrics.gap_cells;
   m.remesh_mode = next.metrics.remesh_mode;
   m.cells_kept = next.metrics.cells_kept;
   m.remesh_parts = next.metrics.remesh_parts;

@@ -56,6 +56,7 @@ struct FrameMetrics {
   ResampleStats resample;
   size_t repaired_cells = 0;  // cells relabeled by repair_surface
   size_t shard_cells = 0;     // cells relabeled by remove_shards
+  size_t gap_cells = 0;       // air cells filled by close_thin_air
   size_t border_vertices = 0, floaters = 0, shared = 0;
   size_t resident_bytes = 0;  // the process's resident memory after the frame (0: unknown)
   std::map<Label, MaterialStats> materials;
@@ -172,8 +173,9 @@ class Simulation {
   void remesh(NextFrame& next) const;
   // Relabel: each new cell's label from the current frame (relabel_cells).
   void relabel(NextFrame& next) const;
-  // Repair: the shards that relabeling left (remove_shards, in a scene's simulation), then
-  // the non-manifold edges and pinched vertices (repair_surface).
+  // Repair, in a scene's simulation: the closing air gaps thinner than the mesh resolves
+  // (close_thin_air) and the shards (remove_shards) that relabeling left; then the
+  // non-manifold edges and pinched vertices (repair_surface).
   void repair(NextFrame& next) const;
   // Surface: next becomes the current frame; its material surfaces are extracted and measured.
   // Returns its metrics.
@@ -209,8 +211,9 @@ class Simulation {
   bool hierarchy_;            // remesh with CGAL's Delaunay hierarchy kept (for the `cgal` locator)
   bool local_remesh_ = true;  // SimulationSettings::remesh is "local"
   std::optional<Resampler> resampler_;
-  double max_step_ = INFINITY;  // max_step(scene) for a scene's simulation; none from parts
-  size_t min_piece_faces_ = 0;  // the scene's resample.min_piece_faces (remove_shards); 0: off
+  double max_step_ = INFINITY;   // max_step(scene) for a scene's simulation; none from parts
+  size_t min_piece_faces_ = 0;   // the scene's resample.min_piece_faces (remove_shards); 0: off
+  double close_gaps_below_ = 0;  // resample.close_gaps_below in scene units (close_thin_air)
   int index_ = 0;
   uint64_t next_id_ = 0;
   std::vector<MaterialSurface> surfaces_;
