@@ -13,6 +13,7 @@
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
+#include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/scene.hpp"
@@ -34,24 +35,42 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
-// The scene with its spacing scaled so that frame 0 has about `cells` cells (and its collision
-// velocities with it).
+// The scene with its spacing scaled so that frame 0 has about `cells` cells, and its motion's
+// steps with it, so that its points move as many spacings a frame as in the scene (and take as
+// many frames to meet): a step of more than 0.75 lattice spacings is refused (max_step). A
+// collision's velocities and a rigid motion's rotation and translation a frame are scaled
+// by the spacing's ratio, a velocity field's time a frame too; jitter and weathering rates
+// are in units of h already.
 Scene scaled_scene(const std::string& name, double cells) {
   const Scene scene = load_scene(name);
   nlohmann::json json = scene.source;
   json.erase("spacing");
   json["target_cells"] = cells;
   Scene scaled = parse_scene(json, name);
-  // A collision's velocities are lengths a frame, and must stay under half a spacing: they
-  // are scaled with the spacing, so that the objects move as many spacings a frame as in the
-  // scene (and take as many frames to meet).
-  if (json.contains("motion") && json["motion"].value("type", "") == "collision") {
-    const double ratio = scaled.spacing / scene.spacing;
-    for (auto& v : json["motion"]["velocities"])
+  const double ratio = scaled.spacing / scene.spacing;
+  if (!json.contains("motion") || ratio == 1) return scaled;
+  nlohmann::json& motion = json["motion"];
+  const std::string type = motion.value("type", "");
+  const auto scale = [&](const char* key) {
+    if (!motion.contains(key)) return;
+    if (motion[key].is_array())
+      for (auto& x : motion[key]) x = x.get<double>() * ratio;
+    else
+      motion[key] = motion[key].get<double>() * ratio;
+  };
+  if (type == "collision") {
+    for (auto& v : motion["velocities"])
       for (auto& x : v) x = x.get<double>() * ratio;
-    scaled = parse_scene(json, name);
+  } else if (type == "rigid") {
+    scale("rotate_deg_per_frame");
+    scale("translate_per_frame");
+  } else if (type == "velocity_field") {
+    motion["dt"] =
+        ratio * velocity_field_params(scene, JsonReader(scene.source["motion"], name)).dt;
+  } else {
+    return scaled;
   }
-  return scaled;
+  return parse_scene(json, name);
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
