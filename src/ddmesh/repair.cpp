@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
 
 #include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/geometry.hpp"
@@ -258,55 +259,91 @@ size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh) {
   return changed;
 }
 
+namespace {
+
+// The cells with a face on a surface: a neighbor of another label (the hull counts as air).
+std::vector<uint32_t> surface_cells(const TetMesh& mesh) {
+  std::vector<uint32_t> out;
+  for (size_t c = 0; c < mesh.size(); ++c)
+    for (int32_t o : mesh.neighbors[c])
+      if ((o < 0 ? kAir : mesh.labels[o]) != mesh.labels[c]) {
+        out.push_back(uint32_t(c));
+        break;
+      }
+  return out;
+}
+
+}  // namespace
+
 size_t remove_shards(TetMesh& mesh, size_t min_faces) {
+  // A piece is searched from each surface cell not yet seen, and the search stops as soon as
+  // it has min_faces faces or meets a cell seen before of its label (a piece that stopped:
+  // pieces searched to the end are closed): a shard is small, so the search costs about the
+  // cells near the surfaces, not every cell.
   struct Piece {
-    Label label;
-    size_t faces = 0, begin = 0, end = 0;  // its cells are order[begin, end)
-    Label to = kAir;                       // the label most of its boundary has across it
+    Label label, to;      // to: the label most of its boundary has across it
+    size_t faces, begin;  // its cells are cells[begin, the next piece's begin)
   };
-  const size_t n = mesh.size();
-  std::vector<uint8_t> seen(n, 0);
-  std::vector<uint32_t> order, stack;
-  order.reserve(n);
-  std::vector<Piece> pieces;
-  std::map<Label, size_t> across, largest;  // largest: each label's piece of most faces
-  for (size_t seed = 0; seed < n; ++seed) {
-    if (seen[seed]) continue;
-    Piece p{mesh.labels[seed]};
-    p.begin = order.size();
-    seen[seed] = 1;
-    stack.assign(1, uint32_t(seed));
+  std::vector<uint32_t> search(mesh.size(), 0);  // the search that reached each cell, from 1
+  std::vector<uint32_t> cells, stack;
+  std::vector<Piece> small;
+  std::set<Label> large;  // labels with a piece of min_faces faces or more
+  std::map<Label, size_t> across;
+  uint32_t searches = 0;
+  for (uint32_t seed : surface_cells(mesh)) {
+    if (search[seed]) continue;
+    const uint32_t id = ++searches;
+    const Label label = mesh.labels[seed];
+    const size_t begin = cells.size();
+    size_t faces = 0;
+    bool is_large = false;
+    search[seed] = id;
+    stack.assign(1, seed);
     across.clear();
-    while (!stack.empty()) {  // the piece of `seed`, and the labels across its boundary
+    while (!stack.empty() && !is_large) {
       const uint32_t c = stack.back();
       stack.pop_back();
-      order.push_back(c);
+      cells.push_back(c);
       for (int i = 0; i < 4; ++i) {
         const int32_t o = mesh.neighbors[c][i];
         const Label other = o < 0 ? kAir : mesh.labels[o];
-        if (other != p.label) {
-          ++p.faces;
+        if (other != label) {
+          ++faces;
           ++across[other];
-        } else if (o >= 0 && !seen[o]) {
-          seen[o] = 1;
+        } else if (o >= 0 && !search[o]) {
+          search[o] = id;
           stack.push_back(uint32_t(o));
+        } else if (o >= 0 && search[o] != id) {
+          is_large = true;  // reached by a search that stopped: part of a large piece
         }
       }
+      is_large = is_large || faces >= min_faces;
     }
-    p.end = order.size();
+    if (is_large) {
+      large.insert(label);
+      cells.resize(begin);  // their search stays set: they are cells of a large piece
+      continue;
+    }
+    Label to = kAir;
     size_t most = 0;
     for (const auto& [l, count] : across)
-      if (count > most) most = count, p.to = l;
-    const auto [it, first] = largest.try_emplace(p.label, pieces.size());
-    if (!first && pieces[it->second].faces < p.faces) it->second = pieces.size();
-    pieces.push_back(p);
+      if (count > most) most = count, to = l;
+    small.push_back({label, to, faces, begin});
   }
+  // A label's largest piece stays: of labels without a large piece, the first of most faces.
+  std::map<Label, size_t> kept;
+  for (size_t i = 0; i < small.size(); ++i)
+    if (!large.count(small[i].label)) {
+      const auto [it, first] = kept.try_emplace(small[i].label, i);
+      if (!first && small[it->second].faces < small[i].faces) it->second = i;
+    }
   size_t relabeled = 0;
-  for (size_t i = 0; i < pieces.size(); ++i) {
-    const Piece& p = pieces[i];
-    if (p.faces == 0 || p.faces >= min_faces || largest.at(p.label) == i) continue;
-    for (size_t k = p.begin; k < p.end; ++k) mesh.labels[order[k]] = p.to;
-    relabeled += p.end - p.begin;
+  for (size_t i = 0; i < small.size(); ++i) {
+    const auto k = kept.find(small[i].label);
+    if (k != kept.end() && k->second == i) continue;
+    const size_t end = i + 1 < small.size() ? small[i + 1].begin : cells.size();
+    for (size_t j = small[i].begin; j < end; ++j) mesh.labels[cells[j]] = small[i].to;
+    relabeled += end - small[i].begin;
   }
   return relabeled;
 }
@@ -328,7 +365,7 @@ double thickness(const std::array<Vec3, 4>& p) {
 size_t close_thin_air(const std::vector<Vec3>& positions, const std::vector<Vec3>& previous,
                       const std::vector<uint8_t>& lattice, TetMesh& mesh, double max_thickness) {
   size_t relabeled = 0;
-  for (size_t c = 0; c < mesh.size(); ++c) {
+  for (uint32_t c : surface_cells(mesh)) {  // an air cell beside two material cells is one
     if (mesh.labels[c] != kAir) continue;
     const auto& t = mesh.cells[c];
     if (lattice[t[0]] || lattice[t[1]] || lattice[t[2]] || lattice[t[3]]) continue;

@@ -37,9 +37,10 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
 // These are what relabeling leaves where a surface is thinner than the mesh resolves:
 // splinters of an object in the air, bubbles of air in an object, too small to be a feature
 // at this spacing (a sphere of 50 faces has a radius of about 1.7 h). A label's largest piece
-// is never a shard, however small: an object that shrinks stays. Pieces are found in cell
-// order, each label across them as relabeling found it: the same result on any thread count.
-// Returns the number of cells relabeled.
+// is never a shard, however small: an object that shrinks stays. Pieces are searched from the
+// surface cells in cell order, each search stopped once its piece is too large to be a shard
+// (the cost follows the surfaces, not the cells), and relabeled after all are found: the same
+// result on any thread count. Returns the number of cells relabeled.
 //   mesh  labeled cells with neighbors; labels are changed in place
 size_t remove_shards(TetMesh& mesh, size_t min_faces);
 
@@ -49,8 +50,9 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces);
 // the previous positions, takes that material. Reverse advection keeps an air gap between two
 // sides of an object that come together as air long after the mesh can resolve it (in
 // Enright's test, crevices 10 h deep in the returned sphere); a gap that closes below the
-// resolution now closes, while one that opens (a tear) is left alone. Cells are tested in
-// order, each once: the same result on any thread count. Returns the number relabeled.
+// resolution now closes, while one that opens (a tear) is left alone. The cells on a surface
+// are tested in order, each once: the same result on any thread count. Returns the number
+// relabeled.
 //   positions  #V positions
 //   previous   #V where each point was in the previous frame
 //   lattice    #V nonzero for an air lattice point
