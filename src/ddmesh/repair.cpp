@@ -363,12 +363,12 @@ double thickness(const std::array<Vec3, 4>& p) {
 }  // namespace
 
 size_t close_thin_air(const std::vector<Vec3>& positions, const std::vector<Vec3>& previous,
-                      const std::vector<uint8_t>& lattice, TetMesh& mesh, double max_thickness) {
+                      const std::vector<uint8_t>& flags, TetMesh& mesh, double max_thickness) {
   size_t relabeled = 0;
   for (uint32_t c : surface_cells(mesh)) {  // an air cell beside two material cells is one
     if (mesh.labels[c] != kAir) continue;
     const auto& t = mesh.cells[c];
-    if (lattice[t[0]] || lattice[t[1]] || lattice[t[2]] || lattice[t[3]]) continue;
+    if ((flags[t[0]] | flags[t[1]] | flags[t[2]] | flags[t[3]]) & kLatticePoint) continue;
     Label material = kAir;
     int same = 0;
     for (int i = 0; i < 4 && same < 2; ++i) {

@@ -44,8 +44,8 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
 //   mesh  labeled cells with neighbors; labels are changed in place
 size_t remove_shards(TetMesh& mesh, size_t min_faces);
 
-// Thin air: an air cell whose four corners are object points (no lattice point, lattice[v]
-// == 0), at least two of whose neighbors are one material, and whose thickness (its least
+// Thin air: an air cell whose four corners are object points (none has kLatticePoint in its
+// flags), at least two of whose neighbors are one material, and whose thickness (its least
 // altitude, 3 V / the area of its largest face) is below max_thickness and less than it was at
 // the previous positions, takes that material. Reverse advection keeps an air gap between two
 // sides of an object that come together as air long after the mesh can resolve it (in
@@ -55,10 +55,10 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces);
 // relabeled.
 //   positions  #V positions
 //   previous   #V where each point was in the previous frame
-//   lattice    #V nonzero for an air lattice point
+//   flags      #V VertexFlag bits
 //   mesh       labeled cells with neighbors; labels are changed in place
 size_t close_thin_air(const std::vector<Vec3>& positions, const std::vector<Vec3>& previous,
-                      const std::vector<uint8_t>& lattice, TetMesh& mesh, double max_thickness);
+                      const std::vector<uint8_t>& flags, TetMesh& mesh, double max_thickness);
 
 // Both repairs: edges, then vertices, then edges again where mending a vertex broke one.
 size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh);

@@ -444,13 +444,10 @@ void Simulation::relabel(NextFrame& next) const {
 
 void Simulation::repair(NextFrame& next) const {
   Stopwatch clock;
-  if (close_gaps_below_ > 0) {
-    std::vector<uint8_t> lattice(next.frame.points.size());
-    for (size_t v = 0; v < lattice.size(); ++v)
-      lattice[v] = next.frame.points.flags[v] & kLatticePoint;
-    next.metrics.gap_cells += close_thin_air(next.frame.points.positions, next.previous, lattice,
-                                             next.frame.mesh, close_gaps_below_);
-  }
+  if (close_gaps_below_ > 0)
+    next.metrics.gap_cells +=
+        close_thin_air(next.frame.points.positions, next.previous, next.frame.points.flags,
+                       next.frame.mesh, close_gaps_below_);
   if (min_piece_faces_ > 0)
     next.metrics.shard_cells += remove_shards(next.frame.mesh, min_piece_faces_);
   next.metrics.repaired_cells += repair_surface(next.frame.points.positions, next.frame.mesh);
