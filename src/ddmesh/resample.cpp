@@ -126,6 +126,38 @@ Vec3 curved_midpoint(Vec3 a, Vec3 b, Vec3 na, Vec3 nb) {
   return mid - 0.125 * (dot(b - a, na) * na + dot(a - b, nb) * nb);
 }
 
+// A surface edge, with where its vertices' normals are: its surface and their indices in it.
+struct SurfaceEdge {
+  uint32_t a, b;             // vertex indices, a < b
+  uint32_t surface, la, lb;  // the surface, and a's and b's indices in it
+  bool operator<(const SurfaceEdge& o) const { return a != o.a ? a < o.a : b < o.b; }
+  bool operator==(const SurfaceEdge& o) const { return a == o.a && b == o.b; }
+};
+
+// Each edge of the surfaces once, from the first surface that has it (a face between two
+// materials is in both surfaces, facing opposite ways), sorted; sets on_surface[v] for
+// every vertex of a face (#V entries, vertex_count).
+std::vector<SurfaceEdge> surface_edges(const std::vector<MaterialSurface>& surfaces,
+                                       size_t vertex_count, std::vector<uint8_t>& on_surface) {
+  std::vector<SurfaceEdge> edges;
+  for (uint32_t k = 0; k < surfaces.size(); ++k) {
+    const MaterialSurface& s = surfaces[k];
+    for (const auto& f : s.faces)
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t la = f[c], lb = f[(c + 1) % 3];
+        const uint32_t a = s.vertices[la], b = s.vertices[lb];
+        on_surface[a] = 1;
+        if (a < b)
+          edges.push_back({a, b, k, la, lb});
+        else
+          edges.push_back({b, a, k, lb, la});
+      }
+  }
+  bucket_sort(edges, vertex_count, [](const SurfaceEdge& e) { return e.a; });
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
 }  // namespace
 
 ResampleStats Resampler::apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
@@ -144,30 +176,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   for (size_t i = 0; i < old_of.size(); ++i)
     if (old_of[i] >= 0) moved_of[old_of[i]] = int32_t(i);
   std::vector<uint8_t> on_surface(old.size(), 0);
-  // Each surface edge once (from the first surface that has it), with where its vertices'
-  // normals are there: a face between two materials is in both surfaces, facing opposite ways.
-  struct Edge {
-    uint32_t a, b;             // old vertex indices, a < b
-    uint32_t surface, la, lb;  // the surface, and a's and b's indices in it
-    bool operator<(const Edge& o) const { return a != o.a ? a < o.a : b < o.b; }
-    bool operator==(const Edge& o) const { return a == o.a && b == o.b; }
-  };
-  std::vector<Edge> edges;
-  for (uint32_t k = 0; k < surfaces.size(); ++k) {
-    const MaterialSurface& s = surfaces[k];
-    for (const auto& f : s.faces)
-      for (int c = 0; c < 3; ++c) {
-        const uint32_t la = f[c], lb = f[(c + 1) % 3];
-        const uint32_t a = s.vertices[la], b = s.vertices[lb];
-        on_surface[a] = 1;
-        if (a < b)
-          edges.push_back({a, b, k, la, lb});
-        else
-          edges.push_back({b, a, k, lb, la});
-      }
-  }
-  bucket_sort(edges, old.size(), [](const Edge& e) { return e.a; });
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const std::vector<SurfaceEdge> edges = surface_edges(surfaces, old.size(), on_surface);
 
   // Split: a new point on each long edge between two moved object points, on the smooth
   // surface through them (curved_midpoint). Its previous position is the old edge's midpoint
@@ -176,7 +185,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   PointSet& p = moved.points;
   const size_t before = p.size();
   std::vector<std::vector<Vec3>> normals(surfaces.size());
-  for (const Edge& e : edges) {
+  for (const SurfaceEdge& e : edges) {
     const int32_t i = moved_of[e.a], j = moved_of[e.b];
     if (i < 0 || j < 0 || ((p.flags[i] | p.flags[j]) & kAnyLattice)) continue;
     const Vec3 d = p.positions[i] - p.positions[j];
