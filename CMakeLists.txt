@@ -100,6 +100,7 @@ ddmesh_layer(ddmesh_scene
   src/ddmesh/motion/velocity_field.cpp
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/scene.cpp
+  src/ddmesh/shapes/air_lattice.cpp
   src/ddmesh/shapes/delaunay_refinement.cpp
   src/ddmesh/shapes/faithfulness.cpp
   src/ddmesh/shapes/mesh_solid.cpp
@@ -143,7 +144,7 @@ else()
   set(DDMESH_OPENVDB OFF)
   set(DDMESH_LEVEL_SET_CPP bench/openvdb_absent.cpp)
 endif()
-add_library(ddmesh_bench STATIC bench/side_by_side.cpp bench/inside_test.cpp bench/fidelity.cpp
+add_library(ddmesh_bench STATIC bench/air.cpp bench/side_by_side.cpp bench/inside_test.cpp bench/fidelity.cpp
                                 ${DDMESH_LEVEL_SET_CPP})
 target_include_directories(ddmesh_bench PUBLIC bench)
 target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib CGAL::CGAL)

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <set>
 
+#include "air.hpp"
 #include "blender_bridge.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/heap.hpp"
@@ -239,12 +240,12 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
 
 // `ddmesh bench relabel|frame|remesh`.
 struct BenchCommands {
-  CLI::App *relabel, *frame, *remesh, *inside, *enright, *zalesak;
+  CLI::App *relabel, *frame, *remesh, *inside, *enright, *zalesak, *air;
 };
 
 BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
                                  ddmesh::InsideBenchOptions& inside,
-                                 ddmesh::FidelityOptions& fidelity) {
+                                 ddmesh::FidelityOptions& fidelity, ddmesh::AirBenchOptions& air) {
   auto* bench_cmd = app.add_subcommand("bench", "side-by-side benchmarks");
   bench_cmd->require_subcommand(1);
   auto* bench_relabel = bench_cmd->add_subcommand(
@@ -303,9 +304,23 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
     cmd->add_option("--json", fidelity.json, "write the results as JSON");
     cmd->add_option("--pictures", fidelity.pictures,
                     "a folder for TEST.png: both surfaces at T/2 and T");
+    cmd->add_option("--air", fidelity.air,
+                    "run ddmesh with each of these air lattices, e.g. uniform,graded "
+                    "(default: the scene's)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"uniform", "graded"}));
   }
 
-  return {bench_relabel, bench_frame, bench_remesh, bench_inside, bench_enright, bench_zalesak};
+  auto* bench_air = bench_cmd->add_subcommand(
+      "air", "the built-in scenes with uniform and with graded air: cells, time, volume");
+  bench_air->add_option("--scenes", air.scenes, "built-in scenes (default: all)")->delimiter(',');
+  bench_air->add_option("--frames", air.frames, "frames a scene (default: the scene's)")
+      ->check(CLI::Range(1, 100000));
+  bench_air->add_option("--threads", air.threads, "threads")->check(CLI::Range(1, 1024));
+  bench_air->add_option("--json", air.json, "write the results as JSON");
+
+  return {bench_relabel, bench_frame,   bench_remesh, bench_inside,
+          bench_enright, bench_zalesak, bench_air};
 }
 
 }  // namespace
@@ -356,7 +371,8 @@ int main(int argc, char** argv) {
   ddmesh::BenchOptions bench;
   ddmesh::InsideBenchOptions inside;
   ddmesh::FidelityOptions fidelity;
-  const BenchCommands benches = add_bench_commands(app, bench, inside, fidelity);
+  ddmesh::AirBenchOptions air;
+  const BenchCommands benches = add_bench_commands(app, bench, inside, fidelity, air);
 
   try {
     app.parse(argc, argv);
@@ -376,6 +392,7 @@ int main(int argc, char** argv) {
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
     if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
     if (benches.inside->parsed()) return ddmesh::bench_inside(inside);
+    if (benches.air->parsed()) return ddmesh::bench_air(air);
     for (auto* cmd : {benches.enright, benches.zalesak})
       if (cmd->parsed()) {
         fidelity.test = cmd->get_name();

@@ -34,12 +34,13 @@ struct FidelityRow {
 };
 
 // The test's scene (its built-in one, or o.scene's), at spacing h and `frames` frames a
-// period (0: the scene's).
-Scene test_scene(const FidelityOptions& o) {
+// period (0: the scene's), with `air` ("": the scene's).
+Scene test_scene(const FidelityOptions& o, const std::string& air = "") {
   const Scene given = load_scene(o.scene.empty() ? o.test : o.scene);
   nlohmann::json j = given.source;
   if (o.h > 0) j["spacing"] = o.h;
   if (o.frames > 0) j["frames"] = o.frames;
+  if (!air.empty()) j["air"] = air;
   Scene s = parse_scene(j, o.scene.empty() ? o.test : o.scene);
   if (s.objects.size() != 1 || !s.motion.is_object() ||
       s.motion.value("type", "") != "velocity_field")
@@ -55,8 +56,8 @@ TriangleSurface surface_of(const Scene& scene, const Frame& frame,
   return {std::move(m.vertices), std::move(m.faces)};
 }
 
-FidelityRow run_ddmesh(const Scene& scene, int threads) {
-  FidelityRow row{"ddmesh", threads};
+FidelityRow run_ddmesh(const Scene& scene, int threads, const std::string& air) {
+  FidelityRow row{air.empty() ? "ddmesh" : "ddmesh " + air, threads};
   const auto start = std::chrono::steady_clock::now();
   SimulationSettings settings;  // as `ddmesh run` steps it
   settings.threads = threads;
@@ -113,7 +114,7 @@ void write_pictures(const std::string& path, const Scene& scene,
       ColoredTriangleMesh mesh;
       mesh.vertices = s.vertices;
       mesh.faces = s.faces;
-      const std::array<uint8_t, 3> color = r->method == "ddmesh"
+      const std::array<uint8_t, 3> color = r->method != "openvdb"
                                                ? std::array<uint8_t, 3>{217, 140, 77}
                                                : std::array<uint8_t, 3>{120, 150, 200};
       mesh.colors.assign(s.vertices.size(), color);
@@ -138,7 +139,10 @@ nlohmann::json to_json(const SurfaceFidelity& f, double exact_volume, double h) 
 }  // namespace
 
 int bench_fidelity(const FidelityOptions& o) {
-  const Scene scene = test_scene(o);
+  std::vector<Scene> scenes;  // ddmesh's: the scene's air, or each of o.air
+  for (const std::string& air : o.air.empty() ? std::vector<std::string>{""} : o.air)
+    scenes.push_back(test_scene(o, air));
+  const Scene& scene = scenes.front();
   const double h = scene.spacing, exact_volume = scene.objects[0].solid->volume();
   std::printf("bench %s: h %g, %d frames (T/2 at frame %d), exact volume %.6g\n", o.test.c_str(), h,
               scene.frames, scene.frames / 2, exact_volume);
@@ -146,18 +150,20 @@ int bench_fidelity(const FidelityOptions& o) {
     std::printf(
         "(no OpenVDB row: this ddmesh was built without OpenVDB; scripts/setup.sh --bench "
         "installs libopenvdb-dev, then rebuild)\n");
-  std::printf("%-8s %7s %9s %9s %8s %8s %7s %6s %6s %9s %9s %9s\n", "method", "threads", "vol T/2",
+  std::printf("%-14s %7s %9s %9s %8s %8s %7s %6s %6s %9s %9s %9s\n", "method", "threads", "vol T/2",
               "vol T", "rms (h)", "max (h)", "pieces", "most", "least", "stray T/2", "crease99",
               "seconds");
   std::vector<FidelityRow> rows;
   nlohmann::json out = nlohmann::json::array();
   for (int t : o.threads) {
-    std::vector<FidelityRow> these{run_ddmesh(scene, t)};
+    std::vector<FidelityRow> these;
+    for (size_t k = 0; k < scenes.size(); ++k)
+      these.push_back(run_ddmesh(scenes[k], t, o.air.empty() ? "" : o.air[k]));
     if (o.openvdb)
       if (auto r = run_openvdb(scene, t)) these.push_back(std::move(*r));
     for (const FidelityRow& r : these) {
       const auto text = [](int64_t n) { return n < 0 ? std::string("-") : std::to_string(n); };
-      std::printf("%-8s %7d %8.2f%% %8.2f%% %8.2f %8.2f %7lld %6s %6s %8.3f%% %8.1f° %9.2f\n",
+      std::printf("%-14s %7d %8.2f%% %8.2f%% %8.2f %8.2f %7lld %6s %6s %8.3f%% %8.1f° %9.2f\n",
                   r.method.c_str(), r.threads, 100 * r.half.volume / exact_volume,
                   100 * r.end.volume / exact_volume, r.end.rms_distance / h, r.end.max_distance / h,
                   (long long)r.end.pieces, text(r.most_pieces).c_str(), text(r.least_faces).c_str(),
@@ -180,15 +186,15 @@ int bench_fidelity(const FidelityOptions& o) {
     return nullptr;
   };
   for (const FidelityRow& r : rows)
-    if (r.method == "ddmesh")
+    if (r.method != "openvdb")
       if (const FidelityRow* v = by("openvdb", r.threads))
-        std::printf("ddmesh's time on %d thread%s: %.2fx OpenVDB's\n", r.threads,
+        std::printf("%s's time on %d thread%s: %.2fx OpenVDB's\n", r.method.c_str(), r.threads,
                     r.threads == 1 ? "" : "s", r.seconds / v->seconds);
   if (!o.pictures.empty()) {
     std::filesystem::create_directories(o.pictures);
     std::vector<const FidelityRow*> pictured;
-    for (const char* m : {"ddmesh", "openvdb"})
-      if (const FidelityRow* r = by(m)) pictured.push_back(r);
+    pictured.push_back(&rows.front());  // ddmesh's first
+    if (const FidelityRow* r = by("openvdb")) pictured.push_back(r);
     const std::string path = (std::filesystem::path(o.pictures) / (o.test + ".png")).string();
     write_pictures(path, scene, pictured);
     std::printf("pictures: %s (columns T/2, T; a row a method: %s)\n", path.c_str(),

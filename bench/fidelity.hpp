@@ -13,6 +13,8 @@ struct FidelityOptions {
   double h = 0;                    // spacing and voxel size; 0: the scene's
   int frames = 0;                  // 0: the scene's (one period)
   std::vector<int> threads{1, 2};  // thread counts to measure
+  std::vector<std::string> air;    // ddmesh once with each ("uniform", "graded"); empty: the
+                                   // scene's
   bool openvdb = true;             // also run OpenVDB (when built with it)
   std::string json;                // write the results here too, if not empty
   std::string pictures;            // a folder for TEST.png: the surfaces at T/2 and T

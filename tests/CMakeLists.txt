@@ -10,7 +10,8 @@ add_executable(ddmesh_tests
   exact_oracle.cpp
   test_remesh.cpp
   test_blender.cpp
-  test_fidelity.cpp)
+  test_fidelity.cpp
+  test_graded_air.cpp)
 # CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE
@@ -43,7 +44,8 @@ set(DDMESH_LONG_TESTS
   Collision.TwoSpheresOfOneMaterialMergeAndSplit
   Locators.MatchTheExactOracleOnRandomMesh
   LocalUpdate.BuiltinScenesMakeTheFramesOfAFullRebuild
-  FidelityBench.ZalesakKeepsTheSlottedSphereThroughATurn)
+  FidelityBench.ZalesakKeepsTheSlottedSphereThroughATurn
+  Scene.EveryBuiltinSceneRunsItsFirstFrames)
 list(JOIN DDMESH_LONG_TESTS ":" long_tests)
 # ctest runs two tests at a time on 2 cores, each with 2 threads: OpenMP workers that spin
 # while they wait starve the other process (and CGAL's TBB workers in the same one; the soak

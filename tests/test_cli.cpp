@@ -688,7 +688,7 @@ namespace {
 
 // A weathering scene whose frames take a while (tens of milliseconds), for the resume tests.
 const char* kLongScene = R"({
-  "name": "long", "spacing": 0.05, "domain_margin": 0.3, "frames": 14, "seed": 5,
+  "name": "long", "spacing": 0.05, "domain_margin": 0.3, "frames": 30, "seed": 5,
   "objects": [{"shape": "box", "size": [1, 1, 1], "material": 1},
               {"shape": "sphere", "radius": 0.3, "material": 2,
                "transform": {"translate": [1.0, 0, 0]}}],
@@ -716,7 +716,7 @@ void expect_same_frames(const fs::path& a, const fs::path& b) {
     ++compared;
   }
   EXPECT_EQ(compared, size_t(std::distance(fs::directory_iterator(b / "frames"), {})));
-  EXPECT_EQ(compared, 2u * 15u);  // frames 0..14, PLY and VTU
+  EXPECT_EQ(compared, 2u * 31u);  // frames 0..30, PLY and VTU
 }
 
 }  // namespace
@@ -750,7 +750,7 @@ TEST(Cli, AKilledRunResumesToTheSameFrames) {
   const Result resumed = test_support::run_command(base + killed.string() + " --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   expect_same_frames(d / "whole", killed);
-  EXPECT_EQ(metrics_of(killed).size(), 15u);
+  EXPECT_EQ(metrics_of(killed).size(), 31u);
   // SIGTERM: the current frame is finished, a checkpoint written, exit 143.
   const fs::path stopped = d / "stopped";
   const Result t = signal_run(base + stopped.string(), stopped, 5, "TERM");

@@ -20,9 +20,10 @@ namespace {
 
 // A weathering box beside a sphere: the motion moves surface points, the resampler inserts and
 // merges points and maintains the air lattice, as in `ddmesh run`.
-Scene weathering_scene() {
+Scene weathering_scene(const std::string& air = "graded") {
   return parse_scene(nlohmann::json::parse(R"({
-    "name": "frames", "spacing": 0.09, "domain_margin": 0.3, "seed": 5,
+    "name": "frames", "spacing": 0.09, "domain_margin": 0.3, "seed": 5, "air": ")" +
+                                           air + R"(",
     "objects": [{"shape": "box", "size": [1, 1, 1], "material": 1},
                 {"shape": "sphere", "radius": 0.3, "material": 2,
                  "transform": {"translate": [1.0, 0, 0]}}],
@@ -126,7 +127,7 @@ TEST(Frames, NeighborsAreReciprocalAndMinusOneOnlyOnTheHull) {
 }
 
 TEST(Checkpoint, EncodingGivesBackEveryField) {
-  const Scene s = weathering_scene();
+  const Scene s = weathering_scene("uniform");  // whose checkpoint holds frame 0's lattice
   Simulation sim = simulation_of(s);
   sim.step();
   sim.step();

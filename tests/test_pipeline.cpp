@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -134,13 +135,37 @@ TEST(InitialMesh, LinkedToriAreTwoClosedTori) {
 
 TEST(Scene, TargetCellsSetsTheSpacing) {
   const json objects = json::array({{{"shape", "sphere"}, {"radius", 0.5}, {"material", 1}}});
-  const Scene s = parse_scene({{"target_cells", 30000}, {"objects", objects}}, "test");
-  const Frame f = initial_frame(s, 2);
-  EXPECT_GT(double(f.mesh.size()), 0.6 * 30000) << "spacing " << s.spacing;
-  EXPECT_LT(double(f.mesh.size()), 1.6 * 30000) << "spacing " << s.spacing;
+  for (const char* air : {"uniform", "graded"}) {  // the estimate knows either lattice
+    const Scene s =
+        parse_scene({{"target_cells", 30000}, {"air", air}, {"objects", objects}}, "test");
+    const Frame f = initial_frame(s, 2);
+    EXPECT_GT(double(f.mesh.size()), 0.6 * 30000) << air << " spacing " << s.spacing;
+    EXPECT_LT(double(f.mesh.size()), 1.6 * 30000) << air << " spacing " << s.spacing;
+  }
   EXPECT_THROW(parse_scene({{"target_cells", 30000}, {"spacing", 0.1}, {"objects", objects}}, "t"),
                InputError);
   EXPECT_THROW(parse_scene({{"objects", objects}}, "t"), InputError);
+}
+
+// Every built-in scene, at its own settings, runs its first frames: its motion keeps within
+// the step the relabel can follow (max_step), and its surfaces stay closed.
+TEST(Scene, EveryBuiltinSceneRunsItsFirstFrames) {
+  for (const auto& [name, text] : builtin_scenes()) {
+    SCOPED_TRACE(name);
+    Scene scene;
+    std::optional<Simulation> sim;
+    try {
+      scene = load_scene(name);
+      sim.emplace(scene, name, SimulationSettings{1});
+    } catch (const InputError& e) {  // the scenes of CGAL's sample meshes (setup.sh --data)
+      std::printf("%s skipped: %s\n", name.c_str(), e.what());
+      continue;
+    }
+    for (int k = 1; k <= 3; ++k) {
+      const FrameMetrics m = sim->step();
+      for (const auto& [material, st] : m.materials) EXPECT_TRUE(st.closed) << "frame " << k;
+    }
+  }
 }
 
 TEST(InitialMesh, GearIsOneClosedPieceWithEulerCharacteristicZero) {

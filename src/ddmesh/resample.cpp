@@ -233,33 +233,44 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
 
 void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator,
                                  MovedPoints& moved, ResampleStats& stats) {
-  if (!recorded_) {
+  if (!recorded_ && !graded_) {
     for (size_t v = 0; v < frame.points.size(); ++v)
       if (frame.points.flags[v] & kLatticePoint) lattice_home_.push_back(frame.points.positions[v]);
     recorded_ = true;
   }
   const PointSet& p = moved.points;
   DiskGrid objects(clearance_);
-  std::vector<Vec3> object_points;
+  std::vector<Vec3> object_points, surface_points;
   for (size_t i = 0; i < p.size(); ++i)
-    if (!(p.flags[i] & kLatticePoint))
+    if (!(p.flags[i] & kLatticePoint)) {
       objects.insert(p.positions[i]), object_points.push_back(p.positions[i]);
+      if (!(p.flags[i] & kAnyLattice)) surface_points.push_back(p.positions[i]);
+    }
   const NearMask near(object_points, clearance_);
   const auto free = [&](Vec3 q) { return !near.maybe_near(q) || objects.free(q); };
+  // The lattice wanted: frame 0's, or the graded one's around the object points.
+  std::vector<Vec3> wanted;
+  if (graded_)
+    for (uint64_t key : graded_->wanted(surface_points)) wanted.push_back(graded_->position(key));
+  const std::vector<Vec3>& homes = graded_ ? wanted : lattice_home_;
+  KeySet home_set(wanted.size());
+  for (const Vec3& w : wanted) home_set.insert(position_key(w));
   std::vector<uint8_t> keep(p.size(), 1);
   KeySet present(size_t(
       std::count_if(p.flags.begin(), p.flags.end(), [](uint8_t f) { return f & kLatticePoint; })));
   for (size_t i = 0; i < p.size(); ++i)
     if (p.flags[i] & kLatticePoint) {
-      present.insert(position_key(p.positions[i]));
-      if (!free(p.positions[i])) {
+      const uint64_t key = position_key(p.positions[i]);
+      if (!free(p.positions[i]) || (graded_ && !home_set.contains(key))) {
         keep[i] = 0;
         ++stats.lattice_removed;
+      } else {
+        present.insert(key);
       }
     }
   if (stats.lattice_removed) compact(moved, keep);
   LocateCounters counters;
-  for (const Vec3& home : lattice_home_) {
+  for (const Vec3& home : homes) {
     if (present.contains(position_key(home)) || !free(home)) continue;
     const int32_t cell = locator.locate(home, -1, counters);
     if (cell >= 0 && frame.mesh.labels[cell] != kAir) continue;  // still inside an object

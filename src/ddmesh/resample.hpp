@@ -3,12 +3,14 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/scene.hpp"
+#include "ddmesh/shapes/air_lattice.hpp"
 #include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {
@@ -34,11 +36,15 @@ struct ResampleStats {
 // Air lattice: a lattice point closer than `clearance` to a moved object point is taken out;
 // a point of frame 0's lattice that is missing comes back (with a new id) once no object
 // point is that close and it lies in the air of the frame (found with `locator`, built over
-// the frame's mesh). The lattice never moves.
+// the frame's mesh). The lattice never moves. With a graded lattice, the lattice wanted is
+// not frame 0's but the one `graded` wants around the moved object points: a present lattice
+// point it does not want is taken out too, and a wanted one that is missing is put in on the
+// same conditions.
 class Resampler {
  public:
-  Resampler(ResampleSettings settings, double spacing, double clearance)
-      : s_(settings), h_(spacing), clearance_(clearance) {}
+  Resampler(ResampleSettings settings, double spacing, double clearance,
+            std::optional<GradedLattice> graded = std::nullopt)
+      : s_(settings), h_(spacing), clearance_(clearance), graded_(std::move(graded)) {}
 
   ResampleStats apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
                       const PointLocator& locator, MovedPoints& moved);
@@ -58,6 +64,7 @@ class Resampler {
 
   ResampleSettings s_;
   double h_, clearance_;
+  std::optional<GradedLattice> graded_;
   std::vector<Vec3> lattice_home_;  // frame 0's air lattice, recorded on the first call
   bool recorded_ = false;
 };

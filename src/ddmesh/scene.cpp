@@ -9,6 +9,7 @@
 
 #include "ddmesh/error.hpp"
 #include "ddmesh/io/json_reader.hpp"
+#include "ddmesh/shapes/air_lattice.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
 
 namespace ddmesh {
@@ -143,15 +144,20 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   return out;
 }
 
+// About how many air lattice points the scene has at spacing h.
+double lattice_points(const Scene& s, double h) {
+  if (s.graded_air) return graded_lattice_points(s, h);
+  const auto [lo, hi] = s.domain_box();
+  double lattice = 1;
+  for (int i = 0; i < 3; ++i) lattice *= (hi[i] - lo[i]) / (s.lattice_spacing * h) + 1;
+  return lattice;
+}
+
 // Refuses a scene whose first frame would not fit in memory, before anything is allocated.
 void check_size(const Scene& s, const std::string& origin) {
   double surface = 0;
   for (const auto& o : s.objects) surface += o.solid->area() / (s.spacing * s.spacing);
-  const auto [lo, hi] = s.domain_box();
-  const double lattice_h = s.lattice_spacing * s.spacing;
-  double lattice = 1;
-  for (int i = 0; i < 3; ++i) lattice *= (hi[i] - lo[i]) / lattice_h + 1;
-  const double points = surface + lattice;
+  const double points = surface + lattice_points(s, s.spacing);
   // About 6.5 cells a point; two frames of cells, labels, queries and the grid: ~1 KB a point.
   const double bytes = points * 1024;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
@@ -172,12 +178,7 @@ double spacing_for_target_cells(const Scene& scene, double cells) {
   // makes ~6.7 cells a point.
   double area = 0;
   for (const auto& o : scene.objects) area += o.solid->area();
-  const auto [lo, hi] = scene.domain_box();
-  const double volume = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
-  auto estimate = [&](double h) {
-    const double s = scene.lattice_spacing * h;
-    return 6.7 * (area / (1.6 * h * h) + volume / (s * s * s));
-  };
+  auto estimate = [&](double h) { return 6.7 * (area / (1.6 * h * h) + lattice_points(scene, h)); };
   double a = 1e-6, b = 1e3;  // bisect on log h: estimate() decreases with h
   for (int i = 0; i < 100; ++i) {
     const double m = std::sqrt(a * b);
@@ -208,7 +209,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
                   const std::string& base_dir) {
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
-               "interior_lattice", "frames", "seed", "objects", "motion", "resample",
+               "interior_lattice", "air", "frames", "seed", "objects", "motion", "resample",
                "checkpoint_every", "remesh"});
   Scene s;
   s.source = json;
@@ -227,6 +228,9 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
     if (!r.at("interior_lattice").is_boolean()) r.fail("interior_lattice", "must be true or false");
     s.interior_lattice = r.at("interior_lattice").get<bool>();
   }
+  const std::string air = r.string("air", s.graded_air ? "graded" : "uniform");
+  if (air != "graded" && air != "uniform") r.fail("air", "must be \"graded\" or \"uniform\"");
+  s.graded_air = air == "graded";
   s.frames = int(r.integer("frames", s.frames, 1, 1000000));
   s.checkpoint_every = int(r.integer("checkpoint_every", s.checkpoint_every, 0, 1000000));
   s.remesh = r.string("remesh", s.remesh);

@@ -232,6 +232,13 @@ void build_first(PointLocator& locator, const SimulationSettings& s, const Frame
   }
 }
 
+// The scene's resampling, over its uniform or graded air lattice.
+Resampler scene_resampler(const Scene& scene) {
+  std::optional<GradedLattice> graded;
+  if (scene.graded_air) graded.emplace(scene);
+  return Resampler(scene.resample, scene.spacing, lattice_clearance(scene), std::move(graded));
+}
+
 }  // namespace
 
 // The parts in the order their errors are wanted: the motion's and the locator's (quick to
@@ -251,8 +258,7 @@ Simulation::Simulation(const Scene& scene, const std::string& origin,
 
 Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSettings& settings)
     : Simulation(std::move(parts.zero.frame), std::move(parts.motion), std::move(parts.locator),
-                 settings.threads,
-                 Resampler(scene.resample, scene.spacing, lattice_clearance(scene)), true) {
+                 settings.threads, scene_resampler(scene), true) {
   sampling_ = std::move(parts.zero.sampling);
   max_step_ = max_step(scene);
   min_piece_faces_ = size_t(scene.resample.min_piece_faces);
@@ -295,8 +301,8 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
   f.points = std::move(c.points);
   f.mesh = std::move(t.mesh);
   f.mesh.labels = std::move(c.labels);
-  Resampler resampler(scene.resample, scene.spacing, lattice_clearance(scene));
-  resampler.restore_lattice_home(std::move(c.lattice_home));
+  Resampler resampler = scene_resampler(scene);
+  if (!scene.graded_air) resampler.restore_lattice_home(std::move(c.lattice_home));
   auto motion = make_motion(scene, scene_origin);
   try {
     motion->restore_state(c.motion_state);

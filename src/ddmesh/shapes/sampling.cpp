@@ -7,6 +7,7 @@
 #include "ddmesh/disk_grid.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
+#include "ddmesh/shapes/air_lattice.hpp"
 #include "ddmesh/shapes/delaunay_refinement.hpp"
 
 namespace ddmesh {
@@ -15,6 +16,48 @@ namespace {
 
 // Dart throwing stops after this many tries per expected sample (area / h^2).
 constexpr double kTriesPerSample = 40;
+
+// Whether an air lattice point at p is clear of every object: farther than half a lattice
+// spacing from its surface, outside.
+bool clear_of_objects(const Scene& scene, Vec3 p) {
+  for (const auto& o : scene.objects)
+    if (o.solid->signed_distance(p) <= lattice_clearance(scene)) return false;
+  return true;
+}
+
+// The uniform lattice over the domain, regular but for a seeded 1e-3 jitter (cospherical
+// lattice points are a degenerate input for Delaunay): its air points unless the air is
+// graded, and (if the scene asks) its interior points, deep inside an object, which move
+// with it.
+void uniform_lattice(const Scene& scene, Rng& rng, PointSet& points) {
+  if (scene.graded_air && !scene.interior_lattice) return;
+  const auto [lo, hi] = scene.domain_box();
+  const double s = scene.lattice_spacing * scene.spacing;
+  std::array<int64_t, 3> n;
+  for (int i = 0; i < 3; ++i) n[i] = std::max<int64_t>(1, int64_t(std::ceil((hi[i] - lo[i]) / s)));
+  for (int64_t k = 0; k <= n[2]; ++k)
+    for (int64_t j = 0; j <= n[1]; ++j)
+      for (int64_t i = 0; i <= n[0]; ++i) {
+        Vec3 p{lo.x + (hi.x - lo.x) * i / n[0], lo.y + (hi.y - lo.y) * j / n[1],
+               lo.z + (hi.z - lo.z) * k / n[2]};
+        bool air = true;
+        int32_t inside = -1;
+        for (size_t o = 0; o < scene.objects.size(); ++o) {
+          const double d = scene.objects[o].solid->signed_distance(p);
+          air = air && d > lattice_clearance(scene);
+          if (d < -lattice_clearance(scene) && inside < 0) inside = int32_t(o);
+        }
+        if (air && scene.graded_air) continue;  // GradedLattice places the air
+        if (!air && !(scene.interior_lattice && inside >= 0)) continue;
+        const bool boundary = i == 0 || j == 0 || k == 0 || i == n[0] || j == n[1] || k == n[2];
+        if (!boundary)  // keep the domain's faces flat so that its hull stays a box
+          p += 1e-3 * s * Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+        if (air)
+          points.push_back(p, points.size(), -1, kLatticePoint);
+        else
+          points.push_back(p, points.size(), inside, kInteriorLattice);  // moves with it
+      }
+}
 
 }  // namespace
 
@@ -53,34 +96,17 @@ PointSet sample_scene(const Scene& scene, const std::vector<uint8_t>& refined) {
     }
   }
 
-  // The air lattice over the domain, regular but for a seeded 1e-3 jitter (cospherical
-  // lattice points are a degenerate input for Delaunay).
-  const auto [lo, hi] = scene.domain_box();
-  const double s = scene.lattice_spacing * h;
-  std::array<int64_t, 3> n;
-  for (int i = 0; i < 3; ++i) n[i] = std::max<int64_t>(1, int64_t(std::ceil((hi[i] - lo[i]) / s)));
-  for (int64_t k = 0; k <= n[2]; ++k)
-    for (int64_t j = 0; j <= n[1]; ++j)
-      for (int64_t i = 0; i <= n[0]; ++i) {
-        Vec3 p{lo.x + (hi.x - lo.x) * i / n[0], lo.y + (hi.y - lo.y) * j / n[1],
-               lo.z + (hi.z - lo.z) * k / n[2]};
-        // Air: clear of every object. Interior (if asked): deep inside one, and its point.
-        bool air = true;
-        int32_t inside = -1;
-        for (size_t o = 0; o < scene.objects.size(); ++o) {
-          const double d = scene.objects[o].solid->signed_distance(p);
-          air = air && d > lattice_clearance(scene);
-          if (d < -lattice_clearance(scene) && inside < 0) inside = int32_t(o);
-        }
-        if (!air && !(scene.interior_lattice && inside >= 0)) continue;
-        const bool boundary = i == 0 || j == 0 || k == 0 || i == n[0] || j == n[1] || k == n[2];
-        if (!boundary)  // keep the domain's faces flat so that its hull stays a box
-          p += 1e-3 * s * Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-        if (air)
-          points.push_back(p, points.size(), -1, kLatticePoint);
-        else
-          points.push_back(p, points.size(), inside, kInteriorLattice);  // moves with it
-      }
+  const size_t object_points = points.size();
+  uniform_lattice(scene, rng, points);
+  if (scene.graded_air) {
+    const GradedLattice lattice(scene);
+    const std::vector<Vec3> near(points.positions.begin(),
+                                 points.positions.begin() + ptrdiff_t(object_points));
+    for (uint64_t key : lattice.wanted(near)) {
+      const Vec3 p = lattice.position(key);
+      if (clear_of_objects(scene, p)) points.push_back(p, points.size(), -1, kLatticePoint);
+    }
+  }
   return spatially_ordered(std::move(points));
 }
 

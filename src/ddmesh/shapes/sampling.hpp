@@ -14,9 +14,10 @@ namespace ddmesh {
 // apart along the edges), or, for the objects whose flag in `refined` (one per object) is set,
 // the vertices of a Delaunay refinement (delaunay_refinement.hpp); samples of
 // curved surfaces are moved along the normal by a seeded 1e-3 h, which breaks the
-// cosphericity that slows Delaunay down. Then a lattice of air points, spacing
-// scene.lattice_spacing * h, over scene.domain_box(), with the points closer than half a lattice
-// spacing to an object, or inside one, left out. The points come spatially_ordered; ids are
+// cosphericity that slows Delaunay down. Then the air lattice over scene.domain_box(): the
+// graded one that GradedLattice wants around the surface samples (air_lattice.hpp), or, with
+// "air": "uniform", a lattice of spacing scene.lattice_spacing * h; either way with the points
+// closer than half a lattice spacing to an object, or inside one, left out. The points come spatially_ordered; ids are
 // 0..#V-1 in that order; object is the index of the sampled object, -1 for lattice points.
 PointSet sample_scene(const Scene& scene, const std::vector<uint8_t>& refined);
 

@@ -1,0 +1,140 @@
+#include "ddmesh/shapes/air_lattice.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ddmesh/error.hpp"
+#include "ddmesh/random.hpp"
+
+namespace ddmesh {
+
+namespace {
+
+// The finest level's steps along each axis: as the uniform lattice's (sample_scene).
+std::array<int64_t, 3> finest_steps(const std::array<Vec3, 2>& box, double s) {
+  std::array<int64_t, 3> n;
+  for (int a = 0; a < 3; ++a)
+    n[a] = std::max<int64_t>(1, int64_t(std::ceil((box[1][a] - box[0][a]) / s)));
+  return n;
+}
+
+// The coarsest level: its spacing at most a quarter of the domain's longest side, so that the
+// far air still has a few points a side; at most 2^10 finest steps.
+int coarsest_level(const std::array<int64_t, 3>& n) {
+  const int64_t longest = std::max({n[0], n[1], n[2]});
+  int level = 0;
+  while (level < 10 && (int64_t(4) << (level + 1)) <= longest) ++level;
+  return level;
+}
+
+constexpr int64_t kMaxSteps = (int64_t(1) << 21) - 1;
+
+}  // namespace
+
+GradedLattice::GradedLattice(const Scene& scene) : seed_(mix64(scene.seed ^ 0xa1)) {
+  const auto box = scene.domain_box();
+  lo_ = box[0];
+  hi_ = box[1];
+  jitter_ = 1e-3 * scene.lattice_spacing * scene.spacing;
+  n_ = finest_steps(box, scene.lattice_spacing * scene.spacing);
+  for (int a = 0; a < 3; ++a) {
+    if (n_[a] > kMaxSteps)
+      throw InputError(scene.name + ": the domain is more than 2^21 air lattice spacings long");
+    step_[a] = (hi_[a] - lo_[a]) / double(n_[a]);
+  }
+  levels_ = coarsest_level(n_) + 1;
+}
+
+Vec3 GradedLattice::position(uint64_t key) const {
+  const int64_t i[3] = {int64_t(key & kMaxSteps), int64_t(key >> 21 & kMaxSteps),
+                        int64_t(key >> 42 & kMaxSteps)};
+  // As sample_scene places the uniform lattice's points: lo + (hi - lo) i / n.
+  Vec3 p;
+  bool face = false;
+  for (int a = 0; a < 3; ++a) {
+    p[a] = lo_[a] + (hi_[a] - lo_[a]) * double(i[a]) / double(n_[a]);
+    face = face || i[a] == 0 || i[a] == n_[a];
+  }
+  if (face) return p;
+  const uint64_t h = mix64(seed_ ^ key);
+  return p + jitter_ * Vec3{hash_uniform(h, 1, 0) * 2 - 1, hash_uniform(h, 2, 0) * 2 - 1,
+                            hash_uniform(h, 3, 0) * 2 - 1};
+}
+
+std::vector<int64_t> GradedLattice::coarsest_axis(int a) const {
+  std::vector<int64_t> out;
+  const int64_t n = n_[a], step = int64_t(1) << (levels_ - 1);
+  for (int64_t i = 0; i <= n; i += step) out.push_back(i);
+  if (out.back() != n) out.push_back(n);  // the far face, whether or not step divides n
+  return out;
+}
+
+std::vector<uint64_t> GradedLattice::wanted(const std::vector<Vec3>& object_points) const {
+  // The coarsest level everywhere, the domain's faces included.
+  std::vector<uint64_t> keys;
+  const int coarsest = levels_ - 1;
+  const std::vector<int64_t> xs = coarsest_axis(0), ys = coarsest_axis(1), zs = coarsest_axis(2);
+  for (int64_t k : zs)
+    for (int64_t j : ys)
+      for (int64_t i : xs) keys.push_back(pack(i, j, k));
+  // Each finer level: a point m (level-L coordinates) is wanted when m - c is in
+  // [-kAirBand, kAirBand + 1] on every axis for the level-L cell c of an object point, that is
+  // when m is in the cells dilated by that box, done one axis at a time on sorted cell keys
+  // (packed with an offset of 64, so that the cells just outside the domain stay positive);
+  // the points on the domain's faces are left to the coarsest level.
+  constexpr int64_t kOffset = 64;
+  std::vector<uint64_t> cells, dilated;
+  for (int level = 0; level < coarsest; ++level) {
+    cells.clear();
+    const double scale = 1.0 / double(int64_t(1) << level);
+    for (const Vec3& p : object_points) {
+      int64_t c[3];
+      bool near = true;
+      for (int a = 0; a < 3; ++a) {
+        const double t = std::floor((p[a] - lo_[a]) / step_[a] * scale);
+        near = near && t >= -(kAirBand + 1) && t <= double((n_[a] >> level) + kAirBand + 1);
+        c[a] = near ? int64_t(t) : 0;
+      }
+      if (near) cells.push_back(pack(c[0] + kOffset, c[1] + kOffset, c[2] + kOffset));
+    }
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    for (int a = 0; a < 3; ++a) {
+      dilated.clear();
+      const uint64_t unit = uint64_t(1) << (21 * a);
+      for (uint64_t c : cells)
+        for (int64_t d = -kAirBand; d <= kAirBand + 1; ++d) dilated.push_back(c + d * unit);
+      std::sort(dilated.begin(), dilated.end());
+      dilated.erase(std::unique(dilated.begin(), dilated.end()), dilated.end());
+      cells.swap(dilated);
+    }
+    for (uint64_t c : cells) {
+      int64_t i[3];
+      bool inner = true;
+      for (int a = 0; a < 3; ++a) {
+        i[a] = (int64_t(c >> (21 * a) & kMaxSteps) - kOffset) << level;
+        inner = inner && i[a] > 0 && i[a] < n_[a];
+      }
+      if (inner) keys.push_back(pack(i[0], i[1], i[2]));
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+double graded_lattice_points(const Scene& scene, double spacing) {
+  const double s = scene.lattice_spacing * spacing;
+  double area = 0;
+  for (const auto& o : scene.objects) area += o.solid->area();
+  const auto box = scene.domain_box();
+  const auto n = finest_steps(box, s);
+  const double coarse = s * double(int64_t(1) << coarsest_level(n));
+  double far = 1;
+  for (int a = 0; a < 3; ++a) far *= (box[1][a] - box[0][a]) / coarse + 1;
+  // The band outside a surface is about kAirBand + 1/2 finest spacings thick; each coarser
+  // level's band is twice as thick at an eighth of the density: 1/4 + 1/16 + ... = 1/3 more.
+  return 4.0 / 3.0 * area * (GradedLattice::kAirBand + 0.5) / (s * s) + far;
+}
+
+}  // namespace ddmesh
