@@ -161,10 +161,10 @@ std::vector<SurfaceEdge> surface_edges(const std::vector<MaterialSurface>& surfa
 }  // namespace
 
 ResampleStats Resampler::apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
-                               const PointLocator& locator, MovedPoints& moved) {
+                               const PointLocator& locator, MovedPoints& moved, int threads) {
   ResampleStats stats;
   if (s_.surface) resample_surface(frame, surfaces, moved, stats);
-  maintain_lattice(frame, locator, moved, stats);
+  maintain_lattice(frame, locator, moved, stats, threads);
   return stats;
 }
 
@@ -232,7 +232,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
 }
 
 void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator,
-                                 MovedPoints& moved, ResampleStats& stats) {
+                                 MovedPoints& moved, ResampleStats& stats, int threads) {
   if (!recorded_ && !graded_) {
     for (size_t v = 0; v < frame.points.size(); ++v)
       if (frame.points.flags[v] & kLatticePoint) lattice_home_.push_back(frame.points.positions[v]);
@@ -269,13 +269,18 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
       }
     }
   if (stats.lattice_removed) compact(moved, keep);
+  // The missing ones clear of the objects, put back where the frame has air there (labeled
+  // together: a locator may know most labels without locating, as `region` does).
+  std::vector<Vec3> candidates;
+  for (const Vec3& home : homes)
+    if (!present.contains(position_key(home)) && free(home)) candidates.push_back(home);
   LocateCounters counters;
-  for (const Vec3& home : homes) {
-    if (present.contains(position_key(home)) || !free(home)) continue;
-    const int32_t cell = locator.locate(home, -1, counters);
-    if (cell >= 0 && frame.mesh.labels[cell] != kAir) continue;  // still inside an object
-    moved.points.push_back(home, kNewId, -1, kLatticePoint);
-    moved.previous.push_back(home);
+  const std::vector<Label> labels =
+      locator.label_all(candidates, {}, frame.mesh.labels, threads, counters);
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (labels[k] != kAir) continue;  // still inside an object
+    moved.points.push_back(candidates[k], kNewId, -1, kLatticePoint);
+    moved.previous.push_back(candidates[k]);
     ++stats.lattice_restored;
   }
 }

@@ -46,8 +46,9 @@ class Resampler {
             std::optional<GradedLattice> graded = std::nullopt)
       : s_(settings), h_(spacing), clearance_(clearance), graded_(std::move(graded)) {}
 
+  // `threads` label the lattice points to put back (the result does not depend on them).
   ResampleStats apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
-                      const PointLocator& locator, MovedPoints& moved);
+                      const PointLocator& locator, MovedPoints& moved, int threads = 1);
 
   // Frame 0's air lattice, as recorded (for checkpoints), and putting it back on resume.
   const std::vector<Vec3>& lattice_home() const { return lattice_home_; }
@@ -60,7 +61,7 @@ class Resampler {
   void resample_surface(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
                         MovedPoints& moved, ResampleStats& stats) const;
   void maintain_lattice(const Frame& frame, const PointLocator& locator, MovedPoints& moved,
-                        ResampleStats& stats);
+                        ResampleStats& stats, int threads);
 
   ResampleSettings s_;
   double h_, clearance_;

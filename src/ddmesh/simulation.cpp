@@ -372,7 +372,8 @@ NextFrame Simulation::finish_motion(MovedPoints moved, StepTimings timings) {
   check_moved(moved);
   check_step(moved);
   NextFrame next;
-  if (resampler_) next.metrics.resample = resampler_->apply(frame_, surfaces_, *locator_, moved);
+  if (resampler_)
+    next.metrics.resample = resampler_->apply(frame_, surfaces_, *locator_, moved, threads_);
   for (uint64_t& id : moved.points.ids)
     if (id == kNewId) id = next_id_++;
   next.frame.points = std::move(moved.points);
