@@ -256,6 +256,9 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
       "remesh", "remesh consecutive frames: serial and parallel rebuilds, local update");
   for (auto* cmd : {bench_relabel, bench_frame, bench_remesh}) {
     cmd->add_option("--scene", bench.scene, "scene file or built-in name (torus, cube, ...)");
+    cmd->add_option("--air", bench.air,
+                    "the scene's air lattice instead of its own: uniform (the thesis') or graded")
+        ->check(CLI::IsMember({"uniform", "graded"}));
     cmd->add_option("--cells", bench.cells, "target cell count (the spacing is scaled)")
         ->check(CLI::Range(100.0, 2e8));
     cmd->add_option("--threads", bench.threads, "thread counts, e.g. 1,2")

@@ -40,12 +40,13 @@ double median(std::vector<double> v) {
 // many frames to meet): a step of more than 0.75 lattice spacings is refused (max_step). A
 // collision's velocities and a rigid motion's rotation and translation a frame are scaled
 // by the spacing's ratio, a velocity field's time a frame too; jitter and weathering rates
-// are in units of h already.
-Scene scaled_scene(const std::string& name, double cells) {
+// are in units of h already. With `air` ("": the scene's), that air lattice.
+Scene scaled_scene(const std::string& name, double cells, const std::string& air) {
   const Scene scene = load_scene(name);
   nlohmann::json json = scene.source;
   json.erase("spacing");
   json["target_cells"] = cells;
+  if (!air.empty()) json["air"] = air;
   Scene scaled = parse_scene(json, name);
   const double ratio = scaled.spacing / scene.spacing;
   if (!json.contains("motion") || ratio == 1) return scaled;
@@ -166,9 +167,10 @@ nlohmann::json locator_row(const std::string& name, int t, const RelabelWork& w,
 }  // namespace
 
 int bench_relabel(const BenchOptions& o) {
-  const Scene scene = scaled_scene(o.scene, o.cells);
-  std::printf("scene %s, spacing %.5g: frame 0 and %d warm-up frame%s...\n", scene.name.c_str(),
-              scene.spacing, o.warmup, o.warmup == 1 ? "" : "s");
+  const Scene scene = scaled_scene(o.scene, o.cells, o.air);
+  std::printf("scene %s, %s air, spacing %.5g: frame 0 and %d warm-up frame%s...\n",
+              scene.name.c_str(), scene.graded_air ? "graded" : "uniform", scene.spacing, o.warmup,
+              o.warmup == 1 ? "" : "s");
   std::fflush(stdout);
   // Frame 0's samples lie on the surfaces, an atypical start: the measured step is the one
   // after `warmup` frames of the cgal pipeline, with the scene's resampling as `ddmesh run`.
@@ -229,6 +231,7 @@ int bench_relabel(const BenchOptions& o) {
   std::printf("\ncgal build_s: the extra remesh time the Delaunay hierarchy costs (%.3f s).\n",
               hierarchy_extra);
   nlohmann::json out = {{"scene", scene.name},
+                        {"air", scene.graded_air ? "graded" : "uniform"},
                         {"warmup_frames", o.warmup},
                         {"spacing", scene.spacing},
                         {"cells", old.mesh.size()},
@@ -245,14 +248,14 @@ int bench_relabel(const BenchOptions& o) {
 }
 
 int bench_frame(const BenchOptions& o) {
-  const Scene scene = scaled_scene(o.scene, o.cells);
+  const Scene scene = scaled_scene(o.scene, o.cells, o.air);
   std::vector<std::string> names = o.locators;
   if (names.empty()) names = {"cgal", "grid", "grid+", "walk", "region"};
   names.erase(std::remove(names.begin(), names.end(), "cgal"), names.end());
   names.insert(names.begin(), "cgal");  // the pipeline every ratio is quoted against
   nlohmann::json results = nlohmann::json::array();
-  std::printf("scene %s, spacing %.5g, %d frames a run, median per frame\n", scene.name.c_str(),
-              scene.spacing, o.frames);
+  std::printf("scene %s, %s air, spacing %.5g, %d frames a run, median per frame\n",
+              scene.name.c_str(), scene.graded_air ? "graded" : "uniform", scene.spacing, o.frames);
   std::printf("%-7s %7s %8s %8s %8s %8s %8s %8s %8s %9s\n", "locator", "threads", "motion",
               "remesh", "build", "relabel", "repair", "surface", "frame_s", "relabel%");
   for (int t : o.threads) {
@@ -296,6 +299,7 @@ int bench_frame(const BenchOptions& o) {
   std::printf("peak RSS %.0f MiB: %.0f bytes per cell (old and new frame together)\n",
               peak / (1 << 20), max_cells ? peak / double(max_cells) : 0.0);
   write_json(o.json, {{"scene", scene.name},
+                      {"air", scene.graded_air ? "graded" : "uniform"},
                       {"spacing", scene.spacing},
                       {"frames", o.frames},
                       {"peak_rss_bytes", peak},
@@ -354,13 +358,14 @@ RemeshTimes time_remesh(const Frame& old, const NextFrame& next, const PointLoca
 }  // namespace
 
 int bench_remesh(const BenchOptions& o) {
-  const Scene scene = scaled_scene(o.scene, o.cells);
+  const Scene scene = scaled_scene(o.scene, o.cells, o.air);
   SimulationSettings settings;
   settings.threads = 2;
   Simulation sim(scene, o.scene, settings);
   auto locator = make_locator("region");
-  std::printf("scene %s, spacing %.5g: %d consecutive frames, medians of %d runs\n",
-              scene.name.c_str(), scene.spacing, o.frames, o.repeat);
+  std::printf("scene %s, %s air, spacing %.5g: %d consecutive frames, medians of %d runs\n",
+              scene.name.c_str(), scene.graded_air ? "graded" : "uniform", scene.spacing, o.frames,
+              o.repeat);
   std::printf("%5s %9s %9s %9s", "frame", "points", "cells", "serial_s");
   for (int t : o.threads) std::printf("   par%d_s  x", t);
   std::printf(" %9s %7s %7s %6s %6s %27s %s\n", "local_s", "x", "kept", "dead%", "rounds",
@@ -411,7 +416,10 @@ int bench_remesh(const BenchOptions& o) {
     sim.repair(next);
     sim.advance(std::move(next));
   }
-  write_json(o.json, {{"scene", scene.name}, {"spacing", scene.spacing}, {"results", results}});
+  write_json(o.json, {{"scene", scene.name},
+                      {"air", scene.graded_air ? "graded" : "uniform"},
+                      {"spacing", scene.spacing},
+                      {"results", results}});
   return 0;
 }
 

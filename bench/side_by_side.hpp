@@ -16,6 +16,8 @@ struct BenchOptions {
   int frames = 3;                     // bench frame, bench remesh: frames to run
   int warmup = 2;                     // bench relabel: frames run before the measured one
   double grid_density = 0;            // the grids' rho; 0: each grid's default
+  std::string air;                    // "uniform" (the thesis' lattice) or "graded"; empty: the
+                                      // scene's
 };
 
 // Relabels the same new frame with every locator, R times each, and reports build, query
