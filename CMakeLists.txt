@@ -43,6 +43,14 @@ add_custom_command(
   DEPENDS ${DDMESH_SCENE_FILES} ${PROJECT_SOURCE_DIR}/cmake/builtin_scenes.cmake
   COMMENT "Embedding the built-in scenes")
 
+# The version of this build (src/ddmesh/version.hpp), its commit read at every build.
+set(DDMESH_VERSION_CPP ${PROJECT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(ddmesh_version_file
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${DDMESH_VERSION_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${DDMESH_VERSION_CPP}
+  COMMENT "Reading the version and commit")
+
 # The library in layers, each a static library over the one below it; CGAL, TBB, OpenMP and
 # libpng are private to the layers whose files use them (no public header includes them).
 function(ddmesh_layer name)
@@ -66,7 +74,9 @@ ddmesh_layer(ddmesh_core
   src/ddmesh/surface/curvature.cpp
   src/ddmesh/surface/extraction.cpp
   src/ddmesh/surface/fans.cpp
-  src/ddmesh/surface/statistics.cpp)
+  src/ddmesh/surface/statistics.cpp
+  ${DDMESH_VERSION_CPP})
+add_dependencies(ddmesh_core ddmesh_version_file)
 target_link_libraries(ddmesh_core PUBLIC nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PNG::PNG)
 
 # The remesh: CGAL's Delaunay triangulation (full, parallel, or updated where it changed), the
@@ -125,7 +135,6 @@ ddmesh_layer(ddmesh_run
   src/ddmesh/run/frame_writers.cpp
   src/ddmesh/run/output_folder.cpp
   src/ddmesh/run/run.cpp)
-target_compile_definitions(ddmesh_run PRIVATE DDMESH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ddmesh_run PUBLIC ddmesh_frame)
 
 # All of it, for programs that use the library.

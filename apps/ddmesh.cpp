@@ -21,6 +21,7 @@
 #include "ddmesh/run/run.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
+#include "ddmesh/version.hpp"
 #include "fidelity.hpp"
 #include "inside_test.hpp"
 #include "side_by_side.hpp"
@@ -331,6 +332,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
 int main(int argc, char** argv) {
   ddmesh::keep_freed_memory_for_reuse();
   CLI::App app{"ddmesh: deformable objects as labeled Delaunay tetrahedral meshes"};
+  app.set_version_flag("--version", std::string("ddmesh ") + ddmesh::version());
   app.require_subcommand(1);
 
   RunArgs args;
@@ -380,6 +382,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

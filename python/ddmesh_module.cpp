@@ -21,6 +21,7 @@
 #include "ddmesh/run/frame_writers.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/simulation.hpp"
+#include "ddmesh/version.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -452,6 +453,7 @@ next step).
 Threads: the C++ stages run with the GIL released; a Python motion is called once per frame,
 on the thread that called step(), with the GIL held. While a step runs, other threads that
 read or step the same Simulation get a RuntimeError.)";
+  m.attr("__version__") = ddmesh::version();  // as `ddmesh --version` prints it, after "ddmesh "
 
   py::register_exception<ddmesh::InputError>(m, "InputError", PyExc_ValueError);
   m.attr("_motion_factories") = py::dict();

@@ -721,6 +721,22 @@ void expect_same_frames(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
+// `ddmesh --version` prints the version that run.json records, with the commit in a git
+// checkout, and exits 0.
+TEST(Cli, VersionIsPrintedAndRecordedInRunJson) {
+  const Result v = run("--version");
+  ASSERT_EQ(v.code, 0) << v.output;
+  const fs::path d = temp_dir("version");
+  write(d / "scene.json", kGoodScene);
+  ASSERT_EQ(
+      run("run " + (d / "scene.json").string() + " --quiet --out " + (d / "out").string()).code, 0);
+  const std::string recorded =
+      nlohmann::json::parse(std::ifstream(d / "out" / "run.json")).at("ddmesh_version");
+  EXPECT_EQ(v.output, "ddmesh " + recorded + "\n");
+  if (fs::exists(fs::path(DDMESH_SOURCE_DIR) / ".git"))
+    EXPECT_NE(recorded.find(" (commit "), std::string::npos) << recorded;
+}
+
 TEST(Cli, AFolderHoldingARunIsRefusedUnlessForced) {
   const fs::path d = temp_dir("force");
   write(d / "scene.json", kGoodScene);

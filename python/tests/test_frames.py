@@ -1,11 +1,12 @@
 # A simulation stepped from Python gives the command line's frames, and its arrays are copies.
 import json
+import subprocess
 
 import numpy as np
 import pytest
 
 import ddmesh
-from conftest import read_vtu, run_cli, small_cube
+from conftest import DDMESH_EXE, SOURCE_DIR, read_vtu, run_cli, small_cube
 
 
 @pytest.mark.parametrize("threads", [1, 2])
@@ -117,3 +118,13 @@ def test_to_meshio_has_the_vtu_arrays(tmp_path):
     np.testing.assert_array_equal(mesh.point_data["id"], sim.frame.ids)
     meshio.write(tmp_path / "f.vtu", mesh)
     assert len(meshio.read(tmp_path / "f.vtu").points) == len(sim.frame.points)
+
+
+def test_the_version_is_the_command_lines():
+    """ddmesh.__version__ is what `ddmesh --version` prints after "ddmesh ", with the commit
+    when the source is a git checkout."""
+    r = subprocess.run([DDMESH_EXE, "--version"], capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "ddmesh " + ddmesh.__version__
+    assert ddmesh.__version__.split(" ")[0].count(".") == 2
+    if (SOURCE_DIR / ".git").exists():
+        assert " (commit " in ddmesh.__version__

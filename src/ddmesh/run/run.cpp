@@ -10,10 +10,7 @@
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/run/diagnosis.hpp"
 #include "ddmesh/run/output_folder.hpp"
-
-#ifndef DDMESH_VERSION
-#define DDMESH_VERSION "unknown"
-#endif
+#include "ddmesh/version.hpp"
 
 namespace ddmesh {
 
@@ -112,7 +109,7 @@ void Run::start(const std::string& origin) {
                                  {"vtu", o_.formats.vtu},
                                  {"png", o_.formats.png}})
     if (on) formats.push_back(name);
-  run_ = {{"ddmesh_version", DDMESH_VERSION},
+  run_ = {{"ddmesh_version", version()},
           {"scene", scene_.source},
           {"scene_origin", origin},
           {"settings",
