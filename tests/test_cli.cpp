@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
 #include "test_support.hpp"
 
@@ -774,6 +775,27 @@ TEST(Cli, AKilledRunResumesToTheSameFrames) {
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(stopped / "run.json"))["status"], "interrupted");
   ASSERT_EQ(test_support::run_command(base + stopped.string() + " --resume").code, 0);
   expect_same_frames(d / "whole", stopped);
+}
+
+// A resume removes the temporaries a killed run's writes left (NAME.tmp.PID), and nothing else.
+TEST(Cli, AResumeRemovesTheTemporariesOfAKilledRunsWrites) {
+  EXPECT_TRUE(ddmesh::is_atomic_temporary("frame_00003.ply.tmp.4242"));
+  EXPECT_FALSE(ddmesh::is_atomic_temporary("frame_00003.ply"));
+  EXPECT_FALSE(ddmesh::is_atomic_temporary("notes.tmp.txt"));
+  EXPECT_FALSE(ddmesh::is_atomic_temporary("frame.tmp."));
+  const fs::path d = temp_dir("stale_temporaries");
+  write(d / "scene.json", kGoodScene);
+  const std::string args = "run " + (d / "scene.json").string() +
+                           " --quiet --checkpoint-every 1 --out " + (d / "out").string();
+  ASSERT_EQ(run(args).code, 0);
+  write(d / "out" / "frames" / "frame_00002.ply.tmp.4242", "half a frame");
+  write(d / "out" / "run.json.tmp.17", "{");
+  write(d / "out" / "frames" / "mine.txt", "a user's file");
+  const Result r = run(args + " --resume");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out" / "frames" / "frame_00002.ply.tmp.4242"));
+  EXPECT_FALSE(fs::exists(d / "out" / "run.json.tmp.17"));
+  EXPECT_TRUE(fs::exists(d / "out" / "frames" / "mine.txt"));
 }
 
 TEST(Cli, ACorruptOrForeignCheckpointIsRefused) {

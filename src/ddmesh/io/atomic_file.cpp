@@ -56,4 +56,12 @@ void append_line(const std::string& path, std::string_view line) {
   }
 }
 
+bool is_atomic_temporary(std::string_view filename) {
+  const size_t at = filename.rfind(".tmp.");
+  if (at == std::string_view::npos || at == 0 || at + 5 == filename.size()) return false;
+  for (char c : filename.substr(at + 5))
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
 }  // namespace ddmesh

@@ -11,6 +11,10 @@ namespace ddmesh {
 // disk, a folder that went away), leaving no temporary behind.
 void write_file_atomic(const std::string& path, std::string_view content);
 
+// Whether a file name is that of write_file_atomic's temporary ("NAME.tmp.PID"): one that a
+// killed process leaves behind.
+bool is_atomic_temporary(std::string_view filename);
+
 // Appends one line (a '\n' is added) to `path`, checking the write; a failed write is
 // cut off again, so the file keeps whole lines only.
 void append_line(const std::string& path, std::string_view line);

@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "ddmesh/error.hpp"
+#include "ddmesh/io/atomic_file.hpp"
 
 namespace ddmesh {
 
@@ -51,6 +53,18 @@ void check_resumable(const fs::path& dir) {
   if (!fs::exists(dir / kCheckpointFile, ec))
     throw InputError((dir / kCheckpointFile).string() +
                      ": no checkpoint to resume from; run again with --force");
+}
+
+void remove_interrupted_writes(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::path& folder : {dir, dir / "frames", dir / "png"}) {
+    if (!fs::is_directory(folder, ec)) continue;
+    std::vector<fs::path> stale;
+    for (const auto& e : fs::directory_iterator(folder, ec))
+      if (e.is_regular_file(ec) && is_atomic_temporary(e.path().filename().string()))
+        stale.push_back(e.path());
+    for (const fs::path& p : stale) fs::remove(p, ec);
+  }
 }
 
 }  // namespace ddmesh

@@ -17,6 +17,10 @@ void prepare_output_folder(const std::filesystem::path& dir, bool force);
 // Throws InputError unless `dir` holds a ddmesh run with a checkpoint to resume from.
 void check_resumable(const std::filesystem::path& dir);
 
+// Removes the temporaries of writes that a killed run left in `dir`, frames/ and png/
+// (is_atomic_temporary), before a resume writes there again.
+void remove_interrupted_writes(const std::filesystem::path& dir);
+
 // The whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 

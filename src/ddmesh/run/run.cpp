@@ -137,6 +137,7 @@ void Run::resume(const std::string& origin) {
   if (c.frame > frames_)
     throw InputError(path.string() + ": is of frame " + std::to_string(c.frame) +
                      ", after this run's last frame " + std::to_string(frames_));
+  remove_interrupted_writes(dir_);
   try {
     run_ = nlohmann::json::parse(read_text_file(dir_ / "run.json"));
   } catch (const nlohmann::json::exception& e) {
