@@ -17,8 +17,9 @@ namespace ddmesh {
 // cosphericity that slows Delaunay down. Then the air lattice over scene.domain_box(): the
 // graded one that GradedLattice wants around the surface samples (air_lattice.hpp), or, with
 // "air": "uniform", a lattice of spacing scene.lattice_spacing * h; either way with the points
-// closer than half a lattice spacing to an object, or inside one, left out. The points come spatially_ordered; ids are
-// 0..#V-1 in that order; object is the index of the sampled object, -1 for lattice points.
+// closer than half a lattice spacing to an object, or inside one, left out. The points come
+// spatially_ordered; ids are 0..#V-1 in that order; object is the index of the sampled object, -1
+// for lattice points.
 PointSet sample_scene(const Scene& scene, const std::vector<uint8_t>& refined);
 
 // The points in Morton (Z-curve) order over their bounding box, ids renumbered 0..#V-1: points
