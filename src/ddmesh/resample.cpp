@@ -244,7 +244,7 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
   for (size_t i = 0; i < p.size(); ++i)
     if (!(p.flags[i] & kLatticePoint)) {
       objects.insert(p.positions[i]), object_points.push_back(p.positions[i]);
-      if (!(p.flags[i] & kAnyLattice)) surface_points.push_back(p.positions[i]);
+      if (graded_ && !(p.flags[i] & kAnyLattice)) surface_points.push_back(p.positions[i]);
     }
   const NearMask near(object_points, clearance_);
   const auto free = [&](Vec3 q) { return !near.maybe_near(q) || objects.free(q); };

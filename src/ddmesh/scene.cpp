@@ -144,6 +144,23 @@ SceneObject parse_object(const JsonReader& obj, const std::string& base_dir) {
   return out;
 }
 
+// The "domain" box, min below max on every axis, that no object lies entirely outside.
+std::array<Vec3, 2> parse_domain(const JsonReader& d, const std::vector<SceneObject>& objects,
+                                 const std::string& origin) {
+  d.only_keys({"min", "max"});
+  const Vec3 lo = d.vec3("min", {}), hi = d.vec3("max", {});
+  if (!d.has("min") || !d.has("max")) d.fail(d.has("min") ? "max" : "min", "missing");
+  if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+    d.fail("max", "must be greater than min on every axis");
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const auto [a, b] = objects[i].solid->bounding_box();
+    if (a.x > hi.x || a.y > hi.y || a.z > hi.z || b.x < lo.x || b.y < lo.y || b.z < lo.z)
+      throw InputError(origin + ": objects[" + std::to_string(i) +
+                       "]: lies entirely outside the domain");
+  }
+  return {lo, hi};
+}
+
 // About how many air lattice points the scene has at spacing h.
 double lattice_points(const Scene& s, double h) {
   if (s.graded_air) return graded_lattice_points(s, h);
@@ -243,21 +260,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   for (size_t i = 0; i < objects.size(); ++i)
     s.objects.push_back(parse_object(
         JsonReader(objects[i], origin + ": objects[" + std::to_string(i) + "]"), base_dir));
-  if (r.has("domain")) {
-    const JsonReader d = r.child("domain");
-    d.only_keys({"min", "max"});
-    const Vec3 lo = d.vec3("min", {}), hi = d.vec3("max", {});
-    if (!d.has("min") || !d.has("max")) d.fail(d.has("min") ? "max" : "min", "missing");
-    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
-      d.fail("max", "must be greater than min on every axis");
-    s.domain = std::array<Vec3, 2>{lo, hi};
-    for (size_t i = 0; i < s.objects.size(); ++i) {
-      const auto [a, b] = s.objects[i].solid->bounding_box();
-      if (a.x > hi.x || a.y > hi.y || a.z > hi.z || b.x < lo.x || b.y < lo.y || b.z < lo.z)
-        throw InputError(origin + ": objects[" + std::to_string(i) +
-                         "]: lies entirely outside the domain");
-    }
-  }
+  if (r.has("domain")) s.domain = parse_domain(r.child("domain"), s.objects, origin);
   if (r.has("target_cells")) {
     const double cells = r.positive("target_cells");
     if (cells < 100 || cells > 2e9) r.fail("target_cells", "must be in [100, 2e9]");
