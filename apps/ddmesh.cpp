@@ -206,7 +206,9 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
       ->add_option("--frames", a.run.frames, "frames after the initial one (default: the scene's)")
       ->check(CLI::Range(0, 1000000));
   run_cmd->add_option("--out", a.run.out_dir, "output folder (default: out/<scene name>)");
-  run_cmd->add_option("--threads", a.run.simulation.threads, "threads of every parallel step")
+  run_cmd
+      ->add_option("--threads", a.run.simulation.threads,
+                   "threads of every parallel step (default 1)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_option("--locator", a.run.simulation.locator, "point locator for relabeling")
       ->check(CLI::IsMember(ddmesh::locator_names()));
@@ -234,7 +236,8 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
                    "frames between checkpoints, 0 for none (default: the scene's, 10)")
       ->check(CLI::Range(0, 1000000));
   run_cmd->add_flag("--force", a.run.force, "overwrite a folder that holds a previous run");
-  run_cmd->add_flag("--resume", a.run.resume, "go on from the folder's last checkpoint");
+  run_cmd->add_flag("--resume", a.run.resume,
+                    "go on from the folder's last checkpoint, with the run's settings");
 
   return run_cmd;
 }
@@ -336,7 +339,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RunArgs args;
-  add_run_command(app, args);
+  CLI::App* run_cmd = add_run_command(app, args);
 
   app.add_subcommand("scenes", "list the built-in scenes");
   std::string movie_dir;
@@ -411,8 +414,16 @@ int main(int argc, char** argv) {
     ddmesh::FrameFormats& formats = args.run.formats;
     formats.ply = chosen("ply"), formats.obj = chosen("obj");
     formats.vtu = chosen("vtu"), formats.png = chosen("png");
-    if (formats.cutaway && !formats.png)
-      throw ddmesh::InputError("--cutaway draws PNG pictures: add png to --format");
+    for (const auto& [key, option] : {std::pair{"frames", "--frames"},
+                                      {"threads", "--threads"},
+                                      {"locator", "--locator"},
+                                      {"grid_density", "--grid-density"},
+                                      {"remesh", "--remesh"},
+                                      {"formats", "--format"},
+                                      {"every", "--every"},
+                                      {"checkpoint_every", "--checkpoint-every"},
+                                      {"cutaway", "--cutaway"}})
+      if (run_cmd->count(option)) args.run.given.insert(key);
     return run_scene(args.scene, args.run, args.quiet);
   } catch (const ddmesh::InputError& e) {
     std::fprintf(stderr, "ddmesh: error: %s\n", e.what());

@@ -773,8 +773,50 @@ TEST(Cli, AKilledRunResumesToTheSameFrames) {
   const Result t = signal_run(base + stopped.string(), stopped, 5, "TERM");
   ASSERT_NE(t.output.find("status 143"), std::string::npos) << t.output;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(stopped / "run.json"))["status"], "interrupted");
+  const Result other = test_support::run_command(base + stopped.string() + " --resume --every 2");
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.output.find("made with --every 1, not 2"), std::string::npos) << other.output;
   ASSERT_EQ(test_support::run_command(base + stopped.string() + " --resume").code, 0);
   expect_same_frames(d / "whole", stopped);
+}
+
+// A resume takes the run's settings from its run.json. A run of 4 frames (PLY and OBJ every
+// 2nd frame, the cgal locator) extended by `--resume --frames 6` alone equals a run of 6
+// frames made in one go: a run that reached its last frame checkpoints it. An option given
+// again that differs is refused, naming both values, and writes nothing.
+TEST(Cli, AResumedRunKeepsItsSettings) {
+  const fs::path d = temp_dir("resume_settings");
+  write(d / "scene.json", kGoodScene);
+  const std::string scene = "run " + (d / "scene.json").string() + " --quiet ";
+  const std::string options = " --format ply,obj --every 2 --locator cgal --checkpoint-every 3";
+  ASSERT_EQ(run(scene + options + " --frames 6 --out " + (d / "whole").string()).code, 0);
+  const std::string part = " --out " + (d / "part").string();
+  ASSERT_EQ(run(scene + options + " --frames 4" + part).code, 0);
+  Result r = run(scene + "--resume" + part);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("complete at frame 4; --frames N, more than 4, extends it"),
+            std::string::npos)
+      << r.output;
+  r = run(scene + "--resume --frames 6 --locator region" + part);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("made with --locator cgal, not region"), std::string::npos) << r.output;
+  r = run(scene + "--resume --frames 6 --format ply" + part);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("made with --format ply,obj, not ply"), std::string::npos) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(d / "part" / "frames"), {}), 6);  // 0, 2, 4
+  r = run(scene + "--resume --frames 6 --threads 2 --locator cgal" + part);
+  ASSERT_EQ(r.code, 0) << r.output;
+  size_t same = 0;
+  for (const auto& e : fs::directory_iterator(d / "whole" / "frames"))
+    same += file_bytes(e.path()) == file_bytes(d / "part" / "frames" / e.path().filename());
+  EXPECT_EQ(same, 8u);  // frames 0, 2, 4 and 6, PLY and OBJ
+  EXPECT_EQ(std::distance(fs::directory_iterator(d / "part" / "frames"), {}), 8);
+  const auto j = nlohmann::json::parse(std::ifstream(d / "part" / "run.json"));
+  EXPECT_EQ(j["resumed_from_frame"], 4);
+  EXPECT_EQ(j["settings"]["frames"], 6);
+  EXPECT_EQ(j["settings"]["threads"], 2);
+  EXPECT_EQ(j["settings"]["locator"], "cgal");
+  EXPECT_EQ(metrics_of(d / "part").size(), 7u);
 }
 
 // A resume removes the temporaries a killed run's writes left (NAME.tmp.PID), and nothing else.
@@ -791,7 +833,7 @@ TEST(Cli, AResumeRemovesTheTemporariesOfAKilledRunsWrites) {
   write(d / "out" / "frames" / "frame_00002.ply.tmp.4242", "half a frame");
   write(d / "out" / "run.json.tmp.17", "{");
   write(d / "out" / "frames" / "mine.txt", "a user's file");
-  const Result r = run(args + " --resume");
+  const Result r = run(args + " --resume --frames 3");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_FALSE(fs::exists(d / "out" / "frames" / "frame_00002.ply.tmp.4242"));
   EXPECT_FALSE(fs::exists(d / "out" / "run.json.tmp.17"));

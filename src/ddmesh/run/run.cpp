@@ -26,6 +26,76 @@ std::vector<double> totals_of(const StepTimings& t, double seconds) {
   return v;
 }
 
+// A value of run.json's settings as the command line writes it: ply,obj for an array.
+std::string shown(const nlohmann::json& j) {
+  if (j.is_string()) return j.get<std::string>();
+  if (!j.is_array()) return j.dump();
+  std::string s;
+  for (const auto& e : j) s += (s.empty() ? "" : ",") + shown(e);
+  return s;
+}
+
+// The options of a resumed run (RunOptions::given) from the settings of DIR/run.json.
+RunOptions resumed_options(RunOptions o, const fs::path& dir) {
+  check_resumable(dir);
+  const std::string path = (dir / "run.json").string();
+  nlohmann::json settings;
+  try {
+    settings = nlohmann::json::parse(read_text_file(path)).at("settings");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not the run.json of a ddmesh run (" + e.what() + ")");
+  }
+  FrameFormats& f = o.formats;
+  const auto names = [](const FrameFormats& g) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& [name, on] :
+         {std::pair{"ply", g.ply}, {"obj", g.obj}, {"vtu", g.vtu}, {"png", g.png}})
+      if (on) a.push_back(name);
+    return a;
+  };
+  nlohmann::json formats = names(f);
+  const RunOptions unset;
+  // Each setting: the run's where not given; refused where given and different.
+  auto keep = [&](const char* key, const char* option, auto& value, const auto& default_value) {
+    using T = std::decay_t<decltype(value)>;
+    try {
+      const nlohmann::json& theirs = settings.at(key);
+      if (!o.given.count(key) && nlohmann::json(value) == nlohmann::json(default_value)) {
+        value = theirs.get<T>();
+      } else if (nlohmann::json(value) != theirs && std::string(key) != "frames" &&
+                 std::string(key) != "threads") {
+        throw InputError(dir.string() + ": this run was made with " + option + " " + shown(theirs) +
+                         ", not " + shown(nlohmann::json(value)) +
+                         "; a resumed run keeps its settings (leave " + option +
+                         " out, or start a new run with --force)");
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(path + ": settings." + key + " is missing or not valid (" + e.what() + ")");
+    }
+  };
+  keep("frames", "--frames", o.frames, unset.frames);
+  keep("threads", "--threads", o.simulation.threads, unset.simulation.threads);
+  keep("locator", "--locator", o.simulation.locator, unset.simulation.locator);
+  keep("grid_density", "--grid-density", o.simulation.grid_density, unset.simulation.grid_density);
+  keep("remesh", "--remesh", o.simulation.remesh, unset.simulation.remesh);
+  keep("every", "--every", o.every, unset.every);
+  keep("checkpoint_every", "--checkpoint-every", o.checkpoint_every, unset.checkpoint_every);
+  keep("cutaway", "--cutaway", f.cutaway, unset.formats.cutaway);
+  keep("formats", "--format", formats, names(unset.formats));
+  f.ply = f.obj = f.vtu = f.png = false;
+  for (const auto& name : formats) {
+    const std::string n = name.is_string() ? name.get<std::string>() : "";
+    bool* on = n == "ply"   ? &f.ply
+               : n == "obj" ? &f.obj
+               : n == "vtu" ? &f.vtu
+               : n == "png" ? &f.png
+                            : nullptr;
+    if (!on) throw InputError(path + ": settings.formats holds " + name.dump() + ", not a format");
+    *on = true;
+  }
+  return o;
+}
+
 // One run in progress: its simulation, folder, run.json and totals.
 class Run {
  public:
@@ -129,7 +199,6 @@ void Run::start(const std::string& origin) {
 }
 
 void Run::resume(const std::string& origin) {
-  check_resumable(dir_);
   const fs::path path = dir_ / kCheckpointFile;
   Checkpoint c = decode_checkpoint(read_text_file(path), path.string());
   if (c.scene_hash != fingerprint_)
@@ -137,12 +206,11 @@ void Run::resume(const std::string& origin) {
   if (c.frame > frames_)
     throw InputError(path.string() + ": is of frame " + std::to_string(c.frame) +
                      ", after this run's last frame " + std::to_string(frames_));
+  run_ = nlohmann::json::parse(read_text_file(dir_ / "run.json"));  // read by resumed_options
+  if (c.frame == frames_ && run_.value("status", "") == "complete")
+    throw InputError(dir_.string() + ": this run is complete at frame " + std::to_string(c.frame) +
+                     "; --frames N, more than " + std::to_string(c.frame) + ", extends it");
   remove_interrupted_writes(dir_);
-  try {
-    run_ = nlohmann::json::parse(read_text_file(dir_ / "run.json"));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError((dir_ / "run.json").string() + ": not valid JSON: " + e.what());
-  }
   if (c.totals.size() == StepTimings::kStages.size() + 1) {
     for (size_t i = 0; i < StepTimings::kStages.size(); ++i)
       sum_.*StepTimings::kStages[i].second = c.totals[i];
@@ -160,6 +228,7 @@ void Run::resume(const std::string& origin) {
   write_file_atomic((dir_ / "metrics.jsonl").string(), kept);
   run_["status"] = "running";
   run_["settings"]["frames"] = frames_;
+  run_["settings"]["threads"] = o_.simulation.threads;  // the frames do not depend on them
   run_["resumed_from_frame"] = sim_->index();
   std::vector<std::pair<int, std::string>> series;  // the VTU frames already written
   for (int f = 0; f <= sim_->index(); ++f) {
@@ -229,6 +298,7 @@ void Run::write_checkpoint() {
 }
 
 void Run::complete() {
+  if (checkpoint_every_ > 0) write_checkpoint();  // so that the run can be extended
   const double steps = sum_.motion + sum_.remesh + sum_.locator_build + sum_.relabel;
   const double relabel_step = sum_.locator_build + sum_.relabel;  // the thesis' relabel step
   run_["status"] = "complete";
@@ -248,6 +318,13 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
   if (options.simulation.threads < 1) throw InputError("--threads must be at least 1");
   if (options.every < 1) throw InputError("--every must be at least 1");
   if (options.force && options.resume) throw InputError("--force and --resume: choose one");
+  if (options.resume) {
+    const fs::path dir =
+        options.out_dir.empty() ? fs::path("out") / scene.name : fs::path(options.out_dir);
+    options = resumed_options(std::move(options), dir);
+  }
+  if (options.formats.cutaway && !options.formats.png)
+    throw InputError("--cutaway draws PNG pictures: add png to --format");
   Run run(scene, origin, options);
   const int stopped = run.frames_loop(hooks);
   return {run.dir().string(), stopped};

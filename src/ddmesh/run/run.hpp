@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <set>
 #include <string>
 
 #include "ddmesh/run/frame_writers.hpp"
@@ -19,6 +20,12 @@ struct RunOptions {
   int checkpoint_every = -1;  // frames between checkpoints, 0 for none; -1: the scene's
   bool force = false;         // overwrite a folder that holds a previous run
   bool resume = false;        // go on from the folder's checkpoint
+  // With resume, a setting above is the resumed run's own (from its run.json) unless it is
+  // given: set to other than its default here, or named in `given` by its run.json name
+  // (frames, threads, locator, grid_density, remesh, formats, every, checkpoint_every,
+  // cutaway; the command line names those typed). One given that differs from the run's is
+  // refused, but frames (which extends a run) and threads (the frames do not depend on them).
+  std::set<std::string> given;
 };
 
 // What the program around a run is told, and asked, between frames.
@@ -41,7 +48,8 @@ struct RunResult {
 // (every frame), DIR/run.json and, every checkpoint_every frames, DIR/checkpoint.ddmc.
 // Everything that can be checked is checked before the output folder is touched. A folder
 // holding a previous run is refused unless `force` (overwrite) or `resume` (go on from its
-// checkpoint: the frames come out byte for byte as an uninterrupted run's). Frame-0 surfaces
+// checkpoint, with its settings: the frames come out byte for byte as an uninterrupted
+// run's; a run that reached its last frame is extended by more frames). Frame-0 surfaces
 // that are not faithful are warned about on stderr and in run.json. Throws InputError on bad
 // options, scenes, folders and checkpoints, naming them.
 RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options,
