@@ -52,7 +52,7 @@ Scene test_scene(const FidelityOptions& o, const std::string& air = "") {
 // The frame's surfaces as `ddmesh run` writes them (surface_mesh), without their colors.
 TriangleSurface surface_of(const Scene& scene, const Frame& frame,
                            const std::vector<MaterialSurface>& surfaces) {
-  ColoredTriangleMesh m = surface_mesh(scene, frame, surfaces);
+  ColoredTriangleMesh m = surface_mesh(scene, frame, surfaces, {});
   return {std::move(m.vertices), std::move(m.faces)};
 }
 

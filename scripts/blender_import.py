@@ -8,11 +8,13 @@ writes DIR/scene.blend (atomically: a temporary name, then a rename):
 
 - a mesh object `frame_NNNNN` per written frame, in the collection `ddmesh`, shown (keyframed
   hide_viewport and hide_render) from its frame until the next written frame, hidden on the
-  others; the scene's frame range is that of the written frames, at 10 frames a second as
-  `ddmesh movie`'s MP4;
+  others; the scene's frame range is that of the written frames, at the scene's frame_rate
+  (default 24 frames a second);
 - the PLY's per-vertex colors as the color attribute `Col` (points two objects share are
   magenta), its material as the face attribute `material` and as the material index of
-  each face into the material slots, which are the same on every frame;
+  each face into the material slots, which are the same on every frame; its point ids as the
+  point attribute `id` and its velocities (scene units a second) as `velocity`, the attribute
+  Cycles' motion blur reads;
 - a Blender material `ddmesh material N` per ddmesh material, of the scene's color (its
   viewport color; the render takes the vertex colors, as ddmesh's PNG pictures do), the back
   of a face transparent: where two materials touch, each material's face points out of it, so
@@ -117,8 +119,10 @@ def interleave(columns, size, count):
 
 def read_ply(path):
     """ddmesh's PLY frame: positions (array 'f', 3 a vertex), sRGB colors (bytes, 3 a vertex),
-    triangles (array 'i', 3 a face) and each face's material (array 'i'). The material is a
-    vertex property (ddmesh since issue 18) or a face property after the indices (before)."""
+    triangles (array 'i', 3 a face), each face's material (array 'i'), and the point ids
+    (array 'i') and velocities (array 'f', 3 a vertex) where the PLY has them (ddmesh since
+    issue 29), else None. The material is a vertex property (ddmesh since issue 18) or a face
+    property after the indices (before)."""
     with open(path, "rb") as f:
         data = f.read()
     elements, start = parse_header(data, path)
@@ -166,7 +170,13 @@ def read_ply(path):
         raise InputError(f"{path}: no int material property on the vertices or faces")
     if nf and (min(tri) < 0 or max(tri) >= nv):
         raise InputError(f"{path}: a face index out of the {nv} vertices")
-    return co, rgb, tri, material
+    ids = velocity = None
+    if offsets.get("id", (0, None))[1] in ("uint", "uint32"):
+        ids = array("i", array("I", column(data, start, stride, nv, offsets["id"][0], 4)))
+    if all(offsets.get(a, (0, None))[1] == "float" for a in ("vx", "vy", "vz")):
+        velocity = array("f", interleave([column(data, start, stride, nv, offsets[a][0], 4)
+                                          for a in ("vx", "vy", "vz")], 4, nv))
+    return co, rgb, tri, material, ids, velocity
 
 
 # --- the run folder -----------------------------------------------------------------------
@@ -262,7 +272,8 @@ def make_material(material_id, color):
 SRGB_TO_FLOAT = [c / 255.0 for c in range(256)]
 
 
-def make_mesh(name, co, rgb, tri, material, slot_of, materials):
+def make_mesh(name, mesh, slot_of, materials):
+    co, rgb, tri, material, ids, velocity = mesh
     me = bpy.data.meshes.new(name)
     nv, nf = len(co) // 3, len(tri) // 3
     me.vertices.add(nv)
@@ -280,6 +291,10 @@ def make_mesh(name, co, rgb, tri, material, slot_of, materials):
         rgba[c::4] = array("f", (SRGB_TO_FLOAT[b] for b in rgb[c::3]))
     color.data.foreach_set("color_srgb", rgba)
     me.attributes.new("material", "INT", "FACE").data.foreach_set("value", material)
+    if ids is not None:
+        me.attributes.new("id", "INT", "POINT").data.foreach_set("value", ids)
+    if velocity is not None:
+        me.attributes.new("velocity", "FLOAT_VECTOR", "POINT").data.foreach_set("vector", velocity)
     for mat in materials:
         me.materials.append(mat)
     return me
@@ -342,13 +357,13 @@ def add_camera_and_light(scene, view):
 
 
 def add_frame(collection, frame, mesh, materials, slot_of):
-    co, rgb, tri, material = mesh
+    material = mesh[3]
     for m in set(material):
         if m not in slot_of:  # a material no object of the scene has: gray, a slot of its own
             slot_of[m] = len(materials)
             materials.append(make_material(m, (0.8, 0.8, 0.8)))
     name = f"frame_{frame:05d}"
-    obj = bpy.data.objects.new(name, make_mesh(name, co, rgb, tri, material, slot_of, materials))
+    obj = bpy.data.objects.new(name, make_mesh(name, mesh, slot_of, materials))
     obj["ddmesh_frame"] = frame
     collection.objects.link(obj)
     return obj
@@ -384,7 +399,9 @@ def import_run(run, frames):
     for k, obj in enumerate(objects):
         key_visibility(obj, frames[k][0], frames[k + 1][0] if k + 1 < len(frames) else None, first)
     scene.frame_start, scene.frame_end = first, last
-    scene.render.fps = 10
+    rate = float(run["scene"].get("frame_rate", 24))
+    scene.render.fps = max(1, round(rate))
+    scene.render.fps_base = scene.render.fps / rate
     scene.frame_set(first)
     add_camera_and_light(scene, view or fallback_view(run["scene"], lo, hi))
     say(f"{len(objects)} frames, {vertices} vertices, {faces} faces in {time.time() - t0:.1f} s")

@@ -52,6 +52,7 @@ fs::path small_run(const fs::path& dir, const std::string& args) {
 struct PlyFrame {
   long vertices = 0, faces = 0;
   std::set<int> materials;
+  double id_sum = 0;  // of the vertices' point ids
 };
 
 PlyFrame read_ply_frame(const fs::path& path) {
@@ -60,17 +61,32 @@ PlyFrame read_ply_frame(const fs::path& path) {
   const size_t body = text.find("end_header\n") + 11;
   PlyFrame f;
   std::istringstream header(text.substr(0, body));
+  const std::map<std::string, long> sizes = {{"float", 4}, {"uchar", 1}, {"int", 4}, {"uint", 4}};
+  long stride = 0, material = -1, id = -1;  // the vertex record's size, offsets in it
+  bool in_vertex = false;
   for (std::string line; std::getline(header, line);) {
     std::istringstream words(line);
-    std::string keyword, element;
-    long n = 0;
-    words >> keyword >> element >> n;
-    if (keyword == "element") (element == "vertex" ? f.vertices : f.faces) = n;
+    std::string keyword, kind, name;
+    words >> keyword >> kind >> name;
+    if (keyword == "element") {
+      in_vertex = kind == "vertex";
+      (in_vertex ? f.vertices : f.faces) = std::stol(name);
+    }
+    if (keyword == "property" && in_vertex) {
+      if (name == "material") material = stride;
+      if (name == "id") id = stride;
+      stride += sizes.at(kind);
+    }
   }
-  for (long v = 0; v < f.vertices; ++v) {  // x y z (float) red green blue (uchar) material (int)
+  EXPECT_GE(material, 0) << path;
+  EXPECT_GE(id, 0) << path;
+  for (long v = 0; v < f.vertices && material >= 0 && id >= 0; ++v) {
     int32_t m;
-    std::memcpy(&m, text.data() + body + v * 19 + 15, 4);
+    uint32_t i;
+    std::memcpy(&m, text.data() + body + v * stride + material, 4);
+    std::memcpy(&i, text.data() + body + v * stride + id, 4);
     f.materials.insert(m);
+    f.id_sum += i;
   }
   return f;
 }
@@ -126,7 +142,11 @@ TEST(Blender, TheSceneShowsExactlyEachWrittenFramesMeshOnItsFrames) {
     EXPECT_EQ(mesh["slot_of_face_material"],
               nlohmann::json::parse(R"({"1": [0], "2": [1]})"));  // slot k: material k + 1
     EXPECT_EQ(mesh["color_attributes"], nlohmann::json::array({"Col"}));
+    EXPECT_EQ(mesh["id_sum"].get<double>(), ply.id_sum);
+    EXPECT_EQ(mesh["point_attributes"],
+              nlohmann::json::parse(R"({"id": "INT", "velocity": "FLOAT_VECTOR"})"));
   }
+  EXPECT_NEAR(j["fps"].get<double>(), 24.0, 1e-9);  // the scene's frame_rate, 24 by default
 }
 
 TEST(Blender, ARenderShowsTheObjectsWhereThePngPictureDoes) {

@@ -1,6 +1,7 @@
 // The command line end to end: a short run's files, and bad input refused cleanly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -290,14 +291,21 @@ TEST(Cli, VtuFramesLoadInVtksOwnReader) {
          "print(g.GetNumberOfPoints(), g.GetNumberOfCells(), int(m.GetRange()[1]),\n"
          "      pd.GetArray('id').GetNumberOfTuples(), g.GetCellType(0),\n"
          "      pd.GetArray('shared').GetNumberOfTuples(), "
-         "pd.GetArray('durability').GetRange()[0])\n";
+         "pd.GetArray('durability').GetRange()[0])\n"
+         "import numpy as n; from vtk.util.numpy_support import vtk_to_numpy as a\n"
+         "d = a(pd.GetArray('velocity')) - 24 * (a(g.GetPoints().GetData()) - "
+         "a(pd.GetArray('previous_position')))\n"
+         "print(abs(d).max(), abs(a(pd.GetArray('velocity'))).max())\n";
   const Result r = test_support::run_command("/usr/bin/python3 " + script.string() + " " +
                                              (out / "frames" / "frame_00002.vtu").string());
   ASSERT_EQ(r.code, 0) << r.output;
   std::istringstream in(r.output);
   long points, cells, max_material, ids, type, shared;
-  double min_durability;
-  in >> points >> cells >> max_material >> ids >> type >> shared >> min_durability;
+  double min_durability, velocity_error, fastest;
+  in >> points >> cells >> max_material >> ids >> type >> shared >> min_durability >>
+      velocity_error >> fastest;
+  EXPECT_LT(velocity_error, 1e-9);  // velocity: the displacement times the frame rate, 24
+  EXPECT_GT(fastest, 0.0);
   EXPECT_EQ(shared, points);
   EXPECT_EQ(min_durability, 1.0);  // the default, this scene not weathering
   EXPECT_EQ(points, rows[2]["vertices"].get<long>());
@@ -340,19 +348,24 @@ TEST(Cli, PngFramesArePictures) {
   for (const char* f : {"frame_00000.png", "frame_00001.png"})
     EXPECT_EQ(png_size(d / "out" / "png" / f), std::make_pair(960u, 720u)) << f;
   EXPECT_FALSE(fs::exists(d / "out" / "frames" / "frame_00000.ply"));  // only what was asked
-  // The OBJ: as many faces as the metrics count, in one group per material, indices in range.
+  // The OBJ: as many faces as the metrics count, in one group per material, a normal a
+  // vertex, indices (vertex//normal, the same) in range.
   std::ifstream obj(d / "out" / "frames" / "frame_00001.obj");
   ASSERT_TRUE(obj);
-  long vertices = 0, faces = 0, groups = 0, max_index = 0;
+  long vertices = 0, normals = 0, faces = 0, groups = 0, max_index = 0, corners = 0;
   for (std::string line; std::getline(obj, line);) {
     if (line.rfind("v ", 0) == 0) ++vertices;
+    if (line.rfind("vn ", 0) == 0) ++normals;
     if (line.rfind("g ", 0) == 0) ++groups;
     if (line.rfind("f ", 0) == 0) {
       ++faces;
+      std::replace(line.begin(), line.end(), '/', ' ');
       std::istringstream in(line.substr(2));
-      for (long i; in >> i;) max_index = std::max(max_index, i);
+      for (long i; in >> i; ++corners) max_index = std::max(max_index, i);
     }
   }
+  EXPECT_EQ(normals, vertices);
+  EXPECT_EQ(corners, 6 * faces);
   std::ifstream metrics(d / "out" / "metrics.jsonl");
   std::string line;
   std::getline(metrics, line);

@@ -96,24 +96,6 @@ class NearMask {
   bool active_ = false;
 };
 
-// Unit normals of a surface's vertices (by its local index) at the moved positions: the sum
-// of their faces' area-weighted normals. A face with a vertex that the motion dropped is left
-// out; a vertex on no face kept gets 0.
-std::vector<Vec3> vertex_normals(const MaterialSurface& s, const std::vector<int32_t>& moved_of,
-                                 const std::vector<Vec3>& moved) {
-  std::vector<Vec3> n(s.vertices.size());
-  for (const auto& f : s.faces) {
-    const int32_t i = moved_of[s.vertices[f[0]]], j = moved_of[s.vertices[f[1]]],
-                  k = moved_of[s.vertices[f[2]]];
-    if (i < 0 || j < 0 || k < 0) continue;
-    const Vec3 a = cross(moved[j] - moved[i], moved[k] - moved[i]);
-    for (int c = 0; c < 3; ++c) n[f[c]] += a;
-  }
-  for (Vec3& v : n)
-    if (const double len = norm(v); len > 0) v = v / len;
-  return n;
-}
-
 // Where a new point between surface points a and b (unit normals na, nb) goes: the middle of
 // the cubic through them that is tangent to their tangent planes, as PN triangles (Vlachos et
 // al. 2001) curve an edge: (a + b) / 2 - ((b - a).na na + (a - b).nb nb) / 8. On a sphere it
@@ -193,7 +175,7 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
     Vec3 at = 0.5 * (p.positions[i] + p.positions[j]);
     if (s_.split_on_curve) {
       std::vector<Vec3>& n = normals[e.surface];
-      if (n.empty()) n = vertex_normals(surfaces[e.surface], moved_of, p.positions);
+      if (n.empty()) n = vertex_normals(surfaces[e.surface], p.positions, &moved_of);
       at = curved_midpoint(p.positions[i], p.positions[j], n[e.la], n[e.lb]);
     }
     const Vec3 offset = at - 0.5 * (p.positions[i] + p.positions[j]);

@@ -227,7 +227,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
                "interior_lattice", "air", "frames", "seed", "objects", "motion", "resample",
-               "checkpoint_every", "remesh"});
+               "checkpoint_every", "remesh", "frame_rate"});
   Scene s;
   s.source = json;
   s.name = r.string("name", s.name);
@@ -250,6 +250,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   s.graded_air = air == "graded";
   s.frames = int(r.integer("frames", s.frames, 1, 1000000));
   s.checkpoint_every = int(r.integer("checkpoint_every", s.checkpoint_every, 0, 1000000));
+  s.frame_rate = r.positive("frame_rate", s.frame_rate);
   s.remesh = r.string("remesh", s.remesh);
   if (s.remesh != "local" && s.remesh != "rebuild")
     r.fail("remesh", "must be \"local\" or \"rebuild\"");

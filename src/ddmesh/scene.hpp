@@ -56,6 +56,7 @@ struct Scene {
                                  // lattice_spacing h (the thesis')
   int frames = 30;               // frames after the initial one
   int checkpoint_every = 10;     // frames between checkpoints of a run, 0: none
+  double frame_rate = 24;        // frames a second: surface files' velocities are per second
   std::string remesh = "local";  // how frames are remeshed (SimulationSettings::remesh)
   uint64_t seed = 1;
   std::vector<SceneObject> objects;

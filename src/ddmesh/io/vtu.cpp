@@ -39,15 +39,16 @@ std::string array(const char* type, const char* name, int components, size_t off
 
 }  // namespace
 
-std::string encode_vtu(const Frame& frame, const std::vector<Vec3>& previous) {
+std::string encode_vtu(const Frame& frame, const std::vector<Vec3>& previous, double frame_rate) {
   const PointSet& p = frame.points;
   const TetMesh& mesh = frame.mesh;
   Appended data;
-  std::vector<double> xyz(3 * p.size()), before(3 * p.size());
+  std::vector<double> xyz(3 * p.size()), before(3 * p.size()), velocity(3 * p.size());
   for (size_t v = 0; v < p.size(); ++v)
     for (int i = 0; i < 3; ++i) {
       xyz[3 * v + i] = p.positions[v][i];
       before[3 * v + i] = previous[v][i];
+      velocity[3 * v + i] = frame_rate * (p.positions[v][i] - previous[v][i]);
     }
   std::vector<int64_t> connectivity(4 * mesh.size()), offsets(mesh.size());
   for (size_t c = 0; c < mesh.size(); ++c) {
@@ -67,7 +68,8 @@ std::string encode_vtu(const Frame& frame, const std::vector<Vec3>& previous) {
       << array("Int32", "object", 1, data.add(p.object))
       << array("UInt8", "shared", 1, data.add(shared))
       << array("Float32", "durability", 1, data.add(p.durability))
-      << array("Float64", "previous_position", 3, data.add(before)) << "</PointData>\n";
+      << array("Float64", "previous_position", 3, data.add(before))
+      << array("Float64", "velocity", 3, data.add(velocity)) << "</PointData>\n";
   xml << "<CellData Scalars=\"material\">\n"
       << array("Int32", "material", 1, data.add(mesh.labels)) << "</CellData>\n";
   xml << "<Points>\n" << array("Float64", "", 3, data.add(xyz)) << "</Points>\n";

@@ -30,13 +30,21 @@ std::array<uint8_t, 3> vertex_color(const Scene& scene, const PointSet& points, 
 }  // namespace
 
 ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
-                                 const std::vector<MaterialSurface>& surfaces) {
+                                 const std::vector<MaterialSurface>& surfaces,
+                                 const std::vector<Vec3>& previous) {
   ColoredTriangleMesh out;
+  const auto& p = frame.points;
   for (const MaterialSurface& s : surfaces) {
     const uint32_t base = uint32_t(out.vertices.size());
+    const std::vector<Vec3> normals = vertex_normals(s, p.positions);
+    out.normals.insert(out.normals.end(), normals.begin(), normals.end());
     for (uint32_t v : s.vertices) {
-      out.vertices.push_back(frame.points.positions[v]);
-      out.colors.push_back(vertex_color(scene, frame.points, v, s.material));
+      out.vertices.push_back(p.positions[v]);
+      out.colors.push_back(vertex_color(scene, p, v, s.material));
+      out.ids.push_back(p.ids[v]);
+      // Velocity: the displacement since the previous frame over the frame's time.
+      out.velocities.push_back(
+          previous.empty() ? Vec3{} : scene.frame_rate * (p.positions[v] - previous[v]));
     }
     for (const auto& f : s.faces) {
       out.faces.push_back({base + f[0], base + f[1], base + f[2]});
@@ -114,7 +122,7 @@ FrameWriters::FrameWriters(const Scene& scene, std::filesystem::path dir, FrameF
 void FrameWriters::write(int index, const Frame& frame,
                          const std::vector<MaterialSurface>& surfaces,
                          const std::vector<Vec3>& previous) {
-  const ColoredTriangleMesh mesh = surface_mesh(scene_, frame, surfaces);
+  const ColoredTriangleMesh mesh = surface_mesh(scene_, frame, surfaces, previous);
   const std::string comment = "ddmesh " + scene_.name + " frame " + std::to_string(index);
   if (formats_.ply) write_ply((dir_ / "frames" / frame_file(index, "ply")).string(), mesh, comment);
   if (formats_.obj)
@@ -141,7 +149,8 @@ void FrameWriters::write_png(int index, const Frame& frame,
 
 void FrameWriters::write_vtu(int index, const Frame& frame, const std::vector<Vec3>& previous) {
   const std::string name = frame_file(index, "vtu");
-  write_file_atomic((dir_ / "frames" / name).string(), encode_vtu(frame, previous));
+  write_file_atomic((dir_ / "frames" / name).string(),
+                    encode_vtu(frame, previous, scene_.frame_rate));
   series_.emplace_back(index, "frames/" + name);
   write_file_atomic((dir_ / "series.pvd").string(), encode_pvd(series_));
 }

@@ -16,9 +16,12 @@ namespace ddmesh {
 
 // All materials' surfaces in one mesh; a vertex on several surfaces is repeated, colored by
 // the object that made it when that object is of the surface's material, magenta when it is
-// shared (thesis Figure 25), else the material's color.
+// shared (thesis Figure 25), else the material's color. Every vertex carries its normal on
+// that surface, its point's id and its velocity: (position - previous[v]) * scene.frame_rate,
+// with `previous` the positions of the frame's points in the frame before (none: 0).
 ColoredTriangleMesh surface_mesh(const Scene& scene, const Frame& frame,
-                                 const std::vector<MaterialSurface>& surfaces);
+                                 const std::vector<MaterialSurface>& surfaces,
+                                 const std::vector<Vec3>& previous);
 
 // A cut-away view of a frame: the material cells whose centroid lies behind the plane
 // through `origin` with normal `toward_eye`, as the faces that bound them, one triangle each

@@ -57,4 +57,19 @@ std::vector<VertexClass> classify_vertices(const TetMesh& mesh, size_t vertex_co
   return out;
 }
 
+std::vector<Vec3> vertex_normals(const MaterialSurface& s, const std::vector<Vec3>& positions,
+                                 const std::vector<int32_t>* index_of) {
+  const auto at = [&](uint32_t v) { return index_of ? (*index_of)[v] : int32_t(v); };
+  std::vector<Vec3> n(s.vertices.size());
+  for (const auto& f : s.faces) {
+    const int32_t i = at(s.vertices[f[0]]), j = at(s.vertices[f[1]]), k = at(s.vertices[f[2]]);
+    if (i < 0 || j < 0 || k < 0) continue;
+    const Vec3 a = cross(positions[j] - positions[i], positions[k] - positions[i]);
+    for (int c = 0; c < 3; ++c) n[f[c]] += a;
+  }
+  for (Vec3& v : n)
+    if (const double len = norm(v); len > 0) v = v / len;
+  return n;
+}
+
 }  // namespace ddmesh

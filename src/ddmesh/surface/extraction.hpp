@@ -28,6 +28,13 @@ struct MaterialSurface {
 // each way round.
 std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh);
 
+// Unit normals of a surface's vertices (by its local index): the sum of their faces'
+// area-weighted normals, at positions[index_of[v]] of each frame vertex v (positions[v] when
+// index_of is null). A face with a vertex whose index_of is -1 (a point a motion dropped) is
+// left out; a vertex on no face kept gets 0.
+std::vector<Vec3> vertex_normals(const MaterialSurface& s, const std::vector<Vec3>& positions,
+                                 const std::vector<int32_t>* index_of = nullptr);
+
 // Calls face(m, corners, across) for every surface face of every material cell, cell by cell:
 //   m        the cell's material
 //   corners  the face's three frame vertices, oriented outwards from the cell
