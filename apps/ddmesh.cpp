@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -57,7 +58,9 @@ class StopSignals {
 // otherwise (a log, a pipe).
 class Progress {
  public:
-  void operator()(const ddmesh::FrameMetrics& m, int frames) const {
+  explicit Progress(std::string header) : header_(std::move(header)) {}
+  void operator()(const ddmesh::FrameMetrics& m, int frames) {
+    if (!header_.empty()) std::printf("%s", header_.c_str()), header_.clear();
     if (isatty(fileno(stdout))) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -76,6 +79,7 @@ class Progress {
   }
 
  private:
+  std::string header_;  // printed before the first frame's line
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
@@ -85,12 +89,34 @@ int run_scene(const std::string& scene_arg, const ddmesh::RunOptions& options, b
   const ddmesh::Scene scene = ddmesh::load_scene(scene_arg);
   const StopSignals signals;
   ddmesh::RunHooks hooks;
-  if (!quiet) hooks.frame_done = Progress{};
+  if (!quiet) {
+    const auto cells = scene.source.find("target_cells");
+    char line[200];
+    std::snprintf(
+        line, sizeof line, "%s: spacing h = %g%s, air lattice %g h (%s)\n", scene.name.c_str(),
+        scene.spacing,
+        cells == scene.source.end() ? "" : (" (for target_cells " + cells->dump() + ")").c_str(),
+        scene.lattice_spacing, scene.graded_air ? "graded" : "uniform");
+    hooks.frame_done = Progress{line};
+  }
   hooks.stop_requested = [] { return int(g_stop_signal); };
   const ddmesh::RunResult result = ddmesh::run_simulation(scene, scene_arg, options, hooks);
   if (result.stopped_by) return 128 + result.stopped_by;
-  const char* dir = result.dir.c_str();
-  if (!quiet) std::printf("wrote %s/frames/, %s/metrics.jsonl, %s/run.json\n", dir, dir, dir);
+  if (quiet) return 0;
+  // What the folder holds now, as the formats and checkpoints asked.
+  const ddmesh::RunOptions& o = result.options;
+  std::string kinds;
+  for (const auto& [on, kind] :
+       {std::pair{o.formats.ply, "PLY"}, {o.formats.obj, "OBJ"}, {o.formats.vtu, "VTU"}})
+    if (on) kinds += std::string(kinds.empty() ? "" : ", ") + kind;
+  const std::string dir = result.dir + "/";
+  std::string wrote = "wrote ";
+  if (!kinds.empty()) wrote += dir + "frames/ (" + kinds + "), ";
+  if (o.formats.vtu) wrote += dir + "series.pvd, ";
+  if (o.formats.png) wrote += dir + "png/, ";
+  const int every = o.checkpoint_every >= 0 ? o.checkpoint_every : scene.checkpoint_every;
+  if (every > 0) wrote += dir + "checkpoint.ddmc, ";
+  std::printf("%s%smetrics.jsonl and %srun.json\n", wrote.c_str(), dir.c_str(), dir.c_str());
   return 0;
 }
 
@@ -191,6 +217,105 @@ int check(const std::string& path, const ddmesh::MeshRules& rules) {
   return 2;
 }
 
+// Option checks whose messages read as the scene file's: "must be from 1 to 1024, got 0".
+std::string shown_number(double x) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%g", x);
+  return s;
+}
+
+CLI::Validator in_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !(x >= lo && x <= hi))
+          return "must be from " + shown_number(lo) + " to " + shown_number(hi) + ", got " + text;
+        return "";
+      },
+      "in [" + shown_number(lo) + ", " + shown_number(hi) + "]");
+}
+
+CLI::Validator positive() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !(x > 0 && x < HUGE_VAL))
+          return "must be a positive number, got " + text;
+        return "";
+      },
+      "POSITIVE");
+}
+
+// Edit distance of two words (Levenshtein), for "did you mean".
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean X?)" for the closest of `known` to `word`, within 2 edits or as a prefix.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& known) {
+  std::string best;
+  size_t best_distance = 3;
+  for (const std::string& k : known) {
+    const size_t d = k.rfind(word, 0) == 0 ? 1 : edit_distance(word, k);
+    if (d < best_distance) best = k, best_distance = d;
+  }
+  return best.empty() ? "" : " (did you mean " + best + "?)";
+}
+
+// A usage error as one line: what is wrong, the closest command or option to a misspelled
+// one, and where the help is.
+std::string usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  const CLI::App* command = &app;  // the deepest (sub)command named on the line
+  std::string path = "ddmesh", unknown_command;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.empty() || a[0] == '-') continue;
+    const auto subs = command->get_subcommands([](const CLI::App*) { return true; });
+    const auto it = std::find_if(subs.begin(), subs.end(),
+                                 [&](const CLI::App* s) { return s->get_name() == a; });
+    if (it != subs.end()) {
+      command = *it, path += " " + a;
+    } else {
+      if (!subs.empty()) unknown_command = a;
+      break;
+    }
+  }
+  std::vector<std::string> names;
+  for (const CLI::App* s : command->get_subcommands([](const CLI::App*) { return true; }))
+    names.push_back(s->get_name());
+  std::string message = e.what(), list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  if (!unknown_command.empty()) {
+    message = "unknown command '" + unknown_command + "'" + did_you_mean(unknown_command, names) +
+              "; the commands: " + list;
+  } else if (message == "A subcommand is required") {
+    message = "a command is required: " + list;
+  } else if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    std::vector<std::string> options;
+    for (const CLI::Option* o : command->get_options()) options.push_back(o->get_name());
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a.rfind("--", 0) == 0 && !command->get_option_no_throw(a.substr(0, a.find('='))))
+        message = "unknown option " + a + did_you_mean(a.substr(0, a.find('=')), options);
+    }
+  }
+  std::replace(message.begin(), message.end(), '\n', ' ');
+  return message + "; see " + path + " --help";
+}
+
 // `ddmesh run`'s arguments.
 struct RunArgs {
   ddmesh::RunOptions run;
@@ -204,19 +329,19 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
   run_cmd->add_option("SCENE", a.scene, "scene JSON file or built-in scene name")->required();
   run_cmd
       ->add_option("--frames", a.run.frames, "frames after the initial one (default: the scene's)")
-      ->check(CLI::Range(0, 1000000));
+      ->check(in_range(0, 1000000));
   run_cmd->add_option("--out", a.run.out_dir, "output folder (default: out/<scene name>)");
   run_cmd
       ->add_option("--threads", a.run.simulation.threads,
                    "threads of every parallel step (default 1)")
-      ->check(CLI::Range(1, 1024));
+      ->check(in_range(1, 1024));
   run_cmd->add_option("--locator", a.run.simulation.locator, "point locator for relabeling")
       ->check(CLI::IsMember(ddmesh::locator_names()));
   run_cmd
       ->add_option("--grid-density", a.run.simulation.grid_density,
                    "the grids' density rho (default 1 for grid, 1.5 for grid+, 2 for region, 1/8 "
                    "for the walks' seed grid)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   run_cmd
       ->add_option("--remesh", a.run.simulation.remesh,
                    "local: update the previous frame's mesh where it changed; rebuild: "
@@ -230,11 +355,11 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
                     "PNG pictures cut the objects open by a vertical plane through the middle, "
                     "the tetrahedra on the cut outlined (with --format png)");
   run_cmd->add_option("--every", a.run.every, "write every k-th frame (and the last)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(in_range(1, 1000000));
   run_cmd
       ->add_option("--checkpoint-every", a.run.checkpoint_every,
                    "frames between checkpoints, 0 for none (default: the scene's, 10)")
-      ->check(CLI::Range(0, 1000000));
+      ->check(in_range(0, 1000000));
   run_cmd->add_flag("--force", a.run.force, "overwrite a folder that holds a previous run");
   run_cmd->add_flag("--resume", a.run.resume,
                     "go on from the folder's last checkpoint, with the run's settings");
@@ -264,23 +389,23 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
                     "the scene's air lattice instead of its own: uniform (the thesis') or graded")
         ->check(CLI::IsMember({"uniform", "graded"}));
     cmd->add_option("--cells", bench.cells, "target cell count (the spacing is scaled)")
-        ->check(CLI::Range(100.0, 2e8));
+        ->check(in_range(100.0, 2e8));
     cmd->add_option("--threads", bench.threads, "thread counts, e.g. 1,2")
         ->delimiter(',')
-        ->check(CLI::Range(1, 1024));
+        ->check(in_range(1, 1024));
     cmd->add_option("--repeat", bench.repeat, "runs per measurement (median)")
-        ->check(CLI::Range(1, 1000));
+        ->check(in_range(1, 1000));
     cmd->add_option("--json", bench.json, "write the results as JSON");
     cmd->add_option("--locators", bench.locators, "locators to compare (default: all)")
         ->delimiter(',')
         ->check(CLI::IsMember(ddmesh::locator_names()));
     cmd->add_option("--grid-density", bench.grid_density, "the grids' rho (default: each's own)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive());
   }
   bench_relabel->add_option("--warmup", bench.warmup, "frames run before the measured one")
-      ->check(CLI::Range(0, 1000));
+      ->check(in_range(0, 1000));
   for (auto* cmd : {bench_frame, bench_remesh})
-    cmd->add_option("--frames", bench.frames, "frames to run")->check(CLI::Range(1, 1000));
+    cmd->add_option("--frames", bench.frames, "frames to run")->check(in_range(1, 1000));
   auto* bench_inside = bench_cmd->add_subcommand(
       "inside", "the inside test of mesh solids against the tests it replaced");
   inside.meshes = {"data/cow.off", "data/elephant.off"};
@@ -288,9 +413,9 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
       ->add_option("--meshes", inside.meshes, "mesh files (default: CGAL's cow and elephant)")
       ->delimiter(',');
   bench_inside->add_option("--spacing", inside.spacing, "spacing, a share of the largest side")
-      ->check(CLI::Range(1e-4, 1.0));
+      ->check(in_range(1e-4, 1.0));
   bench_inside->add_option("--repeat", inside.repeat, "runs per measurement (median)")
-      ->check(CLI::Range(1, 1000));
+      ->check(in_range(1, 1000));
 
   auto* bench_enright = bench_cmd->add_subcommand(
       "enright", "Enright's deformation of a sphere: ddmesh against OpenVDB's level set");
@@ -298,12 +423,12 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
       "zalesak", "Zalesak's slotted sphere turned once: ddmesh against OpenVDB's level set");
   for (auto* cmd : {bench_enright, bench_zalesak}) {
     cmd->add_option("--h", fidelity.h, "spacing and voxel size (default: the scene's, 0.01)")
-        ->check(CLI::Range(0.002, 0.2));
+        ->check(in_range(0.002, 0.2));
     cmd->add_option("--frames", fidelity.frames, "frames a period (default: the scene's)")
-        ->check(CLI::Range(2, 100000));
+        ->check(in_range(2, 100000));
     cmd->add_option("--threads", fidelity.threads, "thread counts, e.g. 1,2")
         ->delimiter(',')
-        ->check(CLI::Range(1, 1024));
+        ->check(in_range(1, 1024));
     cmd->add_flag("!--no-openvdb", fidelity.openvdb, "run ddmesh only");
     cmd->add_option("--scene", fidelity.scene,
                     "a scene file to run instead of the test's built-in one (one object, a "
@@ -322,8 +447,8 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
       "air", "the built-in scenes with uniform and with graded air: cells, time, volume");
   bench_air->add_option("--scenes", air.scenes, "built-in scenes (default: all)")->delimiter(',');
   bench_air->add_option("--frames", air.frames, "frames a scene (default: the scene's)")
-      ->check(CLI::Range(1, 100000));
-  bench_air->add_option("--threads", air.threads, "threads")->check(CLI::Range(1, 1024));
+      ->check(in_range(1, 100000));
+  bench_air->add_option("--threads", air.threads, "threads")->check(in_range(1, 1024));
   bench_air->add_option("--json", air.json, "write the results as JSON");
 
   return {bench_relabel, bench_frame,   bench_remesh, bench_inside,
@@ -360,13 +485,13 @@ int main(int argc, char** argv) {
       ->add_option("--frames", blender.frames,
                    "with --render: the frames to render (default: every written one)")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
+      ->check(in_range(0, 1e9));
   blender_cmd->add_option("--samples", blender.samples, "Cycles samples a pixel (default 16)")
-      ->check(CLI::Range(1, 100000));
+      ->check(in_range(1, 100000));
   blender_cmd
       ->add_option("--percent", blender.percent,
                    "picture size, percent of the PNG pictures' 960 by 720 (default 100)")
-      ->check(CLI::Range(1, 400));
+      ->check(in_range(1, 400));
   std::string mesh_path;
   auto* check_cmd = app.add_subcommand("check", "what ddmesh sees in a mesh file");
   check_cmd->add_option("MESHFILE", mesh_path, "OFF, OBJ, STL or PLY file")->required();
@@ -389,7 +514,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    std::fprintf(stderr, "ddmesh: error: %s\n", usage_error(app, e, argc, argv).c_str());
     return 2;
   }
 

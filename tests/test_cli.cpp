@@ -181,6 +181,25 @@ TEST(Cli, UnreadableSceneAndBadOptions) {
   EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
 }
 
+// Every usage error is one line, "ddmesh: error: ...", that says what to type instead.
+TEST(Cli, UsageErrorsAreOneLineThatSaysWhatToDo) {
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"runn cube", "unknown command 'runn' (did you mean run?); the commands: run, scenes"},
+           {"run cube --frame 2", "unknown option --frame (did you mean --frames?)"},
+           {"run cube --grid-density 0", "--grid-density: must be a positive number, got 0"},
+           {"run cube --threads 0", "--threads: must be from 1 to 1024, got 0"},
+           {"run cube --locator nowhere", "--locator: nowhere not in {"},
+           {"bench relabl", "unknown command 'relabl' (did you mean relabel?)"},
+           {"", "a command is required: run, scenes, movie, blender, check, bench"}}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.output.rfind("ddmesh: error: ", 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--help"), std::string::npos) << r.output;
+  }
+}
+
 TEST(Cli, RefusesAnOutputFolderHoldingSomethingElse) {
   const fs::path d = temp_dir("occupied");
   write(d / "scene.json", kGoodScene);

@@ -182,6 +182,7 @@ void Run::start(const std::string& origin) {
   run_ = {{"ddmesh_version", version()},
           {"scene", scene_.source},
           {"scene_origin", origin},
+          {"spacing", scene_.spacing},  // h, chosen for target_cells when the scene gives that
           {"settings",
            {{"frames", frames_},
             {"threads", o_.simulation.threads},
@@ -327,7 +328,7 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
     throw InputError("--cutaway draws PNG pictures: add png to --format");
   Run run(scene, origin, options);
   const int stopped = run.frames_loop(hooks);
-  return {run.dir().string(), stopped};
+  return {run.dir().string(), stopped, options};
 }
 
 }  // namespace ddmesh

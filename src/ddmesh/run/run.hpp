@@ -37,10 +37,12 @@ struct RunHooks {
   std::function<int()> stop_requested;
 };
 
-// How a run ended: its output folder, and what stopped it before its last frame (0: none).
+// How a run ended: its output folder, what stopped it before its last frame (0: none), and
+// the options it ran with (a resumed run's own).
 struct RunResult {
   std::string dir;
   int stopped_by = 0;
+  RunOptions options;
 };
 
 // The whole run: frame 0 and `frames` steps of the scene's Simulation, writing
