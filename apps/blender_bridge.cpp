@@ -74,6 +74,8 @@ std::string diagnose_run_folder(const fs::path& dir) {
 int blender(const BlenderOptions& o) {
   if (const std::string why = diagnose_run_folder(o.dir); !why.empty())
     throw ddmesh::InputError(why);
+  if (!o.frames.empty() && !o.render)
+    throw ddmesh::InputError("--frames chooses the frames to render: add --render");
   const std::string blender = find_on_path("blender");
   if (blender.empty())
     throw ddmesh::InputError(

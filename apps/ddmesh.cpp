@@ -120,103 +120,6 @@ int run_scene(const std::string& scene_arg, const ddmesh::RunOptions& options, b
   return 0;
 }
 
-int list_scenes() {
-  // From the JSON alone: the meshes some scenes read are loaded (and may be absent) only to run.
-  for (const auto& [name, text] : ddmesh::builtin_scenes()) {
-    const auto json = nlohmann::json::parse(text);
-    const size_t objects = json.at("objects").size();
-    std::set<std::string> meshes;
-    for (const auto& o : json.at("objects"))
-      if (o.value("shape", "") == "mesh")
-        meshes.insert(std::filesystem::path(o.at("path").get<std::string>()).filename().string());
-    std::string reads;
-    for (const auto& m : meshes) reads += (reads.empty() ? ", reads " : " ") + m;
-    if (!reads.empty()) reads += " (scripts/setup.sh --data)";
-    std::printf("%-22s %zu object%s, spacing %g, %d frames%s\n", name.c_str(), objects,
-                objects == 1 ? "" : "s", json.value("spacing", 0.0), json.value("frames", 30),
-                reads.c_str());
-  }
-  return 0;
-}
-
-// DIR/contact_sheet.png from the pictures of `chosen` frames, or up to 12 of DIR/png/*.png
-// evenly chosen; DIR/movie.mp4 from all of them when ffmpeg is on the PATH.
-int movie(const std::string& dir, const std::vector<int>& chosen) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> frames;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "png", ec))
-    if (e.path().extension() == ".png") frames.push_back(e.path());
-  if (ec || frames.empty())
-    throw ddmesh::InputError(dir + ": no png/*.png pictures (run with --format png)");
-  std::sort(frames.begin(), frames.end());
-  std::vector<fs::path> shown;
-  for (int f : chosen) {
-    char name[40];
-    std::snprintf(name, sizeof name, "frame_%05d.png", f);
-    shown.push_back(fs::path(dir) / "png" / name);
-    if (!fs::exists(shown.back(), ec))
-      throw ddmesh::InputError(shown.back().string() +
-                               ": no picture of that frame (see --every of the run)");
-  }
-  const size_t count = std::min<size_t>(12, frames.size());
-  for (size_t k = 0; chosen.empty() && k < count; ++k)
-    shown.push_back(frames[count == 1 ? 0 : k * (frames.size() - 1) / (count - 1)]);
-  std::vector<std::vector<uint8_t>> pictures;
-  int width = 0, height = 0;
-  for (size_t k = 0; k < shown.size(); ++k) {
-    int w, h;
-    pictures.push_back(ddmesh::read_png(shown[k].string(), w, h));
-    if (k > 0 && (w != width || h != height))
-      throw ddmesh::InputError(shown[k].string() + ": not the size of the other pictures");
-    width = w, height = h;
-  }
-  int sw, sh;
-  const auto sheet = ddmesh::contact_sheet(pictures, width, height, 4, 3, sw, sh);
-  const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
-  ddmesh::write_file_atomic(sheet_path, ddmesh::encode_png(sheet, sw, sh));
-  std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown.size(), frames.size());
-  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
-    const std::string mp4 = (fs::path(dir) / "movie.mp4").string();
-    const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -pattern_type glob -i '" +
-                            (fs::path(dir) / "png").string() + "/frame_*.png' -pix_fmt yuv420p '" +
-                            mp4 + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("ffmpeg failed: " + cmd);
-    std::printf("wrote %s\n", mp4.c_str());
-  } else {
-    std::printf("ffmpeg is not installed: no movie (apt-get install ffmpeg)\n");
-  }
-  return 0;
-}
-
-int check(const std::string& path, const ddmesh::MeshRules& rules) {
-  const ddmesh::MeshReport r = ddmesh::check_mesh(path, rules);
-  if (r.vertices > 0) {
-    std::printf("%s\n  vertices %zu, faces %zu\n  closed %s, manifold %s, self-intersections %zu\n",
-                path.c_str(), r.vertices, r.faces, r.closed ? "yes" : "no",
-                r.manifold ? "yes" : "no", r.self_intersections);
-    if (r.holes > 0)
-      std::printf("  holes %zu (%zu boundary edges), undecided %.3g%% of the solid\n", r.holes,
-                  r.boundary_edges, 100 * r.ambiguous_share);
-    if (r.faces > 0) {
-      std::printf("  components %zu, ", r.components);
-      if (r.genus_known) std::printf("genus %lld, ", (long long)r.genus);
-      std::printf(
-          "volume %.6g, area %.6g, sharp edges %zu\n"
-          "  bounding box [%g, %g, %g] - [%g, %g, %g]\n",
-          r.volume, r.area, r.sharp_edges, r.lo.x, r.lo.y, r.lo.z, r.hi.x, r.hi.y, r.hi.z);
-    }
-  }
-  if (r.acceptable()) {
-    for (const std::string& w : r.warnings)
-      std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
-    std::printf(r.warnings.empty() ? "  accepted\n" : "  accepted, with the warnings above\n");
-    return 0;
-  }
-  std::fprintf(stderr, "ddmesh: error: %s\n", r.problem.c_str());
-  return 2;
-}
-
 // Option checks whose messages read as the scene file's: "must be from 1 to 1024, got 0".
 std::string shown_number(double x) {
   char s[32];
@@ -314,6 +217,114 @@ std::string usage_error(const CLI::App& app, const CLI::ParseError& e, int argc,
   }
   std::replace(message.begin(), message.end(), '\n', ' ');
   return message + "; see " + path + " --help";
+}
+
+int list_scenes(const std::string& show) {
+  if (!show.empty()) {  // one scene's JSON, to start a scene of one's own from
+    std::vector<std::string> names;
+    for (const auto& [name, text] : ddmesh::builtin_scenes()) {
+      if (name == show) return std::printf("%s", text.c_str()) < 0;
+      names.push_back(name);
+    }
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw ddmesh::InputError("no built-in scene '" + show + "'" + did_you_mean(show, names) +
+                             "; the scenes: " + list);
+  }
+  // From the JSON alone: the meshes some scenes read are loaded (and may be absent) only to run.
+  for (const auto& [name, text] : ddmesh::builtin_scenes()) {
+    const auto json = nlohmann::json::parse(text);
+    const size_t objects = json.at("objects").size();
+    std::set<std::string> meshes;
+    for (const auto& o : json.at("objects"))
+      if (o.value("shape", "") == "mesh")
+        meshes.insert(std::filesystem::path(o.at("path").get<std::string>()).filename().string());
+    std::string reads;
+    for (const auto& m : meshes) reads += (reads.empty() ? ", reads " : " ") + m;
+    if (!reads.empty()) reads += " (scripts/setup.sh --data)";
+    std::printf("%-22s %zu object%s, spacing %g, %d frames%s\n", name.c_str(), objects,
+                objects == 1 ? "" : "s", json.value("spacing", 0.0), json.value("frames", 30),
+                reads.c_str());
+  }
+  return 0;
+}
+
+// DIR/contact_sheet.png from the pictures of `chosen` frames, or up to 12 of DIR/png/*.png
+// evenly chosen; DIR/movie.mp4 from all of them when ffmpeg is on the PATH.
+int movie(const std::string& dir, const std::vector<int>& chosen) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> frames;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "png", ec))
+    if (e.path().extension() == ".png") frames.push_back(e.path());
+  if (ec || frames.empty())
+    throw ddmesh::InputError(dir + ": no png/*.png pictures (run with --format png)");
+  std::sort(frames.begin(), frames.end());
+  std::vector<fs::path> shown;
+  for (int f : chosen) {
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%05d.png", f);
+    shown.push_back(fs::path(dir) / "png" / name);
+    if (!fs::exists(shown.back(), ec))
+      throw ddmesh::InputError(shown.back().string() +
+                               ": no picture of that frame (see --every of the run)");
+  }
+  const size_t count = std::min<size_t>(12, frames.size());
+  for (size_t k = 0; chosen.empty() && k < count; ++k)
+    shown.push_back(frames[count == 1 ? 0 : k * (frames.size() - 1) / (count - 1)]);
+  std::vector<std::vector<uint8_t>> pictures;
+  int width = 0, height = 0;
+  for (size_t k = 0; k < shown.size(); ++k) {
+    int w, h;
+    pictures.push_back(ddmesh::read_png(shown[k].string(), w, h));
+    if (k > 0 && (w != width || h != height))
+      throw ddmesh::InputError(shown[k].string() + ": not the size of the other pictures");
+    width = w, height = h;
+  }
+  int sw, sh;
+  const auto sheet = ddmesh::contact_sheet(pictures, width, height, 4, 3, sw, sh);
+  const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
+  ddmesh::write_file_atomic(sheet_path, ddmesh::encode_png(sheet, sw, sh));
+  std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown.size(), frames.size());
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    const std::string mp4 = (fs::path(dir) / "movie.mp4").string();
+    const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -pattern_type glob -i '" +
+                            (fs::path(dir) / "png").string() + "/frame_*.png' -pix_fmt yuv420p '" +
+                            mp4 + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("ffmpeg failed: " + cmd);
+    std::printf("wrote %s\n", mp4.c_str());
+  } else {
+    std::printf("ffmpeg is not installed: no movie (apt-get install ffmpeg)\n");
+  }
+  return 0;
+}
+
+int check(const std::string& path, const ddmesh::MeshRules& rules) {
+  const ddmesh::MeshReport r = ddmesh::check_mesh(path, rules);
+  if (r.vertices > 0) {
+    std::printf("%s\n  vertices %zu, faces %zu\n  closed %s, manifold %s, self-intersections %zu\n",
+                path.c_str(), r.vertices, r.faces, r.closed ? "yes" : "no",
+                r.manifold ? "yes" : "no", r.self_intersections);
+    if (r.holes > 0)
+      std::printf("  holes %zu (%zu boundary edges), undecided %.3g%% of the solid\n", r.holes,
+                  r.boundary_edges, 100 * r.ambiguous_share);
+    if (r.faces > 0) {
+      std::printf("  components %zu, ", r.components);
+      if (r.genus_known) std::printf("genus %lld, ", (long long)r.genus);
+      std::printf(
+          "volume %.6g, area %.6g, sharp edges %zu\n"
+          "  bounding box [%g, %g, %g] - [%g, %g, %g]\n",
+          r.volume, r.area, r.sharp_edges, r.lo.x, r.lo.y, r.lo.z, r.hi.x, r.hi.y, r.hi.z);
+    }
+  }
+  if (r.acceptable()) {
+    for (const std::string& w : r.warnings)
+      std::fprintf(stderr, "ddmesh: warning: %s\n", w.c_str());
+    std::printf(r.warnings.empty() ? "  accepted\n" : "  accepted, with the warnings above\n");
+    return 0;
+  }
+  std::fprintf(stderr, "ddmesh: error: %s\n", r.problem.c_str());
+  return 2;
 }
 
 // `ddmesh run`'s arguments.
@@ -466,7 +477,10 @@ int main(int argc, char** argv) {
   RunArgs args;
   CLI::App* run_cmd = add_run_command(app, args);
 
-  app.add_subcommand("scenes", "list the built-in scenes");
+  std::string show_scene;
+  app.add_subcommand("scenes", "list the built-in scenes")
+      ->add_option("--show", show_scene,
+                   "print the JSON of this built-in scene (a start for a scene of one's own)");
   std::string movie_dir;
   auto* movie_cmd = app.add_subcommand(
       "movie", "a contact sheet of a run's pictures, and an MP4 when ffmpeg is installed");
@@ -519,7 +533,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (app.got_subcommand("scenes")) return list_scenes();
+    if (app.got_subcommand("scenes")) return list_scenes(show_scene);
     if (check_cmd->parsed()) return check(mesh_path, mesh_rules);
     if (movie_cmd->parsed()) return movie(movie_dir, movie_frames);
     if (blender_cmd->parsed()) return ddmesh_cli::blender(blender);

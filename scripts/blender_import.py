@@ -43,6 +43,8 @@ from array import array
 import bpy
 from mathutils import Matrix, Vector
 
+STARTED = time.time()  # the script's start (Blender's own start, about half a second, before)
+
 PROGRAM = "blender_import"
 
 
@@ -404,7 +406,7 @@ def import_run(run, frames):
     scene.render.fps_base = scene.render.fps / rate
     scene.frame_set(first)
     add_camera_and_light(scene, view or fallback_view(run["scene"], lo, hi))
-    say(f"{len(objects)} frames, {vertices} vertices, {faces} faces in {time.time() - t0:.1f} s")
+    say(f"read {len(objects)} frames, {vertices} vertices, {faces} faces in {time.time() - t0:.2f} s")
     return scene
 
 
@@ -474,7 +476,7 @@ def main(argv):
     scene.view_settings.view_transform = "Standard"  # colors as in ddmesh's pictures
     blend = os.path.join(folder, "scene.blend")
     save_atomic(blend)
-    say(f"wrote {blend}")
+    say(f"wrote {blend} in {time.time() - STARTED:.2f} s")
     if args.render:
         render(scene, folder, written, args.percent)
 

@@ -201,6 +201,8 @@ TEST(Blender, BadFoldersAndNoBlenderAreRefusedWithNothingWritten) {
       {"blender " + (d / "nowhere").string(), "no such folder"},
       {"blender " + (d / "other").string(), "not a ddmesh run (no run.json)"},
       {"blender " + png_run.string(), "no PLY frames"},
+      {"blender " + ply_run.string() + " --frames 1",
+       "--frames chooses the frames to render: add --render"},
   };
   const std::set<std::string> before = listing(d);
   for (const Case& c : cases) {

@@ -117,6 +117,15 @@ TEST(Cli, ScenesListsTheBuiltInScenes) {
   const Result r = run("scenes");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.output.find("demo"), std::string::npos) << r.output;
+  // --show prints a scene's JSON, the file's, which runs as a scene of one's own.
+  const Result show = run("scenes --show demo");
+  ASSERT_EQ(show.code, 0) << show.output;
+  EXPECT_EQ(nlohmann::json::parse(show.output),
+            nlohmann::json::parse(std::ifstream(DDMESH_SOURCE_DIR "/examples/scenes/demo.json")));
+  const Result wrong = run("scenes --show dmeo");
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.output.find("no built-in scene 'dmeo' (did you mean demo?)"), std::string::npos)
+      << wrong.output;
 }
 
 namespace {
