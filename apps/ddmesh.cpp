@@ -308,7 +308,9 @@ int check(const std::string& path, const ddmesh::MeshRules& rules) {
     if (r.holes > 0)
       std::printf("  holes %zu (%zu boundary edges), undecided %.3g%% of the solid\n", r.holes,
                   r.boundary_edges, 100 * r.ambiguous_share);
-    if (r.faces > 0) {
+    if (r.faces > 0 && !r.measured) {
+      std::printf("  components %zu (not measured further: the mesh is refused)\n", r.components);
+    } else if (r.faces > 0) {
       std::printf("  components %zu, ", r.components);
       if (r.genus_known) std::printf("genus %lld, ", (long long)r.genus);
       std::printf(

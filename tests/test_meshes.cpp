@@ -160,6 +160,20 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
     std::vector<Vec3> tv;
     std::vector<Tri> tf;
     tetrahedron({0, 0, 0}, 1, tv, tf);
+    // Its mirror image through vertex 0, sharing only that vertex: two fans of faces there.
+    tv.insert(tv.end(), {{-1, 0, 0}, {0, -1, 0}, {0, 0, -1}});
+    tf.insert(tf.end(), {{0, 4, 5}, {0, 6, 4}, {0, 5, 6}, {4, 6, 5}});
+    cases["pinched"] = {off(tv, tf), "vertex 0 joins 2 separate fans of faces", true};
+  }
+  {
+    auto flipped = f;
+    std::swap(flipped[7][1], flipped[7][2]);
+    cases["flipped"] = {off(v, flipped), "are oriented inconsistently across edge (", true};
+  }
+  {
+    std::vector<Vec3> tv;
+    std::vector<Tri> tf;
+    tetrahedron({0, 0, 0}, 1, tv, tf);
     tetrahedron({0.2, 0.2, 0.2}, 1, tv, tf);
     cases["selfintersecting"] = {off(tv, tf), "overlapping parts", true, "self-intersecting"};
   }
@@ -182,6 +196,7 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
   }
   cases["truncated"] = {good.substr(0, good.size() / 2), "truncated", false};
   cases["empty"] = {"", "empty", false};
+  int unmeasured = 0;
   for (const auto& [name, c] : cases) {
     const fs::path mesh = d / (name + ".off");
     std::ofstream(mesh) << c.text;
@@ -197,6 +212,11 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
     EXPECT_NE(said.find(c.fragment), std::string::npos) << name << ": " << said;
     const Result strict_cli = run("check --strict " + mesh.string());
     EXPECT_EQ(strict_cli.code, 2) << name << ": " << strict_cli.output;
+    if (!r.measured) {  // refused before it was measured: no volume, area or box printed
+      ++unmeasured;
+      EXPECT_EQ(strict_cli.output.find("volume"), std::string::npos) << strict_cli.output;
+      EXPECT_EQ(strict_cli.output.find("bounding box"), std::string::npos) << strict_cli.output;
+    }
     const Result cli = run("check " + mesh.string());
     EXPECT_EQ(cli.code, c.strict_only ? 0 : 2) << name << ": " << cli.output;
     EXPECT_NE(cli.output.find(c.fragment), std::string::npos) << name << ": " << cli.output;
@@ -210,6 +230,7 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheProblem) {
     EXPECT_NE(runr.output.find("objects[0]"), std::string::npos) << name << ": " << runr.output;
     EXPECT_FALSE(fs::exists(d / "out")) << name;
   }
+  EXPECT_GT(unmeasured, 0);
   const Result missing = run("check " + (d / "nowhere.off").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("no such mesh file"), std::string::npos) << missing.output;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -170,8 +171,21 @@ double lattice_points(const Scene& s, double h) {
   return lattice;
 }
 
-// Refuses a scene whose first frame would not fit in memory, before anything is allocated.
+// Refuses a scene whose spacing is too coarse for an object, or whose first frame would not
+// fit in memory, before anything is allocated.
 void check_size(const Scene& s, const std::string& origin) {
+  // Too coarse: an object of fewer than 8 surface samples (one each ~1.6 h^2) has no shape.
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    const Solid& solid = *s.objects[i].solid;
+    if (solid.area() / (1.6 * s.spacing * s.spacing) >= 8) continue;
+    const auto [lo, hi] = solid.bounding_box();
+    const double side = std::min({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    std::ostringstream msg;
+    msg << origin << ": spacing " << s.spacing << " is too coarse for objects[" << i << "], about "
+        << side << " across at its thinnest: it would get fewer than 8 surface"
+        << " points; use a spacing of at most " << side / 10 << " (a tenth of that)";
+    throw InputError(msg.str());
+  }
   double surface = 0;
   for (const auto& o : s.objects) surface += o.solid->area() / (s.spacing * s.spacing);
   const double points = surface + lattice_points(s, s.spacing);
@@ -284,8 +298,20 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
       s.resample.split_above = q.positive("split_above", s.resample.split_above);
       s.resample.merge_below = q.positive("merge_below", s.resample.merge_below);
       s.resample.floater_distance = q.positive("floater_distance", s.resample.floater_distance);
-      if (!(2 * s.resample.merge_below < s.resample.split_above))
-        q.fail("merge_below", "must be less than half of split_above (or points would churn)");
+      // Points would churn: a split edge's halves merged back. Blame the key the user set.
+      const auto number = [](double x) {
+        std::ostringstream o;
+        o << x;
+        return o.str();
+      };
+      if (!(2 * s.resample.merge_below < s.resample.split_above)) {
+        if (q.has("merge_below"))
+          q.fail("merge_below", "must be less than half of split_above (" +
+                                    number(s.resample.split_above) + "), or points would churn");
+        q.fail("split_above", "must be more than twice merge_below (" +
+                                  number(s.resample.merge_below) +
+                                  ", its default), or points would churn");
+      }
     }
   }
   s.motion = json.contains("motion") ? json.at("motion") : nlohmann::json{{"type", "rigid"}};

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <set>
 #include <tuple>
 
 #include "ddmesh/error.hpp"
@@ -40,6 +41,45 @@ using TriangleTree = CGAL::AABB_tree<
 
 Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 K::Point_3 point(Vec3 p) { return {p.x, p.y, p.z}; }
+
+// Where polygons whose edges are each shared by at most two faces still do not make a
+// manifold: a directed edge that two faces both use (their orientations disagree), else a
+// vertex whose faces form more than one fan (faces around it joined across their edges at
+// it); "" when there is neither.
+std::string flipped_or_pinched(const std::vector<std::vector<size_t>>& polygons) {
+  std::map<std::pair<size_t, size_t>, size_t> directed;  // edge a -> b: the face using it
+  std::map<size_t, std::vector<std::pair<size_t, size_t>>> around;  // v -> (face, neighbor)
+  for (size_t f = 0; f < polygons.size(); ++f)
+    for (size_t k = 0, n = polygons[f].size(); k < n; ++k) {
+      const size_t a = polygons[f][k], b = polygons[f][(k + 1) % n];
+      const auto [it, fresh] = directed.emplace(std::pair{a, b}, f);
+      if (!fresh)
+        return "faces " + std::to_string(it->second) + " and " + std::to_string(f) +
+               " are oriented inconsistently across edge (" + std::to_string(a) + ", " +
+               std::to_string(b) + ")";
+      around[a].push_back({f, b});
+      around[b].push_back({f, a});
+    }
+  for (const auto& [v, faces] : around) {
+    // Faces at v, joined when they share an edge (v, w): one fan is one group.
+    std::map<size_t, size_t> parent;
+    const auto find = [&](size_t f) {
+      while (parent[f] != f) f = parent[f] = parent[parent[f]];
+      return f;
+    };
+    std::map<size_t, size_t> first_with;  // w -> a face with edge (v, w)
+    for (const auto& [f, w] : faces) parent.emplace(f, f);
+    for (const auto& [f, w] : faces)
+      if (const auto [it, fresh] = first_with.emplace(w, f); !fresh)
+        parent[find(f)] = find(it->second);
+    std::set<size_t> fans;
+    for (const auto& [f, w] : faces) fans.insert(find(f));
+    if (fans.size() > 1)
+      return "vertex " + std::to_string(v) + " joins " + std::to_string(fans.size()) +
+             " separate fans of faces";
+  }
+  return "";
+}
 
 // How the polygons share edges: `open` names an edge used by one face (a hole), `nonmanifold`
 // an edge shared by more than two faces, or a vertex joining separate fans, or faces oriented
@@ -66,8 +106,11 @@ Topology check_closed_and_manifold(const std::vector<std::vector<size_t>>& polyg
     if (u.first > 2 && t.nonmanifold.empty())
       t.nonmanifold = name + " is shared by " + std::to_string(u.first) + " faces";
   }
-  if (t.nonmanifold.empty() && !PMP::is_polygon_soup_a_polygon_mesh(polygons))
-    t.nonmanifold = "a vertex joins separate fans of faces, or faces are oriented inconsistently";
+  if (t.nonmanifold.empty() && !PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
+    t.nonmanifold = flipped_or_pinched(polygons);
+    if (t.nonmanifold.empty())  // CGAL's test finds what ours does not: say what it checks
+      t.nonmanifold = "a vertex joins separate fans of faces, or faces are oriented inconsistently";
+  }
   r.closed = t.open.empty();
   r.manifold = t.nonmanifold.empty();
   return t;
@@ -349,6 +392,7 @@ MeshReport read_and_check(const std::string& path, const MeshRules& rules,
   r.holes = caps.size();
   for (const auto& cap : caps) r.boundary_edges += cap.size();
   r.volume = six_volume(points, triangles, caps, middle) / 6;
+  r.measured = true;
   for (const auto& [a, b, c] : triangles)
     r.area += 0.5 * norm(cross(points[b] - points[a], points[c] - points[a]));
   // The genus of the surface with its holes closed: each cap a disk (chi 1) on its loop.

@@ -35,8 +35,11 @@ struct MeshReport {
   // hole leaves a thin lens of such values across it, a large one a wide band.
   double ambiguous_share = 0;
   size_t components = 0;
-  bool genus_known = false;     // a manifold mesh, holes closed by their caps
-  int64_t genus = 0;            // then: components - chi / 2 of the closed-up surface
+  bool genus_known = false;  // a manifold mesh, holes closed by their caps
+  int64_t genus = 0;         // then: components - chi / 2 of the closed-up surface
+  // Set once the mesh is read far enough to be measured (volume, area, box, sharp edges,
+  // genus); a mesh refused before that (a strict rule, self-intersections) is not.
+  bool measured = false;
   double volume = 0, area = 0;  // volume: the integral of the winding number (overlaps count twice)
   Vec3 lo, hi;                  // bounding box
   size_t sharp_edges = 0;       // edges whose faces meet at more than kSharpAngle
