@@ -19,6 +19,7 @@
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/run/frame_writers.hpp"
+#include "ddmesh/run/run.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/simulation.hpp"
 #include "ddmesh/version.hpp"
@@ -147,6 +148,13 @@ struct FrameArrays {
 
 class PySimulation;
 
+// The air lattice does not move (the resampler keeps it where the objects are not): positions
+// given for its points are replaced by where they are.
+void keep_the_lattice(const ddmesh::PointSet& points, std::vector<ddmesh::Vec3>& positions) {
+  for (size_t v = 0; v < points.size(); ++v)
+    if (points.flags[v] & ddmesh::kLatticePoint) positions[v] = points.positions[v];
+}
+
 // The PySimulation whose step() runs on this thread: a Python motion's frame is its frame.
 thread_local PySimulation* g_stepping = nullptr;
 struct Stepping {
@@ -191,19 +199,33 @@ class PySimulation {
     check_idle();
     return sim_->index();
   }
-  py::object metrics() const { return to_python(metrics_); }
+  py::object metrics() const { return to_python(last_.to_json()); }
+  const ddmesh::FrameMetrics& last_metrics() const { return last_; }
 
   // One frame, with the scene's motion or with `positions`; returns the new frame.
   py::object step(py::object positions) {
     if (busy_) throw std::runtime_error("ddmesh.Simulation: a step is running");
-    metrics_ = (positions.is_none() ? step_with_motion() : step_to(positions)).to_json();
+    if (!positions.is_none()) manual_steps_ = true;
+    last_ = positions.is_none() ? step_with_motion() : step_to(positions);
     return frame();
   }
 
   py::list surfaces() const;
   py::tuple surface_mesh() const;
-  void write(const std::filesystem::path& dir, const std::vector<std::string>& formats);
+  void write(const std::filesystem::path& dir, const std::vector<std::string>& formats, bool force);
   int scene_frames() const { return scene_->frames; }
+
+  // A run folder of this simulation from its current frame, as `ddmesh run` writes one; `o`
+  // says where and what, its simulation settings are this simulation's.
+  std::unique_ptr<ddmesh::RunFolder> open_run_folder(ddmesh::RunOptions o) {
+    check_idle();
+    o.simulation = settings_;
+    // Resumable only when every frame is the scene's motion's, which the folder can make again.
+    const std::string why = python_motion_  ? "its motion was a Python function, not its scene's"
+                            : manual_steps_ ? "its frames were stepped to positions given in Python"
+                                            : "";
+    return std::make_unique<ddmesh::RunFolder>(*scene_, origin_, o, *sim_, why);
+  }
 
  private:
   // While a step runs with the GIL released, another Python thread must not read or step the
@@ -222,6 +244,7 @@ class PySimulation {
   ddmesh::FrameMetrics step_to(py::handle positions) {
     std::vector<ddmesh::Vec3> p =
         positions_from(positions, sim_->frame().points.size(), "positions");
+    keep_the_lattice(sim_->frame().points, p);
     const Busy busy(busy_);
     py::gil_scoped_release release;
     return sim_->step(std::move(p));
@@ -232,21 +255,33 @@ class PySimulation {
   }
 
   std::unique_ptr<ddmesh::Scene> scene_;  // outlives sim_
+  std::string origin_;                    // what the scene's messages start with
+  ddmesh::SimulationSettings settings_;
   std::optional<ddmesh::Simulation> sim_;
-  nlohmann::json metrics_;
+  ddmesh::FrameMetrics last_;  // of the last step (frame 0's when none)
   py::object frame_ = py::none();
   int frame_index_ = -1;
-  std::optional<ddmesh::FrameWriters> writers_;  // write()'s, while its folder and formats stay
-  std::string writers_key_;
-  bool busy_ = false;  // a step is running
+  // write()'s run folder, its formats and the last frame it holds.
+  std::unique_ptr<ddmesh::RunFolder> written_;
+  std::filesystem::path written_dir_;
+  std::vector<std::string> written_formats_;
+  int written_frame_ = -1;
+  bool python_motion_ = false;  // the motion is a Python function, not the scene's
+  bool manual_steps_ = false;   // a step went to positions given in Python
+  bool busy_ = false;           // a step is running
 };
 
 ddmesh::MovedPoints PythonMotion::advance(const ddmesh::MotionInput& input) {
   py::gil_scoped_acquire gil;
   const ddmesh::PointSet& in = input.frame.points;
-  if (!g_stepping || &g_stepping->cpp_frame() != &input.frame)
-    throw std::logic_error("a Python motion runs only in ddmesh.Simulation.step");
-  py::object out = f_(g_stepping->frame(), input.index);
+  // The frame as Python sees it: the stepping Simulation's (one copy a frame), or, in a run of
+  // ddmesh.run(), a copy of the run's.
+  const bool stepping = g_stepping && &g_stepping->cpp_frame() == &input.frame;
+  py::object frame = stepping
+                         ? g_stepping->frame()
+                         : py::cast(FrameArrays(input.index - 1, input.frame,
+                                                input.previous ? *input.previous : in.positions));
+  py::object out = f_(frame, input.index);
   py::object positions = out, kept = py::none();
   if (py::isinstance<py::tuple>(out)) {
     py::tuple t = out;
@@ -256,6 +291,7 @@ ddmesh::MovedPoints PythonMotion::advance(const ddmesh::MotionInput& input) {
   ddmesh::MovedPoints moved;
   moved.points = in;
   moved.points.positions = positions_from(positions, in.size(), "motion returned positions");
+  keep_the_lattice(in, moved.points.positions);
   moved.previous = in.positions;
   if (!kept.is_none()) moved.keep_only(kept_from(kept, in.size()));
   return moved;
@@ -298,12 +334,15 @@ PySimulation::PySimulation(py::handle scene, int threads, const std::string& loc
     throw py::type_error("motion must be callable: motion(frame, index) -> positions");
   SceneSource source = scene_from(scene);
   scene_ = std::move(source.scene);
+  origin_ = source.origin;
   std::unique_ptr<ddmesh::Motion> own;
-  if (!motion.is_none()) own = std::make_unique<PythonMotion>(std::move(motion));
-  ddmesh::SimulationSettings settings{threads, locator, grid_density, ""};  // the scene's remesh
+  python_motion_ = !motion.is_none();
+  if (python_motion_) own = std::make_unique<PythonMotion>(std::move(motion));
+  settings_ = {threads, locator, grid_density, ""};  // the scene's remesh
   py::gil_scoped_release release;
-  sim_.emplace(*scene_, source.origin, settings, std::move(own));
-  metrics_ = sim_->measure().to_json();
+  sim_.emplace(*scene_, origin_, settings_, std::move(own));
+  last_ = sim_->measure();
+  last_.identity_drift = sim_->identity_drift();  // as `ddmesh run`'s frame 0
 }
 
 py::list PySimulation::surfaces() const {
@@ -344,9 +383,7 @@ py::tuple PySimulation::surface_mesh() const {
                         copy_column(material));
 }
 
-void PySimulation::write(const std::filesystem::path& dir,
-                         const std::vector<std::string>& formats) {
-  check_idle();
+ddmesh::FrameFormats formats_from(const std::vector<std::string>& formats) {
   ddmesh::FrameFormats f{false, false, false, false};
   for (const std::string& name : formats) {
     if (name == "ply")
@@ -360,51 +397,149 @@ void PySimulation::write(const std::filesystem::path& dir,
     else
       throw ddmesh::InputError("unknown format '" + name + "' (known: ply, obj, vtu, png)");
   }
-  const std::string key = dir.string() + "|" + std::to_string(f.ply) + std::to_string(f.obj) +
-                          std::to_string(f.vtu) + std::to_string(f.png);
-  py::gil_scoped_release release;
-  std::filesystem::create_directories(dir / "frames");
-  if (!writers_ || writers_key_ != key) {
-    writers_.emplace(*scene_, dir, f);
-    writers_key_ = key;
+  return f;
+}
+
+void PySimulation::write(const std::filesystem::path& dir, const std::vector<std::string>& formats,
+                         bool force) {
+  check_idle();
+  const ddmesh::FrameFormats f = formats_from(formats);
+  if (written_ && written_dir_ == dir) {
+    if (formats != written_formats_)
+      throw ddmesh::InputError(dir.string() +
+                               ": written by this simulation with other formats; "
+                               "give it the same formats, or write into another folder");
+    if (written_frame_ == sim_->index()) return;  // this frame is there
+    py::gil_scoped_release release;
+    written_->add_frame(last_, {});
+  } else {
+    ddmesh::RunOptions o;
+    o.out_dir = dir.string();
+    o.formats = f;
+    o.checkpoint_every = 0;  // a folder written frame by frame has no checkpoints
+    o.force = force;
+    o.frames = std::max(scene_->frames, sim_->index());
+    std::unique_ptr<ddmesh::RunFolder> folder = open_run_folder(o);
+    py::gil_scoped_release release;
+    folder->first_frame({});
+    written_ = std::move(folder), written_dir_ = dir, written_formats_ = formats;
   }
-  writers_->write(sim_->index(), sim_->frame(), sim_->surfaces(), sim_->previous_positions());
+  written_frame_ = sim_->index();
 }
 
 // ---- run(): a generator of frames ---------------------------------------------------------
 
-// Steps `frames` times, yielding every `every`-th frame and the last; with `out`, writes the
-// frame it starts from and every yielded one there. Ctrl-C stops it between frames.
+// Steps `frames` times, yielding every `every`-th frame and the last; with `out`, a run folder
+// as `ddmesh run` writes one (RunFolder): the frame it starts from and every yielded one, the
+// metrics of every frame, checkpoints, run.json. Ctrl-C stops it between frames (the folder
+// checkpointed and "interrupted"); with `progress`, a line a frame on stderr.
+struct RunSettings {
+  int frames = -1, every = 1, checkpoint_every = -1;
+  std::optional<std::filesystem::path> out;
+  std::vector<std::string> formats{"ply"};
+  bool force = false, progress = false;
+};
+
 class RunIterator {
  public:
-  RunIterator(py::object sim, int frames, int every, std::optional<std::filesystem::path> out,
-              std::vector<std::string> formats)
-      : sim_(std::move(sim)), every_(every), out_(std::move(out)), formats_(std::move(formats)) {
+  RunIterator(py::object sim, const RunSettings& r) : sim_(std::move(sim)), r_(r) {
     PySimulation& s = sim_.cast<PySimulation&>();
-    if (every < 1) throw ddmesh::InputError("every must be at least 1");
-    last_ = s.index() + (frames >= 0 ? frames : std::max(0, s.scene_frames() - s.index()));
-    if (out_) s.write(*out_, formats_);
+    if (r.every < 1) throw ddmesh::InputError("every must be at least 1");
+    last_ = s.index() + (r.frames >= 0 ? r.frames : std::max(0, s.scene_frames() - s.index()));
+    if (r_.out) {
+      ddmesh::RunOptions o;
+      o.frames = last_;
+      o.out_dir = r_.out->string();
+      o.formats = formats_from(r_.formats);
+      o.every = r.every;
+      o.checkpoint_every = r.checkpoint_every;
+      o.force = r.force;
+      folder_ = s.open_run_folder(o);
+      py::gil_scoped_release release;
+      folder_->first_frame({});
+    }
   }
 
   py::object next() {
     PySimulation& s = sim_.cast<PySimulation&>();
     for (;;) {
-      if (s.index() >= last_) throw py::stop_iteration();
-      py::object frame = s.step(py::none());
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      if (s.index() % every_ == 0 || s.index() == last_) {
-        if (out_) s.write(*out_, formats_);
-        return frame;
+      if (s.index() >= last_) {
+        if (folder_) folder_->complete(), folder_.reset();
+        throw py::stop_iteration();
       }
+      py::object frame;
+      try {
+        frame = s.step(py::none());
+      } catch (const ddmesh::InputError& e) {  // a motion the method cannot follow
+        if (folder_) folder_->failed(e.what());
+        throw;
+      }
+      if (folder_) folder_->add_frame(s.last_metrics(), {});
+      if (r_.progress) {
+        const auto& m = s.last_metrics();
+        py::print("frame " + std::to_string(m.frame) + "/" + std::to_string(last_) + "  cells " +
+                      std::to_string(m.cells) + "  " + std::to_string(m.timings.total()) + " s",
+                  "file"_a = py::module_::import("sys").attr("stderr"));
+      }
+      if (PyErr_CheckSignals() != 0) {
+        if (folder_) folder_->interrupted();
+        throw py::error_already_set();
+      }
+      if (s.index() % r_.every == 0 || s.index() == last_) return frame;
     }
   }
 
  private:
   py::object sim_;
-  int every_, last_ = 0;
-  std::optional<std::filesystem::path> out_;
-  std::vector<std::string> formats_;
+  RunSettings r_;
+  int last_ = 0;
+  std::unique_ptr<ddmesh::RunFolder> folder_;
 };
+
+// ---- ddmesh.run(): `ddmesh run` from Python ------------------------------------------------
+
+// The command line's run (run_simulation) of a scene into a run folder, with the GIL released
+// but for Python motions, Ctrl-C (a checkpoint, then KeyboardInterrupt) and progress lines.
+// Every setting left None is the scene's, or on resume the run's; one given is checked
+// against the run's as `ddmesh run --resume` checks its options.
+py::object run_scene(py::handle scene, std::optional<std::filesystem::path> out,
+                     std::optional<int> frames, std::optional<std::vector<std::string>> formats,
+                     std::optional<int> every, std::optional<int> threads,
+                     std::optional<std::string> locator, std::optional<int> checkpoint_every,
+                     bool force, bool resume, bool progress) {
+  SceneSource source = scene_from(scene);
+  ddmesh::RunOptions o;
+  o.force = force, o.resume = resume;
+  if (out) o.out_dir = out->string();
+  const auto set = [&](const char* key, auto& value, const auto& given) {
+    if (given) value = *given, o.given.insert(key);
+  };
+  set("frames", o.frames, frames);
+  set("every", o.every, every);
+  set("threads", o.simulation.threads, threads);
+  set("locator", o.simulation.locator, locator);
+  set("checkpoint_every", o.checkpoint_every, checkpoint_every);
+  if (formats) o.formats = formats_from(*formats), o.given.insert("formats");
+  ddmesh::RunHooks hooks;
+  hooks.stop_requested = [] {
+    py::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() != 0 ? 2 : 0;  // SIGINT's number: the KeyboardInterrupt set
+  };
+  if (progress)
+    hooks.frame_done = [](const ddmesh::FrameMetrics& m, int last) {
+      py::gil_scoped_acquire gil;
+      py::print("frame " + std::to_string(m.frame) + "/" + std::to_string(last) + "  cells " +
+                    std::to_string(m.cells) + "  " + std::to_string(m.timings.total()) + " s",
+                "file"_a = py::module_::import("sys").attr("stderr"));
+    };
+  ddmesh::RunResult r;
+  {
+    py::gil_scoped_release release;
+    r = ddmesh::run_simulation(*source.scene, source.origin, o, hooks);
+  }
+  if (r.stopped_by) throw py::error_already_set();
+  return py::module_::import("pathlib").attr("Path")(r.dir);
+}
 
 // ---- motions registered by name -----------------------------------------------------------
 
@@ -519,24 +654,38 @@ setting.)")
       .def("step", &PySimulation::step, "positions"_a = py::none(),
            R"(One frame: the motion, resampling, remesh, relabel, repair; returns the new Frame.
   positions  None for the simulation's motion, else (V, 3) real values: where each point of
-             the current frame goes, in its order. A wrong shape, dtype or length, or a NaN or
-             infinite value, raises ValueError and leaves the simulation as it was.)")
+             the current frame goes, in its order. The air lattice's points (flags & 1) stay
+             where they are, whatever is given for them, as with a Python motion's positions.
+             A wrong shape, dtype or length, or a NaN or infinite value, raises ValueError and
+             leaves the simulation as it was.)")
       .def(
           "run",
           [](py::object self, std::optional<int> frames, int every,
-             std::optional<std::filesystem::path> out, std::vector<std::string> formats) {
-            return RunIterator(std::move(self), frames.value_or(-1), every, std::move(out),
-                               std::move(formats));
+             std::optional<std::filesystem::path> out, std::vector<std::string> formats, bool force,
+             std::optional<int> checkpoint_every, bool progress) {
+            return RunIterator(std::move(self),
+                               {frames.value_or(-1), every, checkpoint_every.value_or(-1),
+                                std::move(out), std::move(formats), force, progress});
           },
           "frames"_a = py::none(), "every"_a = 1, "out"_a = py::none(),
-          "formats"_a = std::vector<std::string>{"ply"},
+          "formats"_a = std::vector<std::string>{"ply"}, "force"_a = false,
+          "checkpoint_every"_a = py::none(), "progress"_a = false,
           R"(Steps `frames` times (None: up to the scene's frames), yielding every `every`-th
-frame and the last. With out=DIR, writes the frame it starts from and each yielded frame
-there, as write(). Ctrl-C stops it between frames (KeyboardInterrupt).)")
+frame and the last. With out=DIR, DIR becomes a run folder as `ddmesh run` writes one: the
+frame it starts from and each yielded one (formats: "ply", "obj", "vtu", "png"), every
+frame's metrics (metrics.jsonl), checkpoints (every checkpoint_every frames, None: the
+scene's) and run.json; `ddmesh blender`, `ddmesh movie` and `ddmesh run --resume` take it
+(a resume only when every frame came from the scene's own motion). A folder that holds a
+previous run is refused unless force=True (it is then emptied). Ctrl-C stops it between
+frames (KeyboardInterrupt), the folder checkpointed. progress=True prints a line a frame.)")
       .def("write", &PySimulation::write, "dir"_a, "formats"_a = std::vector<std::string>{"ply"},
+           "force"_a = false,
            R"(Writes the current frame with the command line's writers: DIR/frames/frame_NNNNN.ply
 (.obj, .vtu with DIR/series.pvd listing every VTU written by this simulation into DIR) and
-DIR/png/frame_NNNNN.png. formats: any of "ply", "obj", "vtu", "png".)");
+DIR/png/frame_NNNNN.png, formats any of "ply", "obj", "vtu", "png", with its metrics line
+and DIR/run.json: a run folder `ddmesh blender` and `ddmesh movie` take (no checkpoints: it
+cannot be resumed). The first write into a folder refuses one that holds a previous run
+unless force=True; later ones add this simulation's frames to it, with the same formats.)");
 
   py::class_<RunIterator>(m, "_Run")
       .def("__iter__", [](py::object self) { return self; })
@@ -556,6 +705,21 @@ A ValueError, KeyError or TypeError of the factory becomes an InputError naming 
         return names;
       },
       "The built-in scenes' names.");
+  m.def("run", &run_scene, "scene"_a, "out"_a = py::none(), "frames"_a = py::none(),
+        "formats"_a = py::none(), "every"_a = py::none(), "threads"_a = py::none(),
+        "locator"_a = py::none(), "checkpoint_every"_a = py::none(), "force"_a = false,
+        "resume"_a = false, "progress"_a = true,
+        R"(Runs a scene as `ddmesh run` does, into a run folder; returns its path.
+  scene     a dict, a JSON string, a path to a scene file or a built-in scene's name
+  out       the folder (None: out/<scene name>)
+  frames, formats, every, threads, locator, checkpoint_every: as `ddmesh run`'s options
+            (None: the scene's, or with resume the run's own)
+  force     empty a folder that holds a previous run
+  resume    go on from the folder's checkpoint, with its settings: a setting given that
+            differs from the run's raises InputError (frames extends the run)
+  progress  a line a frame on stderr
+Scenes may name motions registered with register_motion. Ctrl-C stops the run after the
+current frame, with a checkpoint, and raises KeyboardInterrupt; resume=True goes on.)");
   m.def("motion_types", &ddmesh::motion_types, "The registered motion types.");
   m.def("locators", &ddmesh::locator_names, "The point locators' names.");
 }

@@ -128,3 +128,21 @@ def test_the_version_is_the_command_lines():
     assert ddmesh.__version__.split(" ")[0].count(".") == 2
     if (SOURCE_DIR / ".git").exists():
         assert " (commit " in ddmesh.__version__
+
+
+def test_step_to_positions_keeps_the_air_lattice():
+    """Positions given for the air lattice's points are not taken: the README's shift of every
+    point moves the objects only, and the lattice neither moves nor doubles."""
+    scene = small_cube()
+    scene["air"] = "uniform"
+    sim = ddmesh.Simulation(scene)
+    before = sim.frame
+    lattice = (before.flags & 1) != 0
+    sim.step(before.points + [0.01, 0, 0])
+    after = sim.frame
+    kept = (after.flags & 1) != 0
+    assert kept.sum() == lattice.sum()
+    assert np.array_equal(np.sort(after.points[kept], axis=0), np.sort(before.points[lattice], axis=0))
+    was = {int(i): p for i, p, o in zip(before.ids, before.points, before.object) if o >= 0}
+    moved = [p - was[int(i)] for i, p in zip(after.ids, after.points) if int(i) in was]
+    assert len(moved) > 0.9 * len(was) and np.allclose(moved, [0.01, 0, 0])  # the objects moved

@@ -387,7 +387,7 @@ NextFrame Simulation::move() {
   StepTimings t;
   build_locator(t);
   Stopwatch clock;
-  MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1});
+  MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1, &previous_});
   t.motion = clock.lap();
   return finish_motion(std::move(moved), t);
 }

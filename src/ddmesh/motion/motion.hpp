@@ -28,6 +28,7 @@ struct MotionInput {
   const Frame& frame;
   const std::vector<MaterialSurface>& surfaces;  // material_surfaces(frame.mesh)
   int index;                                     // the frame to make
+  const std::vector<Vec3>* previous = nullptr;   // where frame's points were before it, if known
 };
 
 // What a motion returns: the next frame's points, each with where it was in the previous

@@ -41,7 +41,11 @@ RunOptions resumed_options(RunOptions o, const fs::path& dir) {
   const std::string path = (dir / "run.json").string();
   nlohmann::json settings;
   try {
-    settings = nlohmann::json::parse(read_text_file(path)).at("settings");
+    const nlohmann::json run = nlohmann::json::parse(read_text_file(path));
+    if (run.contains("not_resumable"))
+      throw InputError(dir.string() + ": " + run["not_resumable"].get<std::string>() +
+                       ": it cannot be resumed");
+    settings = run.at("settings");
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not the run.json of a ddmesh run (" + e.what() + ")");
   }
@@ -96,82 +100,89 @@ RunOptions resumed_options(RunOptions o, const fs::path& dir) {
   return o;
 }
 
-// One run in progress: its simulation, folder, run.json and totals.
-class Run {
- public:
-  Run(const Scene& scene, const std::string& origin, const RunOptions& o)
-      : scene_(scene),
-        o_(o),
-        frames_(o.frames >= 0 ? o.frames : scene.frames),
-        checkpoint_every_(o.checkpoint_every >= 0 ? o.checkpoint_every : scene.checkpoint_every),
-        dir_(o.out_dir.empty() ? fs::path("out") / scene.name : fs::path(o.out_dir)),
-        fingerprint_(scene_fingerprint(scene.source.dump())) {
-    if (o.resume)
-      resume(origin);
-    else
-      start(origin);
-    write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
-  }
+}  // namespace
 
-  // Frame 0 (a new run's), then every step; returns what stopped it (0: nothing).
-  int frames_loop(const RunHooks& hooks) {
-    if (!o_.resume) frame_zero(hooks);
-    for (;;) {
-      if (const int stop = hooks.stop_requested ? hooks.stop_requested() : 0) {
-        write_checkpoint();  // asked to stop: this frame is written; keep it and say so
-        run_["status"] = "interrupted";
-        write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
-        std::fprintf(stderr, "ddmesh: stopped after frame %d; --resume goes on\n", sim_->index());
-        return stop;
-      }
-      if (sim_->index() >= frames_) break;
-      FrameMetrics m;
-      try {
-        m = sim_->step();
-      } catch (const InputError& e) {  // a motion the method cannot follow: say so in run.json
-        run_["status"] = "failed";
-        run_["error"] = e.what();
-        write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
-        throw;
-      }
-      finish_frame(std::move(m), hooks);
-      if (checkpoint_every_ > 0 && sim_->index() % checkpoint_every_ == 0) write_checkpoint();
+RunFolder::RunFolder(const Scene& scene, const std::string& origin, const RunOptions& o)
+    : scene_(scene),
+      o_(o),
+      frames_(o.frames >= 0 ? o.frames : scene.frames),
+      checkpoint_every_(o.checkpoint_every >= 0 ? o.checkpoint_every : scene.checkpoint_every),
+      dir_(o.out_dir.empty() ? fs::path("out") / scene.name : fs::path(o.out_dir)),
+      fingerprint_(scene_fingerprint(scene.source.dump())) {
+  if (o.resume) {
+    resume(origin);
+  } else {
+    own_.emplace(scene_, origin, o_.simulation);
+    sim_ = &*own_;
+    start(origin, "");
+  }
+  save_run_json();
+}
+
+RunFolder::RunFolder(const Scene& scene, const std::string& origin, const RunOptions& o,
+                     Simulation& sim, const std::string& not_resumable)
+    : scene_(scene),
+      o_(o),
+      frames_(o.frames >= 0 ? o.frames : scene.frames),
+      checkpoint_every_(o.checkpoint_every >= 0 ? o.checkpoint_every : scene.checkpoint_every),
+      dir_(o.out_dir.empty() ? fs::path("out") / scene.name : fs::path(o.out_dir)),
+      fingerprint_(scene_fingerprint(scene.source.dump())),
+      sim_(&sim) {
+  if (o.resume) throw InputError("a run folder of a simulation in hand cannot resume one");
+  start(origin, not_resumable);
+  save_run_json();
+}
+
+void RunFolder::save_run_json() {
+  write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
+}
+
+double RunFolder::seconds() const {
+  return seconds_before_ +
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+}
+
+void RunFolder::interrupted() {
+  write_checkpoint();  // asked to stop: this frame is written; keep it and say so
+  run_["status"] = "interrupted";
+  save_run_json();
+}
+
+void RunFolder::failed(const std::string& why) {
+  run_["status"] = "failed";
+  run_["error"] = why;
+  save_run_json();
+}
+
+namespace {
+
+// Frame 0 (a new run's), then every step; returns what stopped it (0: nothing).
+int frames_loop(RunFolder& run, const RunHooks& hooks) {
+  Simulation& sim = run.simulation();
+  if (!run.resumed()) run.first_frame(hooks);
+  for (;;) {
+    if (const int stop = hooks.stop_requested ? hooks.stop_requested() : 0) {
+      run.interrupted();
+      std::fprintf(stderr, "ddmesh: stopped after frame %d; --resume goes on\n", sim.index());
+      return stop;
     }
-    complete();
-    return 0;
+    if (sim.index() >= run.last_frame()) break;
+    FrameMetrics m;
+    try {
+      m = sim.step();
+    } catch (const InputError& e) {  // a motion the method cannot follow: say so in run.json
+      run.failed(e.what());
+      throw;
+    }
+    run.add_frame(std::move(m), hooks);
   }
+  run.complete();
+  return 0;
+}
 
-  const fs::path& dir() const { return dir_; }
+}  // namespace
 
- private:
-  double seconds() const {
-    return seconds_before_ +
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  }
-
-  void start(const std::string& origin);
-  void resume(const std::string& origin);
-  void frame_zero(const RunHooks& hooks);
-  void finish_frame(FrameMetrics m, const RunHooks& hooks);
-  void write_checkpoint();
-  void complete();
-
-  const Scene& scene_;
-  const RunOptions o_;
-  const int frames_, checkpoint_every_;
-  const fs::path dir_;
-  const uint64_t fingerprint_;
-  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
-  double seconds_before_ = 0;  // the run's wall seconds before the checkpoint it resumed from
-  std::optional<Simulation> sim_;
-  std::optional<FrameWriters> writers_;
-  nlohmann::json run_;
-  StepTimings sum_;
-  int checkpointed_ = -1;  // the frame of the last checkpoint this process wrote
-};
-
-void Run::start(const std::string& origin) {
-  sim_.emplace(scene_, origin, o_.simulation);
+void RunFolder::start(const std::string& origin, const std::string& not_resumable) {
   prepare_output_folder(dir_, o_.force);
   nlohmann::json formats = nlohmann::json::array();
   for (const auto& [name, on] : {std::pair{"ply", o_.formats.ply},
@@ -195,11 +206,12 @@ void Run::start(const std::string& origin) {
             {"formats", formats},
             {"out", dir_.string()}}},
           {"status", "running"}};
+  if (!not_resumable.empty()) run_["not_resumable"] = not_resumable;
   writers_.emplace(scene_, dir_, o_.formats);
   run_["view"] = view_json(scene_, writers_->camera());
 }
 
-void Run::resume(const std::string& origin) {
+void RunFolder::resume(const std::string& origin) {
   const fs::path path = dir_ / kCheckpointFile;
   Checkpoint c = decode_checkpoint(read_text_file(path), path.string());
   if (c.scene_hash != fingerprint_)
@@ -217,7 +229,9 @@ void Run::resume(const std::string& origin) {
       sum_.*StepTimings::kStages[i].second = c.totals[i];
     seconds_before_ = c.totals.back();
   }
-  sim_.emplace(Simulation::resume(scene_, origin, o_.simulation, std::move(c), path.string()));
+  own_.emplace(Simulation::resume(scene_, origin, o_.simulation, std::move(c), path.string()));
+  sim_ = &*own_;
+  resumed_ = true;
   // The metrics of the frames after the checkpoint are measured again.
   std::string kept;
   std::istringstream lines(read_text_file(dir_ / "metrics.jsonl"));
@@ -241,7 +255,7 @@ void Run::resume(const std::string& origin) {
   run_["view"] = view_json(scene_, writers_->camera());  // a folder of an older ddmesh has none
 }
 
-void Run::frame_zero(const RunHooks& hooks) {
+void RunFolder::first_frame(const RunHooks& hooks) {
   const auto clock = std::chrono::steady_clock::now();
   FrameMetrics m0 = sim_->measure();
   m0.timings.surface =
@@ -276,11 +290,16 @@ void Run::frame_zero(const RunHooks& hooks) {
     warnings.push_back(w);
   }
   run_["warnings"] = warnings;
-  finish_frame(m0, hooks);
+  record(m0, hooks);
   if (checkpoint_every_ > 0) write_checkpoint();
 }
 
-void Run::finish_frame(FrameMetrics m, const RunHooks& hooks) {
+void RunFolder::add_frame(FrameMetrics m, const RunHooks& hooks) {
+  record(std::move(m), hooks);
+  if (checkpoint_every_ > 0 && sim_->index() % checkpoint_every_ == 0) write_checkpoint();
+}
+
+void RunFolder::record(FrameMetrics m, const RunHooks& hooks) {
   const auto clock = std::chrono::steady_clock::now();
   if (m.frame % o_.every == 0 || m.frame == frames_)
     writers_->write(m.frame, sim_->frame(), sim_->surfaces(), sim_->previous_positions());
@@ -291,28 +310,26 @@ void Run::finish_frame(FrameMetrics m, const RunHooks& hooks) {
   if (hooks.frame_done) hooks.frame_done(m, frames_);
 }
 
-void Run::write_checkpoint() {
+void RunFolder::write_checkpoint() {
   if (checkpointed_ == sim_->index()) return;  // this frame's is written
   checkpointed_ = sim_->index();
   write_file_atomic((dir_ / kCheckpointFile).string(),
                     encode_checkpoint(sim_->checkpoint(fingerprint_, totals_of(sum_, seconds()))));
 }
 
-void Run::complete() {
+void RunFolder::complete() {
   if (checkpoint_every_ > 0) write_checkpoint();  // so that the run can be extended
   const double steps = sum_.motion + sum_.remesh + sum_.locator_build + sum_.relabel;
   const double relabel_step = sum_.locator_build + sum_.relabel;  // the thesis' relabel step
   run_["status"] = "complete";
   run_["totals"] = {
-      {"frames_written", frames_ + 1},
+      {"frames_written", sim_->index() + 1},
       {"seconds", seconds()},
       {"timings_s", sum_.to_json()},
       {"relabel_share_of_frame", sum_.total() > 0 ? relabel_step / sum_.total() : 0.0},
       {"relabel_share_of_steps", steps > 0 ? relabel_step / steps : 0.0}};
-  write_file_atomic((dir_ / "run.json").string(), run_.dump(2) + "\n");
+  save_run_json();
 }
-
-}  // namespace
 
 RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options,
                          const RunHooks& hooks) {
@@ -326,8 +343,8 @@ RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptio
   }
   if (options.formats.cutaway && !options.formats.png)
     throw InputError("--cutaway draws PNG pictures: add png to --format");
-  Run run(scene, origin, options);
-  const int stopped = run.frames_loop(hooks);
+  RunFolder run(scene, origin, options);
+  const int stopped = frames_loop(run, hooks);
   return {run.dir().string(), stopped, options};
 }
 

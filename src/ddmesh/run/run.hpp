@@ -1,7 +1,10 @@
 // ddmesh: a whole run of a scene into an output folder (what `ddmesh run` does).
 #pragma once
 
+#include <chrono>
+#include <filesystem>
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -26,6 +29,64 @@ struct RunOptions {
   // cutaway; the command line names those typed). One given that differs from the run's is
   // refused, but frames (which extends a run) and threads (the frames do not depend on them).
   std::set<std::string> given;
+};
+
+struct RunHooks;
+
+// A run folder being written as `ddmesh run` writes it: run.json, metrics.jsonl (a line a
+// frame), the frames' files (every `every`-th and the last) and checkpoints. run_simulation
+// drives one; the Python module drives one over a simulation it steps itself.
+class RunFolder {
+ public:
+  // A new run (its own Simulation) into options.out_dir, or with options.resume (options as
+  // resumed_options made them) the folder's run taken up from its checkpoint. Refuses a
+  // folder that holds a previous run unless options.force; writes run.json.
+  RunFolder(const Scene& scene, const std::string& origin, const RunOptions& options);
+  // A new run of `sim` (of `scene`, at any frame; it outlives this) into options.out_dir.
+  // With `not_resumable` (why not: a motion that is a Python function, not the scene's, cannot
+  // be made again from the folder), run.json says so and a resume is refused with that.
+  RunFolder(const Scene& scene, const std::string& origin, const RunOptions& options,
+            Simulation& sim, const std::string& not_resumable);
+
+  Simulation& simulation() { return *sim_; }
+  int last_frame() const { return frames_; }
+  bool resumed() const { return resumed_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+  // The frame the run starts from (frame 0 of a new run): its files, metrics (with the
+  // sampling and warnings in run.json) and a checkpoint.
+  void first_frame(const RunHooks& hooks);
+  // A frame after a step of the simulation, with that step's metrics.
+  void add_frame(FrameMetrics m, const RunHooks& hooks);
+  // Stopped between frames: a checkpoint of the current frame, status "interrupted".
+  void interrupted();
+  // The simulation refused a step: status "failed" with `why`.
+  void failed(const std::string& why);
+  // The last frame: a checkpoint (so that the run can be extended), status "complete", totals.
+  void complete();
+
+ private:
+  void start(const std::string& origin, const std::string& not_resumable);
+  void resume(const std::string& origin);
+  void record(FrameMetrics m, const RunHooks& hooks);
+  void write_checkpoint();
+  void save_run_json();
+  double seconds() const;
+
+  const Scene& scene_;
+  const RunOptions o_;
+  const int frames_, checkpoint_every_;
+  const std::filesystem::path dir_;
+  const uint64_t fingerprint_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  double seconds_before_ = 0;      // the run's wall seconds before the checkpoint it resumed from
+  std::optional<Simulation> own_;  // the simulation, when the folder made it
+  Simulation* sim_ = nullptr;
+  bool resumed_ = false;
+  std::optional<FrameWriters> writers_;
+  nlohmann::json run_;
+  StepTimings sum_;
+  int checkpointed_ = -1;  // the frame of the last checkpoint this process wrote
 };
 
 // What the program around a run is told, and asked, between frames.

@@ -1,0 +1,126 @@
+# A Python run makes the run folder `ddmesh run` makes (run.json, metrics.jsonl, frames,
+# checkpoints), refuses a previous run's folder, and resumes from it as the command line does.
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import ddmesh
+from conftest import DDMESH_EXE, small_cube
+
+
+def frames_of(folder):
+    return {p.name: p.read_bytes() for p in sorted((folder / "frames").iterdir())}
+
+
+def metrics_of(folder):
+    return [json.loads(line) for line in (folder / "metrics.jsonl").read_text().splitlines()]
+
+
+def cli(*args):
+    return subprocess.run([DDMESH_EXE, *map(str, args)], capture_output=True, text=True)
+
+
+@pytest.fixture
+def scene_file(tmp_path):
+    path = tmp_path / "small_cube.json"
+    path.write_text(json.dumps(small_cube()))
+    return path
+
+
+def test_a_python_run_folder_is_the_command_lines(scene_file, tmp_path):
+    """Simulation.run(out=...) for 2 frames, then `ddmesh run --resume --frames 4`: the same
+    frames, byte for byte, as `ddmesh run --frames 4`."""
+    assert cli("run", scene_file, "--frames", 4, "--checkpoint-every", 2, "--out",
+               tmp_path / "cli", "--quiet").returncode == 0
+    sim = ddmesh.Simulation(str(scene_file))
+    assert sim.metrics()["identity_drift"] == 0.0  # frame 0's metrics, as the command line's
+    out = tmp_path / "py"
+    assert len(list(sim.run(frames=2, out=out, checkpoint_every=2))) == 2
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "complete" and run["settings"]["frames"] == 2
+    assert "not_resumable" not in run
+    assert [m["frame"] for m in metrics_of(out)] == [0, 1, 2]
+    assert "identity_drift" in metrics_of(out)[0]
+    resumed = cli("run", scene_file, "--resume", "--frames", 4, "--out", out, "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    assert json.loads((out / "run.json").read_text())["resumed_from_frame"] == 2
+    assert frames_of(out) == frames_of(tmp_path / "cli")
+    assert [m["frame"] for m in metrics_of(out)] == [0, 1, 2, 3, 4]
+
+
+def test_a_folder_holding_a_run_is_refused_unless_forced(scene_file, tmp_path):
+    out = tmp_path / "out"
+    list(ddmesh.Simulation(str(scene_file)).run(frames=1, out=out))
+    with pytest.raises(ddmesh.InputError, match="holds a previous ddmesh run"):
+        list(ddmesh.Simulation(str(scene_file)).run(frames=1, out=out))
+    with pytest.raises(ddmesh.InputError, match="holds a previous ddmesh run"):
+        ddmesh.Simulation(str(scene_file)).write(out)
+    list(ddmesh.Simulation(str(scene_file)).run(frames=2, out=out, force=True))
+    assert [m["frame"] for m in metrics_of(out)] == [0, 1, 2]
+
+
+def test_write_makes_a_run_folder_that_the_viewers_take(scene_file, tmp_path):
+    sim = ddmesh.Simulation(str(scene_file))
+    out = tmp_path / "written"
+    sim.write(out, ["ply", "png"])
+    sim.step()
+    sim.step()
+    sim.write(out, ["ply", "png"])
+    sim.write(out, ["ply", "png"])  # the same frame again: written once
+    assert sorted(frames_of(out)) == ["frame_00000.ply", "frame_00002.ply"]
+    assert [m["frame"] for m in metrics_of(out)] == [0, 2]
+    with pytest.raises(ddmesh.InputError, match="other formats"):
+        sim.write(out, ["obj"])
+    movie = cli("movie", out)
+    assert movie.returncode == 0, movie.stderr
+    assert (out / "contact_sheet.png").exists()
+    refused = cli("run", scene_file, "--resume", "--out", out)
+    assert refused.returncode == 2
+    assert "no checkpoint to resume from" in refused.stderr
+
+
+def test_a_run_of_a_python_motion_is_not_resumed(scene_file, tmp_path):
+    """Its frames came from a function the folder does not hold: --resume says so."""
+    sim = ddmesh.Simulation(str(scene_file), motion=lambda frame, index: frame.points * 1.001)
+    out = tmp_path / "out"
+    list(sim.run(frames=2, out=out))
+    assert "Python function" in json.loads((out / "run.json").read_text())["not_resumable"]
+    refused = cli("run", scene_file, "--resume", "--frames", 3, "--out", out)
+    assert refused.returncode == 2
+    assert "its motion was a Python function, not its scene's: it cannot be resumed" in refused.stderr
+
+
+def test_ddmesh_run_resumes_with_the_runs_settings(scene_file, tmp_path):
+    whole = ddmesh.run(str(scene_file), out=tmp_path / "whole", frames=4, every=2,
+                       checkpoint_every=2, progress=False)
+    part = ddmesh.run(str(scene_file), out=tmp_path / "part", frames=2, every=2,
+                      checkpoint_every=2, progress=False)
+    with pytest.raises(ddmesh.InputError, match="made with --locator region, not cgal"):
+        ddmesh.run(str(scene_file), out=part, frames=4, locator="cgal", resume=True)
+    assert ddmesh.run(str(scene_file), out=part, frames=4, resume=True, progress=False) == part
+    assert frames_of(part) == frames_of(whole)
+    assert sorted(frames_of(part)) == ["frame_00000.ply", "frame_00002.ply", "frame_00004.ply"]
+
+
+def test_ddmesh_run_takes_a_registered_python_motion(tmp_path):
+    class Shift:
+        def __init__(self, params):
+            self.step = np.array(params["step"], dtype=float)
+
+        def __call__(self, frame, index):
+            moved = frame.points.copy()
+            moved[frame.object >= 0] += self.step
+            return moved
+
+    ddmesh.register_motion("test_shift", Shift)
+    scene = small_cube(type="test_shift", step=[0.01, 0, 0])
+    out = ddmesh.run(scene, out=tmp_path / "out", frames=3, progress=False)
+    m = metrics_of(out)
+    assert [r["frame"] for r in m] == [0, 1, 2, 3]
+    assert m[-1]["materials"]["1"]["volume"] == pytest.approx(m[0]["materials"]["1"]["volume"],
+                                                              rel=1e-2)
+    meshio = pytest.importorskip("meshio")
+    first, last = (meshio.read(out / "frames" / f"frame_0000{k}.ply").points for k in (1, 3))
+    assert last[:, 0].min() - first[:, 0].min() == pytest.approx(0.02, abs=1e-4)  # 2 frames
