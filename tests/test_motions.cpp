@@ -320,6 +320,26 @@ TEST(Resampling, ALongSurfaceEdgeGetsAPointOnTheSmoothSurfaceWithAPreviousPositi
   EXPECT_TRUE(m.materials.at(1).closed);
 }
 
+// Beside a cube's edge the new points stay on its flat faces: an end on the crease has the
+// mean normal of its two faces, and curving toward it (before) put points up to 0.19 h out
+// of the face. A translated cube of spacing 0.12 gets its new points in the first frame.
+TEST(Resampling, NewPointsBesideACubesEdgeStayOnItsFaces) {
+  const Scene s = scene_of(json::array({{{"shape", "box"}, {"size", {1, 1, 1}}, {"material", 1}}}),
+                           0.12, {{"type", "rigid"}, {"translate_per_frame", {0.01, 0, 0}}});
+  Simulation sim = simulation_of(s);
+  size_t inserted = 0;
+  for (int f = 1; f <= 3; ++f) inserted += sim.step().resample.inserted;
+  EXPECT_GT(inserted, 5u);
+  double off = 0;
+  for (const MaterialSurface& m : sim.surfaces())
+    for (uint32_t v : m.vertices) {
+      const Vec3 p = sim.frame().points.positions[v] - Vec3{0.03, 0, 0};
+      off = std::max(off,
+                     std::fabs(std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) - 0.5));
+    }
+  EXPECT_LT(off, 1e-9 * s.spacing);
+}
+
 // With "split_at": "midpoint", the new point is the edge's midpoint, inside the sphere.
 TEST(Resampling, SplitAtMidpointPutsTheNewPointOnTheChord) {
   Scene s = growing_sphere_scene();

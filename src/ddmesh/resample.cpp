@@ -101,11 +101,16 @@ class NearMask {
 // al. 2001) curve an edge: (a + b) / 2 - ((b - a).na na + (a - b).nb nb) / 8. On a sphere it
 // lies on the sphere to O(L^4); the edge's midpoint lies inside by about kappa L^2 / 8. Where
 // the normals differ by more than 60 degrees (a crease, a sharp rim), the edge is taken as
-// a feature line and the midpoint is kept.
+// a feature line and the midpoint is kept. So it is where the two ends disagree on the bend:
+// on a smooth surface both see about the same, (b - a).na ~ (a - b).nb (-L^2 / 2R on a
+// sphere), while an end on a crease beside a flat face has the crease's mean normal, a slope
+// the face's own end does not see; curving toward it bulged a cube's faces by 0.2 h.
 Vec3 curved_midpoint(Vec3 a, Vec3 b, Vec3 na, Vec3 nb) {
   const Vec3 mid = 0.5 * (a + b);
   if (dot(na, nb) < 0.5) return mid;
-  return mid - 0.125 * (dot(b - a, na) * na + dot(a - b, nb) * nb);
+  const double sa = dot(b - a, na), sb = dot(a - b, nb);
+  if (std::fabs(sa - sb) > 0.5 * (std::fabs(sa) + std::fabs(sb)) + 0.05 * norm(b - a)) return mid;
+  return mid - 0.125 * (sa * na + sb * nb);
 }
 
 // A surface edge, with where its vertices' normals are: its surface and their indices in it.
