@@ -207,8 +207,11 @@ if(DDMESH_TESTS)
 endif()
 
 # The Python module `ddmesh` (python/), built when Debian's pybind11 is found, against Debian's
-# /usr/bin/python3 (scripts/setup.sh installs both).
-set(Python_EXECUTABLE /usr/bin/python3)
+# /usr/bin/python3 (scripts/setup.sh installs both), or the interpreter `pip install .` runs.
+# Another interpreter's (pip install's, setup.py) with -DPython_EXECUTABLE=...
+if(NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python COMPONENTS Interpreter Development)
 find_package(pybind11 CONFIG)
 if(DDMESH_SANITIZE)

@@ -25,3 +25,12 @@ if(DDMESH_TESTS)
     LABELS quick TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DDMESH_EXE=$<TARGET_FILE:ddmesh>;DDMESH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# `pip install .` for another interpreter's venv, offline (python/tests/pip_install.sh): a
+# second configure and build of the module, so a long test.
+if(DDMESH_TESTS)
+  add_test(NAME Python.PipInstall
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:ddmesh>)
+  set_tests_properties(Python.PipInstall PROPERTIES LABELS long TIMEOUT 1800)
+endif()

@@ -14,6 +14,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libpng-dev
   pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-meshio
+  python3-dev python3-setuptools python3-venv python3-pip
 )
 data=0
 for arg in "$@"; do
