@@ -59,6 +59,25 @@ function(ddmesh_layer name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
+# OpenVDB (Debian's libopenvdb-dev, scripts/setup.sh --bench): VDB files in and out
+# (src/ddmesh/io/vdb.cpp), and `bench enright` and `bench zalesak` run it beside ddmesh.
+# (Debian's FindOpenVDB.cmake insists on boost_iostreams' CMake files: found by hand instead.)
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_library(OPENVDB_LIBRARY openvdb)
+# OpenVDB's half-float tables (its mesher's headers use them) come from Imath.
+find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath)
+if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY AND IMATH_LIBRARY)
+  set(DDMESH_OPENVDB ON)
+  set(DDMESH_LEVEL_SET_CPP bench/openvdb_advection.cpp)
+  set(DDMESH_VDB_CPP src/ddmesh/io/vdb.cpp)
+  message(STATUS "OpenVDB found: VDB files in and out")
+else()
+  set(DDMESH_OPENVDB OFF)
+  set(DDMESH_LEVEL_SET_CPP bench/openvdb_absent.cpp)
+  set(DDMESH_VDB_CPP src/ddmesh/io/vdb_absent.cpp)
+  message(STATUS "OpenVDB not found: no VDB files (scripts/setup.sh --bench installs it)")
+endif()
+
 # Flat arrays, exact predicates, file formats, surfaces and their repair.
 ddmesh_layer(ddmesh_core
   src/ddmesh/checkpoint.cpp
@@ -75,9 +94,14 @@ ddmesh_layer(ddmesh_core
   src/ddmesh/surface/extraction.cpp
   src/ddmesh/surface/fans.cpp
   src/ddmesh/surface/statistics.cpp
+  ${DDMESH_VDB_CPP}
   ${DDMESH_VERSION_CPP})
 add_dependencies(ddmesh_core ddmesh_version_file)
 target_link_libraries(ddmesh_core PUBLIC nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PNG::PNG)
+if(DDMESH_OPENVDB)
+  target_include_directories(ddmesh_core PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(ddmesh_core PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
+endif()
 
 # The remesh: CGAL's Delaunay triangulation (full, parallel, or updated where it changed), the
 # canonical cell order, and the hierarchy the `cgal` locator walks.
@@ -107,6 +131,7 @@ ddmesh_layer(ddmesh_scene
   src/ddmesh/motion/collision.cpp
   src/ddmesh/motion/motion.cpp
   src/ddmesh/motion/rigid.cpp
+  src/ddmesh/motion/vdb_velocity.cpp
   src/ddmesh/motion/velocity_field.cpp
   src/ddmesh/motion/weathering.cpp
   src/ddmesh/scene.cpp
@@ -143,24 +168,12 @@ target_link_libraries(ddmesh_lib INTERFACE ddmesh_run)
 
 # The benchmarks behind `ddmesh bench`; `bench enright` and `bench zalesak` run OpenVDB beside
 # ddmesh when Debian's libopenvdb-dev is installed (scripts/setup.sh --bench).
-# (Debian's FindOpenVDB.cmake insists on boost_iostreams' CMake files: found by hand instead.)
-find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
-find_library(OPENVDB_LIBRARY openvdb)
-if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
-  set(DDMESH_OPENVDB ON)
-  set(DDMESH_LEVEL_SET_CPP bench/openvdb_advection.cpp)
-else()
-  set(DDMESH_OPENVDB OFF)
-  set(DDMESH_LEVEL_SET_CPP bench/openvdb_absent.cpp)
-endif()
 add_library(ddmesh_bench STATIC bench/air.cpp bench/side_by_side.cpp bench/inside_test.cpp bench/fidelity.cpp
                                 ${DDMESH_LEVEL_SET_CPP})
 target_include_directories(ddmesh_bench PUBLIC bench)
 target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib CGAL::CGAL)
 if(DDMESH_OPENVDB)
   target_include_directories(ddmesh_bench PRIVATE ${OPENVDB_INCLUDE_DIR})
-  # OpenVDB's half-float tables (its mesher's headers use them) come from Imath.
-  find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath)
   target_link_libraries(ddmesh_bench PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 endif()
 

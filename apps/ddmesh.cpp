@@ -106,8 +106,10 @@ int run_scene(const std::string& scene_arg, const ddmesh::RunOptions& options, b
   // What the folder holds now, as the formats and checkpoints asked.
   const ddmesh::RunOptions& o = result.options;
   std::string kinds;
-  for (const auto& [on, kind] :
-       {std::pair{o.formats.ply, "PLY"}, {o.formats.obj, "OBJ"}, {o.formats.vtu, "VTU"}})
+  for (const auto& [on, kind] : {std::pair{o.formats.ply, "PLY"},
+                                 {o.formats.obj, "OBJ"},
+                                 {o.formats.vtu, "VTU"},
+                                 {o.formats.vdb, "VDB"}})
     if (on) kinds += std::string(kinds.empty() ? "" : ", ") + kind;
   const std::string dir = result.dir + "/";
   std::string wrote = "wrote ";
@@ -361,9 +363,11 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
                    "triangulate anew (the same cells; default: the scene's, local)")
       ->check(CLI::IsMember({"local", "rebuild"}));
   run_cmd->add_flag("--quiet", a.quiet, "no progress lines");
-  run_cmd->add_option("--format", a.formats, "files per frame: ply, obj, vtu, png (default ply)")
+  run_cmd
+      ->add_option("--format", a.formats,
+                   "files per frame: ply, obj, vtu, png, vdb (level sets; default ply)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"ply", "obj", "vtu", "png"}));
+      ->check(CLI::IsMember(ddmesh::format_names()));
   run_cmd->add_flag("--cutaway", a.run.formats.cutaway,
                     "PNG pictures cut the objects open by a vertical plane through the middle, "
                     "the tetrahedra on the cut outlined (with --format png)");
@@ -549,12 +553,9 @@ int main(int argc, char** argv) {
         fidelity.test = cmd->get_name();
         return ddmesh::bench_fidelity(fidelity);
       }
-    auto chosen = [&](const char* f) {
-      return std::find(args.formats.begin(), args.formats.end(), f) != args.formats.end();
-    };
-    ddmesh::FrameFormats& formats = args.run.formats;
-    formats.ply = chosen("ply"), formats.obj = chosen("obj");
-    formats.vtu = chosen("vtu"), formats.png = chosen("png");
+    const bool cutaway = args.run.formats.cutaway;
+    args.run.formats = ddmesh::formats_named(args.formats);
+    args.run.formats.cutaway = cutaway;
     for (const auto& [key, option] : {std::pair{"frames", "--frames"},
                                       {"threads", "--threads"},
                                       {"locator", "--locator"},

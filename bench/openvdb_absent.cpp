@@ -3,8 +3,6 @@
 
 namespace ddmesh {
 
-bool have_openvdb() { return false; }
-
 std::optional<LevelSetRun> openvdb_advection(const Solid&, double, const VelocityFieldParams&, int,
                                              const std::vector<int>&, int) {
   return std::nullopt;

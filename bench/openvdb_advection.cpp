@@ -82,8 +82,6 @@ void advect(openvdb::FloatGrid& grid, const Field& field, const VelocityFieldPar
 
 }  // namespace
 
-bool have_openvdb() { return true; }
-
 std::optional<LevelSetRun> openvdb_advection(const Solid& shape, double h,
                                              const VelocityFieldParams& field, int frames,
                                              const std::vector<int>& keep, int threads) {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "ddmesh/io/vdb.hpp"  // have_openvdb()
 #include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/shapes/solid.hpp"
 
@@ -21,9 +22,6 @@ struct LevelSetRun {
   double seconds = 0;  // from the level set's making to the last frame's advection
   std::vector<TriangleSurface> surfaces;  // at each frame asked for
 };
-
-// Whether this build has OpenVDB (Debian's libopenvdb-dev when it was configured).
-bool have_openvdb();
 
 // `shape` as a narrow-band level set (voxel size h, half width 3 voxels), advected with
 // tools::LevelSetAdvection (HJWENO5 in space, TVD-RK2 in time) frame by frame, from t = 0 to

@@ -383,27 +383,10 @@ py::tuple PySimulation::surface_mesh() const {
                         copy_column(material));
 }
 
-ddmesh::FrameFormats formats_from(const std::vector<std::string>& formats) {
-  ddmesh::FrameFormats f{false, false, false, false};
-  for (const std::string& name : formats) {
-    if (name == "ply")
-      f.ply = true;
-    else if (name == "obj")
-      f.obj = true;
-    else if (name == "vtu")
-      f.vtu = true;
-    else if (name == "png")
-      f.png = true;
-    else
-      throw ddmesh::InputError("unknown format '" + name + "' (known: ply, obj, vtu, png)");
-  }
-  return f;
-}
-
 void PySimulation::write(const std::filesystem::path& dir, const std::vector<std::string>& formats,
                          bool force) {
   check_idle();
-  const ddmesh::FrameFormats f = formats_from(formats);
+  const ddmesh::FrameFormats f = ddmesh::formats_named(formats);
   if (written_ && written_dir_ == dir) {
     if (formats != written_formats_)
       throw ddmesh::InputError(dir.string() +
@@ -450,7 +433,7 @@ class RunIterator {
       ddmesh::RunOptions o;
       o.frames = last_;
       o.out_dir = r_.out->string();
-      o.formats = formats_from(r_.formats);
+      o.formats = ddmesh::formats_named(r_.formats);
       o.every = r.every;
       o.checkpoint_every = r.checkpoint_every;
       o.force = r.force;
@@ -519,7 +502,7 @@ py::object run_scene(py::handle scene, std::optional<std::filesystem::path> out,
   set("threads", o.simulation.threads, threads);
   set("locator", o.simulation.locator, locator);
   set("checkpoint_every", o.checkpoint_every, checkpoint_every);
-  if (formats) o.formats = formats_from(*formats), o.given.insert("formats");
+  if (formats) o.formats = ddmesh::formats_named(*formats), o.given.insert("formats");
   ddmesh::RunHooks hooks;
   hooks.stop_requested = [] {
     py::gil_scoped_acquire gil;
@@ -672,7 +655,7 @@ setting.)")
           "checkpoint_every"_a = py::none(), "progress"_a = false,
           R"(Steps `frames` times (None: up to the scene's frames), yielding every `every`-th
 frame and the last. With out=DIR, DIR becomes a run folder as `ddmesh run` writes one: the
-frame it starts from and each yielded one (formats: "ply", "obj", "vtu", "png"), every
+frame it starts from and each yielded one (formats: "ply", "obj", "vtu", "png", "vdb"), every
 frame's metrics (metrics.jsonl), checkpoints (every checkpoint_every frames, None: the
 scene's) and run.json; `ddmesh blender`, `ddmesh movie` and `ddmesh run --resume` take it
 (a resume only when every frame came from the scene's own motion). A folder that holds a
@@ -682,7 +665,7 @@ frames (KeyboardInterrupt), the folder checkpointed. progress=True prints a line
            "force"_a = false,
            R"(Writes the current frame with the command line's writers: DIR/frames/frame_NNNNN.ply
 (.obj, .vtu with DIR/series.pvd listing every VTU written by this simulation into DIR) and
-DIR/png/frame_NNNNN.png, formats any of "ply", "obj", "vtu", "png", with its metrics line
+DIR/png/frame_NNNNN.png, formats any of "ply", "obj", "vtu", "png", "vdb", with its metrics line
 and DIR/run.json: a run folder `ddmesh blender` and `ddmesh movie` take (no checkpoints: it
 cannot be resumed). The first write into a folder refuses one that holds a previous run
 unless force=True; later ones add this simulation's frames to it, with the same formats.)");

@@ -11,7 +11,8 @@ add_executable(ddmesh_tests
   test_remesh.cpp
   test_blender.cpp
   test_fidelity.cpp
-  test_graded_air.cpp)
+  test_graded_air.cpp
+  test_vdb.cpp)
 # CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
 target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
 target_compile_definitions(ddmesh_tests PRIVATE
@@ -21,6 +22,9 @@ target_compile_definitions(ddmesh_tests PRIVATE
 add_dependencies(ddmesh_tests ddmesh user_motion)
 if(DDMESH_OPENVDB)
   target_compile_definitions(ddmesh_tests PRIVATE DDMESH_HAVE_OPENVDB)
+  # test_vdb.cpp writes and reads VDB files with OpenVDB itself.
+  target_include_directories(ddmesh_tests PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(ddmesh_tests PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 endif()
 if(TARGET ddmesh_vs_openvdb)
   target_compile_definitions(ddmesh_tests PRIVATE

@@ -225,3 +225,28 @@ TEST(Blender, BadFoldersAndNoBlenderAreRefusedWithNothingWritten) {
   }
   EXPECT_EQ(listing(d), before);
 }
+
+#ifdef DDMESH_HAVE_OPENVDB
+// A frame's level sets (--format vdb) open in Blender as a volume with one float grid a
+// material, named after it (issue 28).
+TEST(Blender, ItsVolumeImportLoadsTheLevelSets) {
+  SKIP_WITHOUT_BLENDER();
+  const fs::path d = temp_dir("blender_vdb");
+  const fs::path out = small_run(d, "--frames 1 --format vdb");
+  const fs::path vdb = out / "frames" / "frame_00001.vdb";
+  ASSERT_TRUE(fs::exists(vdb));
+  const Result r = run_command(
+      "blender -b --factory-startup -noaudio --python-exit-code 1 --python-expr \""
+      "import bpy\n"
+      "bpy.ops.object.volume_import(filepath='" +
+      vdb.string() +
+      "', use_sequence_detection=False)\n"
+      "v = bpy.context.selected_objects[0].data\n"
+      "v.grids.load()\n"
+      "print('GRIDS', sorted((g.name, g.data_type) for g in v.grids))\n\"");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("GRIDS [('material_1', 'FLOAT'), ('material_2', 'FLOAT')]"),
+            std::string::npos)
+      << r.output;
+}
+#endif

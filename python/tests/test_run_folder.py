@@ -124,3 +124,14 @@ def test_ddmesh_run_takes_a_registered_python_motion(tmp_path):
     meshio = pytest.importorskip("meshio")
     first, last = (meshio.read(out / "frames" / f"frame_0000{k}.ply").points for k in (1, 3))
     assert last[:, 0].min() - first[:, 0].min() == pytest.approx(0.02, abs=1e-4)  # 2 frames
+
+
+def test_write_takes_the_vdb_format(scene_file, tmp_path):
+    sim = ddmesh.Simulation(str(scene_file))
+    try:
+        sim.write(tmp_path / "vdb", ["vdb"])
+    except ddmesh.InputError as e:
+        assert "apt-get install libopenvdb-dev" in str(e)
+        pytest.skip("ddmesh was built without OpenVDB")
+    data = (tmp_path / "vdb" / "frames" / "frame_00000.vdb").read_bytes()
+    assert data[:4] == b" BDV"  # OpenVDB's magic number, 0x56444220, little-endian

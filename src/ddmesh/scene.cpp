@@ -244,6 +244,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
                "checkpoint_every", "remesh", "frame_rate"});
   Scene s;
   s.source = json;
+  s.base_dir = base_dir;
   s.name = r.string("name", s.name);
   if (s.name.empty() || s.name.find('/') != std::string::npos || s.name == "." || s.name == "..")
     r.fail("name", "must be a non-empty file name without '/'");

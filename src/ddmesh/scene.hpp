@@ -46,8 +46,9 @@ struct ResampleSettings {
 
 struct Scene {
   std::string name = "scene";
-  double spacing = 0.05;                      // surface sampling distance h (scene units)
-  double domain_margin = 0.5;                 // air around the objects' bounding box (scene units)
+  std::string base_dir;        // the scene file's folder: the relative paths in it are from there
+  double spacing = 0.05;       // surface sampling distance h (scene units)
+  double domain_margin = 0.5;  // air around the objects' bounding box (scene units)
   std::optional<std::array<Vec3, 2>> domain;  // explicit domain box, instead of the margin
   double lattice_spacing = 3;                 // air lattice spacing, in units of h
   bool interior_lattice = false;              // the lattice also fills the objects' insides

@@ -6,6 +6,7 @@
 #include "ddmesh/error.hpp"
 #include "ddmesh/motion/collision.hpp"
 #include "ddmesh/motion/rigid.hpp"
+#include "ddmesh/motion/vdb_velocity.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/motion/weathering.hpp"
 #include "ddmesh/scene.hpp"
@@ -22,6 +23,7 @@ struct Registry {
       {"weathering", make_weathering_motion},
       {"collision", make_collision_motion},
       {"velocity_field", make_velocity_field_motion},
+      {"vdb_velocity", make_vdb_velocity_motion},
   };
 };
 

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ddmesh/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
+#include "ddmesh/io/vdb.hpp"
 #include "ddmesh/io/vtu.hpp"
 
 namespace ddmesh {
@@ -103,6 +105,41 @@ nlohmann::json view_json(const Scene& scene, const Camera& camera) {
             {"height", camera.height}}}};
 }
 
+const std::vector<std::string>& format_names() {
+  static const std::vector<std::string> names{"ply", "obj", "vtu", "png", "vdb"};
+  return names;
+}
+
+namespace {
+
+// The flag of each format, in format_names()' order.
+std::array<bool*, 5> flags_of(FrameFormats& f) { return {&f.ply, &f.obj, &f.vtu, &f.png, &f.vdb}; }
+
+}  // namespace
+
+std::vector<std::string> names_of(const FrameFormats& formats) {
+  FrameFormats f = formats;
+  std::vector<std::string> out;
+  const auto flags = flags_of(f);
+  for (size_t i = 0; i < flags.size(); ++i)
+    if (*flags[i]) out.push_back(format_names()[i]);
+  return out;
+}
+
+FrameFormats formats_named(const std::vector<std::string>& names) {
+  FrameFormats f;
+  const auto flags = flags_of(f);
+  for (bool* on : flags) *on = false;
+  for (const std::string& name : names) {
+    const auto& known = format_names();
+    const auto it = std::find(known.begin(), known.end(), name);
+    if (it == known.end())
+      throw InputError("unknown format '" + name + "' (known: ply, obj, vtu, png, vdb)");
+    *flags[size_t(it - known.begin())] = true;
+  }
+  return f;
+}
+
 std::string frame_file(int frame, const char* extension) {
   char name[40];
   std::snprintf(name, sizeof name, "frame_%05d.%s", frame, extension);
@@ -130,6 +167,19 @@ void FrameWriters::write(int index, const Frame& frame,
                       encode_obj(mesh, comment));
   if (formats_.png) write_png(index, frame, mesh);
   if (formats_.vtu) write_vtu(index, frame, previous);
+  if (formats_.vdb) write_vdb(index, frame, surfaces);
+}
+
+void FrameWriters::write_vdb(int index, const Frame& frame,
+                             const std::vector<MaterialSurface>& surfaces) const {
+  std::vector<LevelSetMesh> meshes;
+  for (const MaterialSurface& s : surfaces) {
+    LevelSetMesh m{"material_" + std::to_string(s.material), {}, s.faces};
+    for (uint32_t v : s.vertices) m.vertices.push_back(frame.points.positions[v]);
+    meshes.push_back(std::move(m));
+  }
+  write_file_atomic((dir_ / "frames" / frame_file(index, "vdb")).string(),
+                    encode_vdb_level_sets(meshes, 0.5 * scene_.spacing, 3));
 }
 
 void FrameWriters::write_png(int index, const Frame& frame,

@@ -44,16 +44,24 @@ nlohmann::json view_json(const Scene& scene, const Camera& camera);
 
 // The formats a run writes for a frame.
 struct FrameFormats {
-  bool ply = true, obj = false, vtu = false, png = false;
+  bool ply = true, obj = false, vtu = false, png = false, vdb = false;
   bool cutaway = false;  // PNG pictures cut open (cutaway_mesh) by a vertical plane facing the eye
 };
+
+// The formats' names, in this order: ply, obj, vtu, png, vdb.
+const std::vector<std::string>& format_names();
+// The names of the formats that are on.
+std::vector<std::string> names_of(const FrameFormats& formats);
+// The formats named (cutaway off); throws InputError on a name not in format_names().
+FrameFormats formats_named(const std::vector<std::string>& names);
 
 // File name of a frame: frame_NNNNN.EXT.
 std::string frame_file(int frame, const char* extension);
 
 // Writes a frame's files into a run folder, atomically: DIR/frames/frame_NNNNN.ply (.obj,
-// .vtu, with DIR/series.pvd listing every VTU written) and DIR/png/frame_NNNNN.png, seen by a
-// camera fixed for the run that frames the scene's domain.
+// .vtu, with DIR/series.pvd listing every VTU written; .vdb, each material's surface as a
+// level set named material_N, voxels of h / 2, 3 voxels each side: encode_vdb_level_sets)
+// and DIR/png/frame_NNNNN.png, seen by a camera fixed for the run that frames the domain.
 class FrameWriters {
  public:
   // `series`: the VTU frames already written (a resumed run's), as (frame, relative path).
@@ -69,6 +77,7 @@ class FrameWriters {
  private:
   void write_png(int index, const Frame& frame, const ColoredTriangleMesh& surfaces) const;
   void write_vtu(int index, const Frame& frame, const std::vector<Vec3>& previous);
+  void write_vdb(int index, const Frame& frame, const std::vector<MaterialSurface>& surfaces) const;
 
   const Scene& scene_;
   std::filesystem::path dir_;

@@ -50,14 +50,7 @@ RunOptions resumed_options(RunOptions o, const fs::path& dir) {
     throw InputError(path + ": not the run.json of a ddmesh run (" + e.what() + ")");
   }
   FrameFormats& f = o.formats;
-  const auto names = [](const FrameFormats& g) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& [name, on] :
-         {std::pair{"ply", g.ply}, {"obj", g.obj}, {"vtu", g.vtu}, {"png", g.png}})
-      if (on) a.push_back(name);
-    return a;
-  };
-  nlohmann::json formats = names(f);
+  nlohmann::json formats = names_of(f);
   const RunOptions unset;
   // Each setting: the run's where not given; refused where given and different.
   auto keep = [&](const char* key, const char* option, auto& value, const auto& default_value) {
@@ -85,18 +78,14 @@ RunOptions resumed_options(RunOptions o, const fs::path& dir) {
   keep("every", "--every", o.every, unset.every);
   keep("checkpoint_every", "--checkpoint-every", o.checkpoint_every, unset.checkpoint_every);
   keep("cutaway", "--cutaway", f.cutaway, unset.formats.cutaway);
-  keep("formats", "--format", formats, names(unset.formats));
-  f.ply = f.obj = f.vtu = f.png = false;
-  for (const auto& name : formats) {
-    const std::string n = name.is_string() ? name.get<std::string>() : "";
-    bool* on = n == "ply"   ? &f.ply
-               : n == "obj" ? &f.obj
-               : n == "vtu" ? &f.vtu
-               : n == "png" ? &f.png
-                            : nullptr;
-    if (!on) throw InputError(path + ": settings.formats holds " + name.dump() + ", not a format");
-    *on = true;
+  keep("formats", "--format", formats, names_of(unset.formats));
+  const bool cutaway = f.cutaway;
+  try {
+    f = formats_named(formats.get<std::vector<std::string>>());
+  } catch (const std::exception& e) {
+    throw InputError(path + ": settings.formats: " + e.what());
   }
+  f.cutaway = cutaway;
   return o;
 }
 
@@ -184,12 +173,6 @@ int frames_loop(RunFolder& run, const RunHooks& hooks) {
 
 void RunFolder::start(const std::string& origin, const std::string& not_resumable) {
   prepare_output_folder(dir_, o_.force);
-  nlohmann::json formats = nlohmann::json::array();
-  for (const auto& [name, on] : {std::pair{"ply", o_.formats.ply},
-                                 {"obj", o_.formats.obj},
-                                 {"vtu", o_.formats.vtu},
-                                 {"png", o_.formats.png}})
-    if (on) formats.push_back(name);
   run_ = {{"ddmesh_version", version()},
           {"scene", scene_.source},
           {"scene_origin", origin},
@@ -203,7 +186,7 @@ void RunFolder::start(const std::string& origin, const std::string& not_resumabl
             {"every", o_.every},
             {"checkpoint_every", checkpoint_every_},
             {"cutaway", o_.formats.cutaway},
-            {"formats", formats},
+            {"formats", names_of(o_.formats)},
             {"out", dir_.string()}}},
           {"status", "running"}};
   if (!not_resumable.empty()) run_["not_resumable"] = not_resumable;
