@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 
@@ -251,9 +252,20 @@ int list_scenes(const std::string& show) {
   return 0;
 }
 
+// The pictures a second that play a run in real time: its scene's frame_rate (24 unless it
+// says) over the frames between pictures (--every), from run.json; 10 without one.
+double movie_rate(const std::string& dir) {
+  std::ifstream in(std::filesystem::path(dir) / "run.json");
+  const auto run = nlohmann::json::parse(in, nullptr, false);
+  if (run.is_discarded() || !run.is_object()) return 10;
+  const double rate = run.value("scene", nlohmann::json::object()).value("frame_rate", 24.0);
+  const int every = run.value("settings", nlohmann::json::object()).value("every", 1);
+  return rate / std::max(every, 1);
+}
+
 // DIR/contact_sheet.png from the pictures of `chosen` frames, or up to 12 of DIR/png/*.png
 // evenly chosen; DIR/movie.mp4 from all of them when ffmpeg is on the PATH.
-int movie(const std::string& dir, const std::vector<int>& chosen) {
+int movie(const std::string& dir, const std::vector<int>& chosen, double fps) {
   namespace fs = std::filesystem;
   std::vector<fs::path> frames;
   std::error_code ec;
@@ -290,11 +302,12 @@ int movie(const std::string& dir, const std::vector<int>& chosen) {
   std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown.size(), frames.size());
   if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
     const std::string mp4 = (fs::path(dir) / "movie.mp4").string();
-    const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -pattern_type glob -i '" +
-                            (fs::path(dir) / "png").string() + "/frame_*.png' -pix_fmt yuv420p '" +
-                            mp4 + "'";
+    if (fps <= 0) fps = movie_rate(dir);
+    const std::string cmd = "ffmpeg -loglevel error -y -framerate " + shown_number(fps) +
+                            " -pattern_type glob -i '" + (fs::path(dir) / "png").string() +
+                            "/frame_*.png' -pix_fmt yuv420p '" + mp4 + "'";
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error("ffmpeg failed: " + cmd);
-    std::printf("wrote %s\n", mp4.c_str());
+    std::printf("wrote %s (%g frames a second)\n", mp4.c_str(), fps);
   } else {
     std::printf("ffmpeg is not installed: no movie (apt-get install ffmpeg)\n");
   }
@@ -337,6 +350,7 @@ struct RunArgs {
   bool quiet = false;
   std::string scene;
   std::vector<std::string> formats{"ply"};
+  std::string png_size;  // WxH
 };
 
 CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
@@ -368,6 +382,8 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
                    "files per frame: ply, obj, vtu, png, vdb (level sets; default ply)")
       ->delimiter(',')
       ->check(CLI::IsMember(ddmesh::format_names()));
+  run_cmd->add_option("--png-size", a.png_size,
+                      "PNG pictures' WIDTHxHEIGHT (default: the scene's view size, 960x720)");
   run_cmd->add_flag("--cutaway", a.run.formats.cutaway,
                     "PNG pictures cut the objects open by a vertical plane through the middle, "
                     "the tetrahedra on the cut outlined (with --format png)");
@@ -495,6 +511,12 @@ int main(int argc, char** argv) {
   movie_cmd
       ->add_option("--frames", movie_frames, "the frames on the contact sheet (default: 12 evenly)")
       ->delimiter(',');
+  double movie_fps = 0;
+  movie_cmd
+      ->add_option("--fps", movie_fps,
+                   "the MP4's pictures a second (default: the run's in real time, the scene's "
+                   "frame_rate over --every)")
+      ->check(in_range(0.1, 1000));
   ddmesh_cli::BlenderOptions blender;
   auto* blender_cmd = app.add_subcommand(
       "blender", "a run as a Blender scene, DIR/scene.blend; with --render, Cycles pictures");
@@ -541,7 +563,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("scenes")) return list_scenes(show_scene);
     if (check_cmd->parsed()) return check(mesh_path, mesh_rules);
-    if (movie_cmd->parsed()) return movie(movie_dir, movie_frames);
+    if (movie_cmd->parsed()) return movie(movie_dir, movie_frames, movie_fps);
     if (blender_cmd->parsed()) return ddmesh_cli::blender(blender);
     if (benches.relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
@@ -556,7 +578,19 @@ int main(int argc, char** argv) {
     const bool cutaway = args.run.formats.cutaway;
     args.run.formats = ddmesh::formats_named(args.formats);
     args.run.formats.cutaway = cutaway;
+    if (!args.png_size.empty()) {
+      int w = 0, h = 0;
+      char rest = 0;
+      if (std::sscanf(args.png_size.c_str(), "%dx%d%c", &w, &h, &rest) != 2 || w < 16 || h < 16 ||
+          w > 8192 || h > 8192)
+        throw ddmesh::InputError(
+            "--png-size: must be WIDTHxHEIGHT, whole pixels from 16 to "
+            "8192 (960x720 is the default), got " +
+            args.png_size);
+      args.run.formats.png_width = w, args.run.formats.png_height = h;
+    }
     for (const auto& [key, option] : {std::pair{"frames", "--frames"},
+                                      {"png_size", "--png-size"},
                                       {"threads", "--threads"},
                                       {"locator", "--locator"},
                                       {"grid_density", "--grid-density"},

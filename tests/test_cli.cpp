@@ -405,6 +405,30 @@ TEST(Cli, PngFramesArePictures) {
   EXPECT_LE(max_index, vertices);
 }
 
+// The pictures' size and the camera's direction: --png-size, and the scene's "view" (the
+// eye's azimuth and elevation about the up axis, here y as CGAL's elephant has it), which
+// run.json's camera (and so the Blender scene's) follows.
+TEST(Cli, ThePicturesSizeAndViewCanBeSet) {
+  const fs::path d = temp_dir("png_view");
+  std::ofstream(d / "scene.json") << with(
+      "\"seed\": 3", "\"seed\": 3, \"view\": {\"azimuth\": 0, \"elevation\": 0, \"up\": \"y\"}");
+  const Result r =
+      run("run " + (d / "scene.json").string() +
+          " --frames 1 --format png --png-size 320x240 --quiet --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(png_size(d / "out" / "png" / "frame_00001.png"), std::make_pair(320u, 240u));
+  const auto camera =
+      nlohmann::json::parse(std::ifstream(d / "out" / "run.json"))["view"]["camera"];
+  EXPECT_EQ(camera["width"], 320);
+  const std::vector<double> forward = camera["forward"], up = camera["up"];
+  EXPECT_NEAR(forward[0], -1, 1e-12);  // from +x, looking back along it
+  EXPECT_NEAR(up[1], 1, 1e-12);        // y up
+  const Result bad = run("run " + (d / "scene.json").string() + " --png-size 320 --quiet --out " +
+                         (d / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--png-size: must be WIDTHxHEIGHT"), std::string::npos) << bad.output;
+}
+
 // The built-in sphere, centered in its domain: its picture has the sphere in the middle (lit,
 // in its color) and the gray background at the four corners.
 TEST(Cli, APictureOfTheSphereHasItInTheMiddle) {

@@ -236,12 +236,38 @@ std::array<double, 3> Scene::material_color(Label material) const {
   return palette(material);
 }
 
+// "view": {"azimuth": degrees, "elevation": degrees, "up": "z" | "y", "size": [W, H]}: the
+// PNG pictures' camera and size (and the Blender scene's, which takes run.json's camera).
+namespace {
+
+void parse_view(const JsonReader& r, Scene& s) {
+  r.only_keys({"azimuth", "elevation", "up", "size"});
+  s.view.default_direction = !r.has("azimuth") && !r.has("elevation") && !r.has("up");
+  s.view.azimuth = r.number("azimuth", -55.5);
+  s.view.elevation = r.number("elevation", 25);
+  if (!(std::fabs(s.view.elevation) <= 89)) r.fail("elevation", "must be from -89 to 89 degrees");
+  const std::string up = r.string("up", "z");
+  if (up != "z" && up != "y") r.fail("up", "must be \"z\" or \"y\"");
+  s.view.up = up[0];
+  if (r.has("size")) {
+    const auto& size = r.at("size");
+    const bool ok = size.is_array() && size.size() == 2 && size[0].is_number_integer() &&
+                    size[1].is_number_integer() && size[0].get<int64_t>() >= 16 &&
+                    size[1].get<int64_t>() >= 16 && size[0].get<int64_t>() <= 8192 &&
+                    size[1].get<int64_t>() <= 8192;
+    if (!ok) r.fail("size", "must be [width, height], whole pixels from 16 to 8192");
+    s.picture_width = int(size[0].get<int64_t>()), s.picture_height = int(size[1].get<int64_t>());
+  }
+}
+
+}  // namespace
+
 Scene parse_scene(const nlohmann::json& json, const std::string& origin,
                   const std::string& base_dir) {
   const JsonReader r(json, origin);
   r.only_keys({"name", "spacing", "target_cells", "domain_margin", "domain", "lattice_spacing",
                "interior_lattice", "air", "frames", "seed", "objects", "motion", "resample",
-               "checkpoint_every", "remesh", "frame_rate"});
+               "checkpoint_every", "remesh", "frame_rate", "view"});
   Scene s;
   s.source = json;
   s.base_dir = base_dir;
@@ -266,6 +292,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   s.frames = int(r.integer("frames", s.frames, 1, 1000000));
   s.checkpoint_every = int(r.integer("checkpoint_every", s.checkpoint_every, 0, 1000000));
   s.frame_rate = r.positive("frame_rate", s.frame_rate);
+  if (r.has("view")) {
+    if (!r.at("view").is_object()) r.fail("view", "must be an object");
+    parse_view(JsonReader(r.at("view"), origin + ": view"), s);
+  }
   s.remesh = r.string("remesh", s.remesh);
   if (s.remesh != "local" && s.remesh != "rebuild")
     r.fail("remesh", "must be \"local\" or \"rebuild\"");

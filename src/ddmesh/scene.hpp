@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ddmesh/io/png.hpp"
 #include "ddmesh/mesh.hpp"
 #include "ddmesh/shapes/solid.hpp"
 
@@ -52,12 +53,14 @@ struct Scene {
   std::optional<std::array<Vec3, 2>> domain;  // explicit domain box, instead of the margin
   double lattice_spacing = 3;                 // air lattice spacing, in units of h
   bool interior_lattice = false;              // the lattice also fills the objects' insides
-  bool graded_air = true;        // "air": "graded" (GradedLattice, shapes/air_lattice.hpp): the air
-                                 // lattice coarser away from the objects; "uniform": everywhere
-                                 // lattice_spacing h (the thesis')
-  int frames = 30;               // frames after the initial one
-  int checkpoint_every = 10;     // frames between checkpoints of a run, 0: none
-  double frame_rate = 24;        // frames a second: surface files' velocities are per second
+  bool graded_air = true;     // "air": "graded" (GradedLattice, shapes/air_lattice.hpp): the air
+                              // lattice coarser away from the objects; "uniform": everywhere
+                              // lattice_spacing h (the thesis')
+  int frames = 30;            // frames after the initial one
+  int checkpoint_every = 10;  // frames between checkpoints of a run, 0: none
+  double frame_rate = 24;     // frames a second: surface files' velocities are per second
+  View view;                  // the PNG pictures' camera direction ("view")
+  int picture_width = 960, picture_height = 720;  // the PNG pictures' size ("view": "size")
   std::string remesh = "local";  // how frames are remeshed (SimulationSettings::remesh)
   uint64_t seed = 1;
   std::vector<SceneObject> objects;

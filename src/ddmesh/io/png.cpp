@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace ddmesh {
@@ -15,13 +16,20 @@ Vec3 unit(Vec3 v) { return v / norm(v); }
 
 }  // namespace
 
-Camera Camera::framing(const std::array<Vec3, 2>& box, int width, int height) {
+Camera Camera::framing(const std::array<Vec3, 2>& box, int width, int height, const View& view) {
   Camera c;
   c.width = width;
   c.height = height;
   c.center = 0.5 * (box[0] + box[1]);
-  c.forward = unit(Vec3{-0.55, 0.8, -0.45});
-  c.right = unit(cross(c.forward, Vec3{0, 0, 1}));
+  // The horizontal axes a, b and the vertical u: (x, y, z), or (x, -z, y) with y up.
+  const Vec3 a{1, 0, 0}, b = view.up == 'y' ? Vec3{0, 0, -1} : Vec3{0, 1, 0},
+                         u = view.up == 'y' ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
+  const double az = view.azimuth * std::numbers::pi / 180,
+               el = view.elevation * std::numbers::pi / 180;
+  c.forward = view.default_direction ? unit(Vec3{-0.55, 0.8, -0.45})
+                                     : -1.0 * (std::cos(el) * std::cos(az) * a +
+                                               std::cos(el) * std::sin(az) * b + std::sin(el) * u);
+  c.right = unit(cross(c.forward, u));
   c.up = cross(c.right, c.forward);
   // The box's corners, projected, set the extent; then match the picture's aspect ratio.
   double w = 0, h = 0;

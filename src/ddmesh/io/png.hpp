@@ -10,6 +10,16 @@
 
 namespace ddmesh {
 
+// Where a camera looks from: the eye's direction at `azimuth` degrees around the `up` axis
+// (from the first horizontal axis: x, toward y for "z" up, toward -z for "y" up) and
+// `elevation` degrees above the horizontal plane; `default_direction` for ddmesh's own, from
+// above, in front and to the side, z up.
+struct View {
+  bool default_direction = true;
+  double azimuth = 0, elevation = 0;
+  char up = 'z';  // 'z' or 'y'
+};
+
 // A fixed orthographic camera looking at a box from one direction, the box filling the
 // picture: the same for every frame of a run, so that frames line up.
 struct Camera {
@@ -17,8 +27,9 @@ struct Camera {
   double half_width = 1, half_height = 1;
   int width = 960, height = 720;
 
-  // Looks at the box [lo, hi] from above, in front and to the side.
-  static Camera framing(const std::array<Vec3, 2>& box, int width, int height);
+  // Looks at the box [lo, hi] from `view`'s direction.
+  static Camera framing(const std::array<Vec3, 2>& box, int width, int height,
+                        const View& view = {});
 };
 
 // The mesh's triangles rasterized with a depth buffer: per-vertex colors, lit by a light at

@@ -151,7 +151,9 @@ FrameWriters::FrameWriters(const Scene& scene, std::filesystem::path dir, FrameF
     : scene_(scene),
       dir_(std::move(dir)),
       formats_(formats),
-      camera_(Camera::framing(scene.domain_box(), 960, 720)),
+      camera_(Camera::framing(
+          scene.domain_box(), formats.png_width > 0 ? formats.png_width : scene.picture_width,
+          formats.png_height > 0 ? formats.png_height : scene.picture_height, scene.view)),
       series_(std::move(series)) {
   if (formats_.png) std::filesystem::create_directories(dir_ / "png");
 }

@@ -46,6 +46,7 @@ nlohmann::json view_json(const Scene& scene, const Camera& camera);
 struct FrameFormats {
   bool ply = true, obj = false, vtu = false, png = false, vdb = false;
   bool cutaway = false;  // PNG pictures cut open (cutaway_mesh) by a vertical plane facing the eye
+  int png_width = 0, png_height = 0;  // the PNG pictures' size; 0: the scene's (its "view")
 };
 
 // The formats' names, in this order: ply, obj, vtu, png, vdb.

@@ -78,6 +78,9 @@ RunOptions resumed_options(RunOptions o, const fs::path& dir) {
   keep("every", "--every", o.every, unset.every);
   keep("checkpoint_every", "--checkpoint-every", o.checkpoint_every, unset.checkpoint_every);
   keep("cutaway", "--cutaway", f.cutaway, unset.formats.cutaway);
+  std::array<int, 2> size{f.png_width, f.png_height};
+  if (settings.contains("png_size"))  // a run of an older ddmesh has none: the scene's size
+    keep("png_size", "--png-size", size, std::array<int, 2>{0, 0});
   keep("formats", "--format", formats, names_of(unset.formats));
   const bool cutaway = f.cutaway;
   try {
@@ -86,6 +89,7 @@ RunOptions resumed_options(RunOptions o, const fs::path& dir) {
     throw InputError(path + ": settings.formats: " + e.what());
   }
   f.cutaway = cutaway;
+  f.png_width = size[0], f.png_height = size[1];
   return o;
 }
 
@@ -186,6 +190,7 @@ void RunFolder::start(const std::string& origin, const std::string& not_resumabl
             {"every", o_.every},
             {"checkpoint_every", checkpoint_every_},
             {"cutaway", o_.formats.cutaway},
+            {"png_size", {o_.formats.png_width, o_.formats.png_height}},
             {"formats", names_of(o_.formats)},
             {"out", dir_.string()}}},
           {"status", "running"}};
