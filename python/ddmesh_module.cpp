@@ -15,10 +15,12 @@
 #include <string>
 #include <vector>
 
+#include "ddmesh/checkpoint.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/run/frame_writers.hpp"
+#include "ddmesh/run/output_folder.hpp"
 #include "ddmesh/run/run.hpp"
 #include "ddmesh/scene.hpp"
 #include "ddmesh/simulation.hpp"
@@ -184,6 +186,9 @@ class PySimulation {
  public:
   PySimulation(py::handle scene, int threads, const std::string& locator, py::object motion,
                double grid_density);
+  // The simulation of the run folder `dir` at its checkpoint's frame (Simulation.resume).
+  static std::unique_ptr<PySimulation> resume(const std::filesystem::path& dir,
+                                              std::optional<int> threads);
 
   // The current frame's arrays, copied once per frame.
   py::object frame() {
@@ -228,6 +233,7 @@ class PySimulation {
   }
 
  private:
+  PySimulation() = default;
   // While a step runs with the GIL released, another Python thread must not read or step the
   // simulation: a RuntimeError instead of a race. (Its motion, on the stepping thread, reads.)
   struct Busy {
@@ -343,6 +349,48 @@ PySimulation::PySimulation(py::handle scene, int threads, const std::string& loc
   sim_.emplace(*scene_, origin_, settings_, std::move(own));
   last_ = sim_->measure();
   last_.identity_drift = sim_->identity_drift();  // as `ddmesh run`'s frame 0
+}
+
+std::unique_ptr<PySimulation> PySimulation::resume(const std::filesystem::path& dir,
+                                                   std::optional<int> threads) {
+  ddmesh::check_resumable(dir);
+  const std::string run_path = (dir / "run.json").string();
+  nlohmann::json run;
+  try {
+    run = nlohmann::json::parse(ddmesh::read_text_file(dir / "run.json"));
+    if (run.contains("not_resumable"))
+      throw ddmesh::InputError(dir.string() + ": " + run["not_resumable"].get<std::string>() +
+                               ": it cannot be resumed");
+    run.at("scene"), run.at("settings");
+  } catch (const nlohmann::json::exception& e) {
+    throw ddmesh::InputError(run_path + ": not the run.json of a ddmesh run (" + e.what() + ")");
+  }
+  // The scene as the run read it: from its file or built-in name when that is where it came
+  // from (its meshes found as then), else the JSON run.json holds.
+  const std::string origin = run.value("scene_origin", run_path);
+  std::unique_ptr<ddmesh::Scene> scene;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(origin, ec) || run["scene"].value("name", "") == origin)
+    scene = std::make_unique<ddmesh::Scene>(ddmesh::load_scene(origin));
+  else
+    scene =
+        std::make_unique<ddmesh::Scene>(ddmesh::parse_scene(run["scene"], run_path + ": scene"));
+  const std::string path = (dir / ddmesh::kCheckpointFile).string();
+  ddmesh::Checkpoint c = ddmesh::decode_checkpoint(ddmesh::read_text_file(path), path);
+  if (c.scene_hash != ddmesh::scene_fingerprint(scene->source.dump()))
+    throw ddmesh::InputError(path + ": was written by a run of another scene than " + origin +
+                             " is now");
+  const auto& s = run["settings"];
+  std::unique_ptr<PySimulation> out(new PySimulation());
+  out->settings_ = {threads.value_or(s.value("threads", 1)), s.value("locator", "region"),
+                    s.value("grid_density", 0.0), s.value("remesh", "")};
+  out->origin_ = origin;
+  out->scene_ = std::move(scene);
+  py::gil_scoped_release release;
+  out->sim_.emplace(
+      ddmesh::Simulation::resume(*out->scene_, origin, out->settings_, std::move(c), path));
+  out->last_ = out->sim_->measure();
+  return out;
 }
 
 py::list PySimulation::surfaces() const {
@@ -618,6 +666,14 @@ read or step the same Simulation get a RuntimeError.)";
   grid_density  the locator's grid density, 0 for its default
 Raises ddmesh.InputError (a ValueError) with the command line's message on a bad scene or
 setting.)")
+      .def_static("resume", &PySimulation::resume, "dir"_a, "threads"_a = py::none(),
+                  R"(The simulation of the run folder `dir` (of `ddmesh run`, ddmesh.run or
+Simulation.run) at the frame of its checkpoint, with the run's settings (threads: the run's
+unless given; the frames do not depend on them). Stepping it gives the frames of an
+uninterrupted run, byte for byte. It does not write into `dir`: ddmesh.run(scene,
+out=dir, resume=True) goes on with the folder. Raises InputError for a folder without a run
+or a checkpoint, a run that cannot be resumed (a Python function's), or a scene file that
+has changed since.)")
       .def_property_readonly("frame", &PySimulation::frame,
                              "The current Frame (copied once per frame; kept valid by Python).")
       .def_property_readonly("index", &PySimulation::index, "The current frame's number.")

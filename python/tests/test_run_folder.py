@@ -90,6 +90,26 @@ def test_a_run_of_a_python_motion_is_not_resumed(scene_file, tmp_path):
     refused = cli("run", scene_file, "--resume", "--frames", 3, "--out", out)
     assert refused.returncode == 2
     assert "its motion was a Python function, not its scene's: it cannot be resumed" in refused.stderr
+    with pytest.raises(ddmesh.InputError, match="Python function"):
+        ddmesh.Simulation.resume(out)
+
+
+def test_simulation_resume_goes_on_as_an_uninterrupted_run(scene_file, tmp_path):
+    out = tmp_path / "out"
+    list(ddmesh.Simulation(str(scene_file)).run(frames=2, out=out, checkpoint_every=2))
+    resumed = ddmesh.Simulation.resume(out, threads=2)
+    assert resumed.index == 2
+    whole = ddmesh.Simulation(str(scene_file))
+    for _ in range(2):
+        whole.step()
+    for _ in range(2):
+        whole.step()
+        resumed.step()
+    a, b = whole.frame, resumed.frame
+    for name in ("points", "ids", "flags", "cells", "labels"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    with pytest.raises(ddmesh.InputError, match="holds no ddmesh run to resume"):
+        ddmesh.Simulation.resume(tmp_path / "nothing")
 
 
 def test_ddmesh_run_resumes_with_the_runs_settings(scene_file, tmp_path):

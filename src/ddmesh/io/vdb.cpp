@@ -33,8 +33,10 @@ class Sampled final : public VelocityGrid {
  private:
   template <typename Sampler>
   std::vector<Vec3> sample_with(const std::vector<Vec3>& points) const {
+    // The sampler keeps a reference to the accessor: it must outlive the sampler.
+    const typename Grid::ConstAccessor accessor = grid_->getConstAccessor();
     const openvdb::tools::GridSampler<typename Grid::ConstAccessor, Sampler> sampler(
-        grid_->getConstAccessor(), grid_->transform());
+        accessor, grid_->transform());
     std::vector<Vec3> out(points.size());
     for (size_t i = 0; i < points.size(); ++i) {
       const auto v = sampler.wsSample(openvdb::Vec3R(points[i].x, points[i].y, points[i].z));
@@ -56,7 +58,9 @@ std::unique_ptr<VelocityGrid> VelocityGrid::read(const std::string& path, const 
   openvdb::GridBase::Ptr base;
   try {
     openvdb::io::File file(path);
-    file.open();
+    // No delayed loading: with it, a truncated file's grid hung in its first read (the
+    // memory-mapped pages past the end); read at once, it throws.
+    file.open(false);
     if (!file.hasGrid(name)) {
       std::string names;
       for (auto it = file.beginName(); it != file.endName(); ++it)
