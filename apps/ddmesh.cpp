@@ -488,6 +488,36 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
           bench_enright, bench_zalesak, bench_air};
 }
 
+// `ddmesh run`'s options as RunOptions: the formats, --png-size, and the options typed (for
+// a resume to check against the run's).
+void finish_run_options(RunArgs& args, const CLI::App& run_cmd) {
+  const bool cutaway = args.run.formats.cutaway;
+  args.run.formats = ddmesh::formats_named(args.formats);
+  args.run.formats.cutaway = cutaway;
+  if (!args.png_size.empty()) {
+    int w = 0, h = 0;
+    char rest = 0;
+    if (std::sscanf(args.png_size.c_str(), "%dx%d%c", &w, &h, &rest) != 2 || w < 16 || h < 16 ||
+        w > 8192 || h > 8192)
+      throw ddmesh::InputError(
+          "--png-size: must be WIDTHxHEIGHT, whole pixels from 16 to "
+          "8192 (960x720 is the default), got " +
+          args.png_size);
+    args.run.formats.png_width = w, args.run.formats.png_height = h;
+  }
+  for (const auto& [key, option] : {std::pair{"frames", "--frames"},
+                                    {"png_size", "--png-size"},
+                                    {"threads", "--threads"},
+                                    {"locator", "--locator"},
+                                    {"grid_density", "--grid-density"},
+                                    {"remesh", "--remesh"},
+                                    {"formats", "--format"},
+                                    {"every", "--every"},
+                                    {"checkpoint_every", "--checkpoint-every"},
+                                    {"cutaway", "--cutaway"}})
+    if (run_cmd.count(option)) args.run.given.insert(key);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -575,31 +605,7 @@ int main(int argc, char** argv) {
         fidelity.test = cmd->get_name();
         return ddmesh::bench_fidelity(fidelity);
       }
-    const bool cutaway = args.run.formats.cutaway;
-    args.run.formats = ddmesh::formats_named(args.formats);
-    args.run.formats.cutaway = cutaway;
-    if (!args.png_size.empty()) {
-      int w = 0, h = 0;
-      char rest = 0;
-      if (std::sscanf(args.png_size.c_str(), "%dx%d%c", &w, &h, &rest) != 2 || w < 16 || h < 16 ||
-          w > 8192 || h > 8192)
-        throw ddmesh::InputError(
-            "--png-size: must be WIDTHxHEIGHT, whole pixels from 16 to "
-            "8192 (960x720 is the default), got " +
-            args.png_size);
-      args.run.formats.png_width = w, args.run.formats.png_height = h;
-    }
-    for (const auto& [key, option] : {std::pair{"frames", "--frames"},
-                                      {"png_size", "--png-size"},
-                                      {"threads", "--threads"},
-                                      {"locator", "--locator"},
-                                      {"grid_density", "--grid-density"},
-                                      {"remesh", "--remesh"},
-                                      {"formats", "--format"},
-                                      {"every", "--every"},
-                                      {"checkpoint_every", "--checkpoint-every"},
-                                      {"cutaway", "--cutaway"}})
-      if (run_cmd->count(option)) args.run.given.insert(key);
+    finish_run_options(args, *run_cmd);
     return run_scene(args.scene, args.run, args.quiet);
   } catch (const ddmesh::InputError& e) {
     std::fprintf(stderr, "ddmesh: error: %s\n", e.what());
