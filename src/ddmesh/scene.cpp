@@ -240,6 +240,32 @@ std::array<double, 3> Scene::material_color(Label material) const {
 // PNG pictures' camera and size (and the Blender scene's, which takes run.json's camera).
 namespace {
 
+// "resample": {...}: the resampling's settings (ResampleSettings).
+void parse_resample(const JsonReader& q, ResampleSettings& s) {
+  q.only_keys({"split_above", "merge_below", "floater_distance", "split_at", "min_piece_faces"});
+  s.min_piece_faces = int(q.integer("min_piece_faces", s.min_piece_faces, 0, 1000000));
+  const std::string at = q.string("split_at", "curve");
+  if (at != "curve" && at != "midpoint")
+    q.fail("split_at", "unknown '" + at + "' (known: curve, midpoint)");
+  s.split_on_curve = at == "curve";
+  s.split_above = q.positive("split_above", s.split_above);
+  s.merge_below = q.positive("merge_below", s.merge_below);
+  s.floater_distance = q.positive("floater_distance", s.floater_distance);
+  // Points would churn: a split edge's halves merged back. Blame the key the user set.
+  const auto number = [](double x) {
+    std::ostringstream o;
+    o << x;
+    return o.str();
+  };
+  if (!(2 * s.merge_below < s.split_above)) {
+    if (q.has("merge_below"))
+      q.fail("merge_below", "must be less than half of split_above (" + number(s.split_above) +
+                                "), or points would churn");
+    q.fail("split_above", "must be more than twice merge_below (" + number(s.merge_below) +
+                              ", its default), or points would churn");
+  }
+}
+
 void parse_view(const JsonReader& r, Scene& s) {
   r.only_keys({"azimuth", "elevation", "up", "size"});
   s.view.default_direction = !r.has("azimuth") && !r.has("elevation") && !r.has("up");
@@ -294,7 +320,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
   s.frame_rate = r.positive("frame_rate", s.frame_rate);
   if (r.has("view")) {
     if (!r.at("view").is_object()) r.fail("view", "must be an object");
-    parse_view(JsonReader(r.at("view"), origin + ": view"), s);
+    parse_view(r.child("view"), s);
   }
   s.remesh = r.string("remesh", s.remesh);
   if (s.remesh != "local" && s.remesh != "rebuild")
@@ -313,37 +339,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& origin,
     s.spacing = spacing_for_target_cells(s, cells);
   }
   if (r.has("resample")) {
-    const auto& v = r.at("resample");
-    if (v.is_boolean()) {
-      s.resample.surface = v.get<bool>();
-    } else {
-      const JsonReader q = r.child("resample");
-      q.only_keys(
-          {"split_above", "merge_below", "floater_distance", "split_at", "min_piece_faces"});
-      s.resample.min_piece_faces =
-          int(q.integer("min_piece_faces", s.resample.min_piece_faces, 0, 1000000));
-      const std::string at = q.string("split_at", "curve");
-      if (at != "curve" && at != "midpoint")
-        q.fail("split_at", "unknown '" + at + "' (known: curve, midpoint)");
-      s.resample.split_on_curve = at == "curve";
-      s.resample.split_above = q.positive("split_above", s.resample.split_above);
-      s.resample.merge_below = q.positive("merge_below", s.resample.merge_below);
-      s.resample.floater_distance = q.positive("floater_distance", s.resample.floater_distance);
-      // Points would churn: a split edge's halves merged back. Blame the key the user set.
-      const auto number = [](double x) {
-        std::ostringstream o;
-        o << x;
-        return o.str();
-      };
-      if (!(2 * s.resample.merge_below < s.resample.split_above)) {
-        if (q.has("merge_below"))
-          q.fail("merge_below", "must be less than half of split_above (" +
-                                    number(s.resample.split_above) + "), or points would churn");
-        q.fail("split_above", "must be more than twice merge_below (" +
-                                  number(s.resample.merge_below) +
-                                  ", its default), or points would churn");
-      }
-    }
+    if (r.at("resample").is_boolean())
+      s.resample.surface = r.at("resample").get<bool>();
+    else
+      parse_resample(r.child("resample"), s.resample);
   }
   s.motion = json.contains("motion") ? json.at("motion") : nlohmann::json{{"type", "rigid"}};
   check_size(s, origin);
