@@ -5,7 +5,7 @@
 #           for scripts/report.py, and ffmpeg for `ddmesh movie`'s MP4
 #   --bench also what the comparison benchmarks need: OpenVDB (libopenvdb-dev), for
 #           ddmesh_vs_openvdb
-#   --fuzz  clang and its OpenMP, for the libFuzzer targets (scripts/fuzz.sh)
+#   --fuzz  clang, its OpenMP and llvm-symbolizer, for the libFuzzer targets and sanitizers
 #   --blender  Blender (Debian 12: 3.4), for `ddmesh blender` and its tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +21,7 @@ for arg in "$@"; do
   case "$arg" in
     --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib ffmpeg) ;;
     --bench) packages+=(libopenvdb-dev) ;;
-    --fuzz) packages+=(clang libomp-dev) ;;
+    --fuzz) packages+=(clang libomp-dev llvm) ;;
     --blender) packages+=(blender) ;;
     *) echo "setup.sh: unknown option $arg (known: --data, --bench, --fuzz, --blender)" >&2; exit 2 ;;
   esac

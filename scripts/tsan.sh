@@ -12,6 +12,7 @@ cmake --build build-tsan --target ddmesh_tests
 archer="$(dirname "$(dirname "$(clang++ -print-resource-dir)")")/libarcher.so"
 [ -f "$archer" ] || { echo "tsan.sh: no $archer (scripts/setup.sh --fuzz installs libomp-dev)" >&2; exit 2; }
 export OMP_TOOL_LIBRARIES="$archer"
-export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp \
+  external_symbolizer_path=$PWD/scripts/tsan/llvm-symbolizer"
 build-tsan/tests/ddmesh_tests \
   --gtest_filter='Locators.*:Relabel.EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator:LocalUpdate.ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount'

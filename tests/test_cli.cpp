@@ -575,12 +575,12 @@ TEST(Cli, OutputsDoNotDependOnThreadsOrLocator) {
       "--threads 1 --locator walk",   "--threads 2 --locator walk",  "--threads 4 --locator walk",
       "--threads 3 --locator grid",   "--threads 4 --locator grid+", "--threads 2 --locator cgal",
       "--threads 1 --locator region", "--threads 3 --locator region"};
-  for (size_t i = 0; i < variants.size(); ++i)
-    ASSERT_EQ(run("run " + (d / "scene.json").string() + " --frames 2 --format ply,vtu --quiet " +
-                  variants[i] + " --out " + (d / std::to_string(i)).string())
-                  .code,
-              0)
-        << variants[i];
+  for (size_t i = 0; i < variants.size(); ++i) {
+    const Result r =
+        run("run " + (d / "scene.json").string() + " --frames 2 --format ply,vtu --quiet " +
+            variants[i] + " --out " + (d / std::to_string(i)).string());
+    ASSERT_EQ(r.code, 0) << variants[i] << "\n" << r.output;
+  }
   for (const char* f :
        {"frames/frame_00002.ply", "frames/frame_00002.vtu", "frames/frame_00001.ply"}) {
     const std::string first = file_bytes(d / "0" / f);
