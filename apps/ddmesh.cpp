@@ -295,8 +295,13 @@ int movie(const std::string& dir, const std::vector<int>& chosen, double fps) {
       throw ddmesh::InputError(shown[k].string() + ": not the size of the other pictures");
     width = w, height = h;
   }
+  std::vector<long> numbers;  // the frame of frame_NNNNN.png: the digits after the last '_'
+  for (const auto& p : shown) {
+    const std::string stem = p.stem().string();
+    numbers.push_back(std::atol(stem.c_str() + (stem.find_last_of('_') + 1)));
+  }
   int sw, sh;
-  const auto sheet = ddmesh::contact_sheet(pictures, width, height, 4, 3, sw, sh);
+  const auto sheet = ddmesh::contact_sheet(pictures, numbers, width, height, 4, 3, sw, sh);
   const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
   ddmesh::write_file_atomic(sheet_path, ddmesh::encode_png(sheet, sw, sh));
   std::printf("wrote %s (%zu of %zu frames)\n", sheet_path.c_str(), shown.size(), frames.size());
@@ -363,7 +368,7 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
   run_cmd
       ->add_option("--threads", a.run.simulation.threads,
                    "threads of every parallel step (default 1)")
-      ->check(in_range(1, 1024));
+      ->check(in_range(1, ddmesh::kMaxThreads));
   run_cmd->add_option("--locator", a.run.simulation.locator, "point locator for relabeling")
       ->check(CLI::IsMember(ddmesh::locator_names()));
   run_cmd
@@ -425,7 +430,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
         ->check(in_range(100.0, 2e8));
     cmd->add_option("--threads", bench.threads, "thread counts, e.g. 1,2")
         ->delimiter(',')
-        ->check(in_range(1, 1024));
+        ->check(in_range(1, ddmesh::kMaxThreads));
     cmd->add_option("--repeat", bench.repeat, "runs per measurement (median)")
         ->check(in_range(1, 1000));
     cmd->add_option("--json", bench.json, "write the results as JSON");
@@ -461,7 +466,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
         ->check(in_range(2, 100000));
     cmd->add_option("--threads", fidelity.threads, "thread counts, e.g. 1,2")
         ->delimiter(',')
-        ->check(in_range(1, 1024));
+        ->check(in_range(1, ddmesh::kMaxThreads));
     cmd->add_flag("!--no-openvdb", fidelity.openvdb, "run ddmesh only");
     cmd->add_option("--scene", fidelity.scene,
                     "a scene file to run instead of the test's built-in one (one object, a "
@@ -481,7 +486,8 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
   bench_air->add_option("--scenes", air.scenes, "built-in scenes (default: all)")->delimiter(',');
   bench_air->add_option("--frames", air.frames, "frames a scene (default: the scene's)")
       ->check(in_range(1, 100000));
-  bench_air->add_option("--threads", air.threads, "threads")->check(in_range(1, 1024));
+  bench_air->add_option("--threads", air.threads, "threads")
+      ->check(in_range(1, ddmesh::kMaxThreads));
   bench_air->add_option("--json", air.json, "write the results as JSON");
 
   return {bench_relabel, bench_frame,   bench_remesh, bench_inside,

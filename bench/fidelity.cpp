@@ -97,7 +97,7 @@ std::optional<FidelityRow> run_openvdb(const Scene& scene, int threads) {
   return row;
 }
 
-// The surfaces at T/2 and T, a row a method, one picture.
+// The surfaces at T/2 and T, a row a method, one picture, each numbered with its frame.
 void write_pictures(const std::string& path, const Scene& scene,
                     const std::vector<const FidelityRow*>& rows) {
   const int w = 640, hgt = 480;
@@ -109,8 +109,10 @@ void write_pictures(const std::string& path, const Scene& scene,
   const Vec3 margin = 0.1 * (hi - lo);
   const Camera camera = Camera::framing({lo - margin, hi + margin}, w, hgt);
   std::vector<std::vector<uint8_t>> pictures;
+  std::vector<long> frames;  // each picture's frame: T/2, then T
   for (const FidelityRow* r : rows)
     for (const TriangleSurface& s : r->pictured) {
+      frames.push_back(frames.size() % 2 == 0 ? scene.frames / 2 : scene.frames);
       ColoredTriangleMesh mesh;
       mesh.vertices = s.vertices;
       mesh.faces = s.faces;
@@ -122,7 +124,7 @@ void write_pictures(const std::string& path, const Scene& scene,
       pictures.push_back(render(mesh, camera));
     }
   int sw = 0, sh = 0;
-  const auto sheet = contact_sheet(pictures, w, hgt, 2, 1, sw, sh);
+  const auto sheet = contact_sheet(pictures, frames, w, hgt, 2, 1, sw, sh);
   write_file_atomic(path, encode_png(sheet, sw, sh));
 }
 

@@ -335,7 +335,7 @@ SceneSource scene_from(py::handle scene) {
 
 PySimulation::PySimulation(py::handle scene, int threads, const std::string& locator,
                            py::object motion, double grid_density) {
-  if (threads < 1) throw ddmesh::InputError("threads must be at least 1");
+  ddmesh::check_threads(threads);
   if (!motion.is_none() && !PyCallable_Check(motion.ptr()))
     throw py::type_error("motion must be callable: motion(frame, index) -> positions");
   SceneSource source = scene_from(scene);
@@ -381,6 +381,7 @@ std::unique_ptr<PySimulation> PySimulation::resume(const std::filesystem::path& 
     throw ddmesh::InputError(path + ": was written by a run of another scene than " + origin +
                              " is now");
   const auto& s = run["settings"];
+  if (threads) ddmesh::check_threads(*threads);
   std::unique_ptr<PySimulation> out(new PySimulation());
   out->settings_ = {threads.value_or(s.value("threads", 1)), s.value("locator", "region"),
                     s.value("grid_density", 0.0), s.value("remesh", "")};
@@ -464,6 +465,14 @@ void PySimulation::write(const std::filesystem::path& dir, const std::vector<std
 // as `ddmesh run` writes one (RunFolder): the frame it starts from and every yielded one, the
 // metrics of every frame, checkpoints, run.json. Ctrl-C stops it between frames (the folder
 // checkpointed and "interrupted"); with `progress`, a line a frame on stderr.
+// An optional count given to run(): InputError "NAME must be at least LEAST, got N" below it
+// (None is the scene's, or the run's).
+void check_count(const char* name, std::optional<int> given, int least) {
+  if (given && *given < least)
+    throw ddmesh::InputError(std::string(name) + " must be at least " + std::to_string(least) +
+                             ", got " + std::to_string(*given));
+}
+
 struct RunSettings {
   int frames = -1, every = 1, checkpoint_every = -1;
   std::optional<std::filesystem::path> out;
@@ -475,7 +484,7 @@ class RunIterator {
  public:
   RunIterator(py::object sim, const RunSettings& r) : sim_(std::move(sim)), r_(r) {
     PySimulation& s = sim_.cast<PySimulation&>();
-    if (r.every < 1) throw ddmesh::InputError("every must be at least 1");
+    check_count("every", r.every, 1);
     last_ = s.index() + (r.frames >= 0 ? r.frames : std::max(0, s.scene_frames() - s.index()));
     if (r_.out) {
       ddmesh::RunOptions o;
@@ -538,6 +547,9 @@ py::object run_scene(py::handle scene, std::optional<std::filesystem::path> out,
                      std::optional<int> every, std::optional<int> threads,
                      std::optional<std::string> locator, std::optional<int> checkpoint_every,
                      bool force, bool resume, bool progress) {
+  check_count("frames", frames, 0);
+  check_count("every", every, 1);
+  check_count("checkpoint_every", checkpoint_every, 0);
   SceneSource source = scene_from(scene);
   ddmesh::RunOptions o;
   o.force = force, o.resume = resume;
@@ -580,7 +592,16 @@ py::object run_scene(py::handle scene, std::optional<std::filesystem::path> out,
 void register_python_motion(const std::string& name, py::object factory) {
   if (!PyCallable_Check(factory.ptr()))
     throw py::type_error("register_motion: the factory must be callable");
-  py::module_::import("ddmesh").attr("_motion_factories")[py::str(name)] = factory;
+  if (name.empty() || name.find_first_of(" \t\n\"") != std::string::npos)
+    throw ddmesh::InputError("register_motion: '" + name +
+                             "' is not a motion type name (a word a scene's \"type\" can say)");
+  py::object factories = py::module_::import("ddmesh").attr("_motion_factories");
+  const auto types = ddmesh::motion_types();
+  if (std::find(types.begin(), types.end(), name) != types.end() &&
+      !factories.contains(py::str(name)))
+    throw ddmesh::InputError("register_motion: '" + name +
+                             "' is a built-in motion type; choose another name");
+  factories[py::str(name)] = factory;
   ddmesh::register_motion(
       name,
       [name](const ddmesh::Scene& scene,
@@ -702,6 +723,8 @@ has changed since.)")
           [](py::object self, std::optional<int> frames, int every,
              std::optional<std::filesystem::path> out, std::vector<std::string> formats, bool force,
              std::optional<int> checkpoint_every, bool progress) {
+            check_count("frames", frames, 0);
+            check_count("checkpoint_every", checkpoint_every, 0);
             return RunIterator(std::move(self),
                                {frames.value_or(-1), every, checkpoint_every.value_or(-1),
                                 std::move(out), std::move(formats), force, progress});

@@ -20,7 +20,7 @@ data=0
 for arg in "$@"; do
   case "$arg" in
     --data) data=1; packages+=(libcgal-demo python3-vtk9 python3-matplotlib ffmpeg) ;;
-    --bench) packages+=(libopenvdb-dev) ;;
+    --bench) packages+=(libopenvdb-dev python3-openvdb) ;;
     --fuzz) packages+=(clang libomp-dev llvm) ;;
     --blender) packages+=(blender) ;;
     *) echo "setup.sh: unknown option $arg (known: --data, --bench, --fuzz, --blender)" >&2; exit 2 ;;

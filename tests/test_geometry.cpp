@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <set>
 #include <stdexcept>
 
 #include "ddmesh/bucket_sort.hpp"
@@ -144,6 +145,52 @@ TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {
   EXPECT_GT(rgb[0], 200);
   const std::string png = encode_png(rgb, 200, 150);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+// The dark font pixels of the number at (x, y), scale 1, as a string of '#' and '.'.
+std::string glyphs_at(const std::vector<uint8_t>& rgb, int width, int x, int y, int digits) {
+  std::string s;
+  for (int row = 1; row <= 5; ++row)
+    for (int col = 1; col < digits * 4; ++col)
+      s += rgb[(size_t(y + row) * width + x + col) * 3] < 100 ? '#' : '.';
+  return s;
+}
+
+TEST(Render, EveryDigitHasItsOwnGlyphAndTheContactSheetNumbersItsTiles) {
+  std::set<std::string> seen;
+  for (long d = 0; d < 10; ++d) {
+    std::vector<uint8_t> rgb(3 * 20 * 10, 128);
+    draw_number(rgb, 20, 10, 2, 1, d, 1);
+    EXPECT_EQ(rgb[(size_t(1) * 20 + 2) * 3], 255) << d;  // the white box's corner
+    seen.insert(glyphs_at(rgb, 20, 2, 1, 1));
+  }
+  EXPECT_EQ(seen.size(), 10u);
+  std::vector<uint8_t> seven(3 * 40 * 10, 128), twelve = seven;
+  draw_number(seven, 40, 10, 0, 0, 7, 1);
+  draw_number(twelve, 40, 10, 0, 0, 12, 1);
+  // A number clipped at the picture's edge writes nothing outside it.
+  std::vector<uint8_t> edge(3 * 4 * 4, 128);
+  draw_number(edge, 4, 4, 2, 2, 123456, 2);
+  EXPECT_EQ(edge[0], 128);
+  // Two gray 30 x 30 pictures, not shrunk, two a row: frames 7 and 12 in their corners
+  // (at 4, 4, drawn at scale 3: read every third pixel).
+  const std::vector<std::vector<uint8_t>> pictures(2, std::vector<uint8_t>(3 * 60 * 60, 128));
+  int sw = 0, sh = 0;
+  const auto sheet = contact_sheet(pictures, {7, 12}, 60, 60, 2, 1, sw, sh);
+  ASSERT_EQ(sw, 120);
+  ASSERT_EQ(sh, 60);
+  auto scaled_glyphs = [&](int ox, int digits) {
+    std::vector<uint8_t> one(3 * 40 * 10, 128);
+    for (int y = 0; y < 7; ++y)
+      for (int x = 0; x < digits * 4 + 1; ++x)
+        for (int c = 0; c < 3; ++c)
+          one[(size_t(y) * 40 + x) * 3 + c] =
+              sheet[(size_t(4 + 3 * y) * sw + ox + 4 + 3 * x) * 3 + c];
+    return glyphs_at(one, 40, 0, 0, digits);
+  };
+  EXPECT_EQ(scaled_glyphs(0, 1), glyphs_at(seven, 40, 0, 0, 1));
+  EXPECT_EQ(scaled_glyphs(60, 2), glyphs_at(twelve, 40, 0, 0, 2));
+  EXPECT_NE(glyphs_at(seven, 40, 0, 0, 1), glyphs_at(twelve, 40, 0, 0, 1));
 }
 
 TEST(Render, OutlinedFacesHaveDarkEdgesAndAColoredMiddle) {

@@ -57,8 +57,20 @@ def test_unknown_scene_names_files_and_bad_json(tmp_path):
 
 
 def test_bad_settings():
-    with pytest.raises(ddmesh.InputError, match="threads must be at least 1"):
+    with pytest.raises(ddmesh.InputError, match="threads must be from 1 to 1024, got 0"):
         ddmesh.Simulation(small_cube(), threads=0)
+    # Beyond the command line's limit: refused before OpenMP tries a team that large.
+    with pytest.raises(ddmesh.InputError, match="threads must be from 1 to 1024, got 1000000"):
+        ddmesh.Simulation(small_cube(), threads=10**6)
+    for density in (-1, float("nan"), float("inf")):
+        with pytest.raises(ddmesh.InputError, match="the grid density must be 0 .* or a positive"):
+            ddmesh.Simulation(small_cube(), grid_density=density)
+    for wrong in (dict(threads="2"), dict(threads=1.5), dict(locator=3), dict(grid_density="a")):
+        with pytest.raises(TypeError):
+            ddmesh.Simulation(small_cube(), **wrong)
+    for scene in (None, [], 42):
+        with pytest.raises(TypeError):
+            ddmesh.Simulation(scene)
     with pytest.raises(ddmesh.InputError, match="unknown locator 'fast'"):
         ddmesh.Simulation(small_cube(), locator="fast")
     with pytest.raises(TypeError, match="motion must be callable"):
@@ -117,3 +129,79 @@ def test_bad_write_and_run_options(tmp_path):
     with pytest.raises(ddmesh.InputError, match="every must be at least 1"):
         sim.run(frames=2, every=0)
     assert sim.index == 0
+
+
+@pytest.mark.parametrize("arguments, error, message", [
+    (dict(frames=-1), ddmesh.InputError, "frames must be at least 0, got -1"),
+    (dict(every=0), ddmesh.InputError, "every must be at least 1, got 0"),
+    (dict(checkpoint_every=-2), ddmesh.InputError, "checkpoint_every must be at least 0, got -2"),
+    (dict(formats=["stl"]), ddmesh.InputError, "unknown format 'stl' .known: ply, obj"),
+    (dict(frames="a"), TypeError, ""),
+    (dict(formats="ply"), TypeError, ""),  # a list of names, not one string
+    (dict(formats=[None]), TypeError, ""),
+    (dict(out=3), TypeError, ""),
+])
+def test_every_argument_of_run_is_checked_before_a_frame_is_stepped(tmp_path, arguments, error,
+                                                                   message):
+    sim = ddmesh.Simulation(small_cube())
+    before = snapshot(sim)
+    with pytest.raises(error, match=message):
+        list(sim.run(out=arguments.pop("out", tmp_path / "out"), **arguments))
+    assert_unchanged(sim, before)
+    assert not (tmp_path / "out").exists()  # nothing written
+    # The module's run takes the same settings, and checks them before it makes a folder.
+    if error is ddmesh.InputError:
+        with pytest.raises(error, match=message):
+            ddmesh.run(small_cube(), out=tmp_path / "module", progress=False, **arguments)
+        assert not (tmp_path / "module").exists()
+
+
+def test_bad_arguments_of_write_resume_and_the_modules_run(tmp_path):
+    sim = ddmesh.Simulation(small_cube())
+    before = snapshot(sim)
+    (tmp_path / "a_file").write_text("x")
+    with pytest.raises(ddmesh.InputError, match="a_file: exists and is not a folder"):
+        sim.write(tmp_path / "a_file")
+    for wrong in (dict(dir=None), dict(dir=tmp_path / "w", formats="ply"),
+                  dict(dir=tmp_path / "w", formats=[1])):
+        with pytest.raises(TypeError):
+            sim.write(**wrong)
+    assert_unchanged(sim, before)
+    # Simulation.resume: a folder without a run, then a good run folder with a bad thread count.
+    with pytest.raises(ddmesh.InputError, match="holds no ddmesh run to resume"):
+        ddmesh.Simulation.resume(tmp_path / "nothing")
+    with pytest.raises(TypeError):
+        ddmesh.Simulation.resume(3)
+    out = ddmesh.run(small_cube(), out=tmp_path / "run", frames=1, checkpoint_every=1,
+                     progress=False)
+    with pytest.raises(ddmesh.InputError, match="threads must be from 1 to 1024, got 0"):
+        ddmesh.Simulation.resume(out, threads=0)
+    assert ddmesh.Simulation.resume(out).index == 1
+    # ddmesh.run: its settings as the command line's.
+    with pytest.raises(ddmesh.InputError, match="threads must be from 1 to 1024, got 0"):
+        ddmesh.run(small_cube(), out=tmp_path / "r1", threads=0, progress=False)
+    with pytest.raises(ddmesh.InputError, match="unknown locator 'x'"):
+        ddmesh.run(small_cube(), out=tmp_path / "r2", locator="x", progress=False)
+    with pytest.raises(ddmesh.InputError, match="r3: holds no ddmesh run to resume"):
+        ddmesh.run(small_cube(), out=tmp_path / "r3", resume=True, progress=False)
+    with pytest.raises(TypeError):
+        ddmesh.run(3, out=tmp_path / "r4", progress=False)
+    assert not any((tmp_path / r).exists() for r in ("r1", "r2", "r4"))
+
+
+def test_register_motion_refuses_a_bad_name_or_factory():
+    with pytest.raises(ddmesh.InputError, match="'' is not a motion type name"):
+        ddmesh.register_motion("", lambda d: None)
+    with pytest.raises(ddmesh.InputError, match="'my motion' is not a motion type name"):
+        ddmesh.register_motion("my motion", lambda d: None)
+    # A built-in motion is not replaced: scenes that name it keep it.
+    with pytest.raises(ddmesh.InputError, match="'rigid' is a built-in motion type"):
+        ddmesh.register_motion("rigid", lambda d: None)
+    with pytest.raises(TypeError, match="the factory must be callable"):
+        ddmesh.register_motion("still_here", 3)
+    with pytest.raises(TypeError):
+        ddmesh.register_motion(3, lambda d: None)
+    assert "still_here" not in ddmesh.motion_types()
+    sim = ddmesh.Simulation(small_cube())
+    sim.step()  # rigid, as built in
+    assert sim.index == 1

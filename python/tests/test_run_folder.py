@@ -155,3 +155,43 @@ def test_write_takes_the_vdb_format(scene_file, tmp_path):
         pytest.skip("ddmesh was built without OpenVDB")
     data = (tmp_path / "vdb" / "frames" / "frame_00000.vdb").read_bytes()
     assert data[:4] == b" BDV"  # OpenVDB's magic number, 0x56444220, little-endian
+
+
+def test_pyopenvdb_reads_the_vdb_frames_level_set_back_on_the_ply_surface(scene_file, tmp_path):
+    """A written frame's VDB, read with OpenVDB's own Python module (python3-openvdb): one
+    FloatGrid a material, named material_N, a level set of voxel size h/2 whose trilinear
+    value at every vertex of the frame's PLY surface is within 0.5 h of zero."""
+    vdb = pytest.importorskip("pyopenvdb")
+    meshio = pytest.importorskip("meshio")
+    sim = ddmesh.Simulation(str(scene_file))
+    sim.step()
+    try:
+        sim.write(tmp_path / "out", ["ply", "vdb"])
+    except ddmesh.InputError as e:
+        assert "apt-get install libopenvdb-dev" in str(e)
+        pytest.skip("ddmesh was built without OpenVDB")
+    h = small_cube()["spacing"]
+    grids, _ = vdb.readAll(str(tmp_path / "out" / "frames" / "frame_00001.vdb"))
+    assert [g.name for g in grids] == ["material_1"]
+    grid = grids[0]
+    assert isinstance(grid, vdb.FloatGrid)
+    assert grid.gridClass == vdb.GridClass.LEVEL_SET
+    assert grid.transform.voxelSize()[0] == pytest.approx(h / 2)
+    lo, hi = grid.evalActiveVoxelBoundingBox()
+    dense = np.full(np.array(hi) - np.array(lo) + 2, grid.background, dtype=np.float32)
+    grid.copyToArray(dense, ijk=lo)
+    surface = meshio.read(tmp_path / "out" / "frames" / "frame_00001.ply").points
+    assert len(surface) > 100
+    values = []
+    for p in surface:  # trilinear, between the voxel centres (OpenVDB's integer coordinates)
+        x = np.array(grid.transform.worldToIndex(tuple(float(c) for c in p))) - np.array(lo)
+        i = np.floor(x).astype(int)
+        t = x - i
+        corner = dense[i[0]:i[0] + 2, i[1]:i[1] + 2, i[2]:i[2] + 2]
+        w = [np.array([1 - t[a], t[a]]) for a in range(3)]
+        values.append(np.einsum("ijk,i,j,k", corner, *w))
+    largest = np.max(np.abs(values))  # 0.24 h here, at the cube's corners
+    assert largest < 0.5 * h, f"{largest / h:.2f} h"
+    # Inside the cube (its centre, 0.5 from its faces, beyond the band) the grid is negative.
+    centre = grid.transform.worldToIndex(tuple(float(c) for c in surface.mean(axis=0)))
+    assert grid.getConstAccessor().getValue(tuple(int(round(c)) for c in centre)) < 0

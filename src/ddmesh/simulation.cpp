@@ -209,6 +209,7 @@ struct FrameZero {
 };
 FrameZero scene_frame_zero(const Scene& scene, const std::string& origin,
                            const SimulationSettings& s) {
+  check_threads(s.threads);
   try {
     FrameZero zero;
     zero.frame = initial_frame(scene, s.threads, remesh_keeps_hierarchy(s.locator), &zero.sampling);
@@ -240,6 +241,12 @@ Resampler scene_resampler(const Scene& scene) {
 }
 
 }  // namespace
+
+void check_threads(int threads) {
+  if (threads < 1 || threads > kMaxThreads)
+    throw InputError("threads must be from 1 to " + std::to_string(kMaxThreads) + ", got " +
+                     std::to_string(threads));
+}
 
 // The parts in the order their errors are wanted: the motion's and the locator's (quick to
 // check) before frame 0 is sampled.
@@ -283,6 +290,7 @@ Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
       threads_(threads),
       hierarchy_(frame_.mesh.triangulation != nullptr),
       resampler_(std::move(resampler)) {
+  check_threads(threads);
   if (initialize) motion_->initialize(frame_.points);
   surfaces_ = material_surfaces(frame_.mesh);
   for (uint64_t id : frame_.points.ids) next_id_ = std::max(next_id_, id + 1);

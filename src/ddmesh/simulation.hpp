@@ -86,6 +86,13 @@ struct ObjectSampling {
 Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation = false,
                     std::vector<ObjectSampling>* sampling = nullptr);
 
+// The most threads a stage may take: the command line's limit, and Python's.
+constexpr int kMaxThreads = 1024;
+
+// Throws InputError "threads must be from 1 to 1024, got N" for a count outside that range
+// (OpenMP would try to allocate a team of any size).
+void check_threads(int threads);
+
 // How a simulation steps, beyond what its scene says.
 struct SimulationSettings {
   int threads = 1;                 // threads of every parallel stage; results do not depend on it

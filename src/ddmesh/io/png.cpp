@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace ddmesh {
 
@@ -145,9 +146,33 @@ std::vector<uint8_t> read_png(const std::string& path, int& width, int& height) 
   return rgb;
 }
 
-std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pictures, int width,
-                                   int height, int columns, int shrink, int& sheet_width,
-                                   int& sheet_height) {
+void draw_number(std::vector<uint8_t>& rgb, int width, int height, int x, int y, long number,
+                 int scale) {
+  // The digits 0-9, five rows of three pixels each, a row's bits from left (4) to right (1).
+  static constexpr uint8_t kFont[10][5] = {
+      {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1},
+      {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+  const std::string digits = std::to_string(number < 0 ? -number : number);
+  const int box_w = int(digits.size()) * 4 + 1, box_h = 7;  // in font pixels
+  auto fill = [&](int px, int py, uint8_t value) {
+    for (int dy = 0; dy < scale; ++dy)
+      for (int dx = 0; dx < scale; ++dx) {
+        const int X = x + px * scale + dx, Y = y + py * scale + dy;
+        if (X < 0 || Y < 0 || X >= width || Y >= height) continue;
+        for (int c = 0; c < 3; ++c) rgb[(size_t(Y) * width + X) * 3 + c] = value;
+      }
+  };
+  for (int py = 0; py < box_h; ++py)
+    for (int px = 0; px < box_w; ++px) fill(px, py, 255);
+  for (size_t k = 0; k < digits.size(); ++k)
+    for (int row = 0; row < 5; ++row)
+      for (int col = 0; col < 3; ++col)
+        if (kFont[digits[k] - '0'][row] & (4 >> col)) fill(1 + int(k) * 4 + col, 1 + row, 20);
+}
+
+std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pictures,
+                                   const std::vector<long>& numbers, int width, int height,
+                                   int columns, int shrink, int& sheet_width, int& sheet_height) {
   const int w = width / shrink, h = height / shrink;
   const int rows = (int(pictures.size()) + columns - 1) / columns;
   sheet_width = w * columns;
@@ -165,6 +190,10 @@ std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pict
           sheet[(size_t(oy + y) * sheet_width + ox + x) * 3 + c] = uint8_t(sum / (shrink * shrink));
         }
   }
+  // Each number in its tile's corner (a tile is far wider than any frame number).
+  for (size_t k = 0; k < pictures.size() && k < numbers.size(); ++k)
+    draw_number(sheet, sheet_width, sheet_height, int(k % columns) * w + 4,
+                int(k / columns) * h + 4, numbers[k], 3);
   return sheet;
 }
 

@@ -47,10 +47,17 @@ std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
 // Throws std::runtime_error naming the file when it is not a readable PNG.
 std::vector<uint8_t> read_png(const std::string& path, int& width, int& height);
 
+// Writes the decimal `number` into the RGB picture with its top left corner at (x, y): dark
+// digits of a 3 by 5 pixel font, each pixel a `scale` by `scale` square, on a white box one
+// pixel (scaled) wider on every side. What falls outside the picture is left out.
+void draw_number(std::vector<uint8_t>& rgb, int width, int height, int x, int y, long number,
+                 int scale);
+
 // A contact sheet: the pictures (all width by height) shrunk by `shrink` and tiled row by
-// row, `columns` a row, on the background gray. Returns its RGB bytes and size.
-std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pictures, int width,
-                                   int height, int columns, int shrink, int& sheet_width,
-                                   int& sheet_height);
+// row, `columns` a row, on the background gray, each with its number from `numbers` (the
+// frame, one a picture) in its top left corner. Returns its RGB bytes and size.
+std::vector<uint8_t> contact_sheet(const std::vector<std::vector<uint8_t>>& pictures,
+                                   const std::vector<long>& numbers, int width, int height,
+                                   int columns, int shrink, int& sheet_width, int& sheet_height);
 
 }  // namespace ddmesh

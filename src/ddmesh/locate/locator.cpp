@@ -61,6 +61,12 @@ std::vector<std::string> locator_names() {
 }
 
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density) {
+  if (!(grid_density >= 0) || !std::isfinite(grid_density)) {  // NaN fails the first test
+    std::ostringstream msg;
+    msg << "the grid density must be 0 (the locator's default) or a positive number, got "
+        << grid_density;
+    throw InputError(msg.str());
+  }
   if (name == "cgal") return std::make_unique<CgalHierarchyLocator>();
   if (name == "grid") return std::make_unique<CompactGrid>(grid_density > 0 ? grid_density : 1);
   if (name == "grid+") return std::make_unique<FastGrid>(grid_density > 0 ? grid_density : 1.5);

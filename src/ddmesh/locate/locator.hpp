@@ -84,7 +84,7 @@ std::vector<std::string> locator_names();
 //   brute  every cell tested, the oracle
 // grid_density is the grids' rho (M = rho N grid cells for N mesh cells); 0 picks each
 // one's default: 1 for grid (the thesis), 1.5 for grid+, 1/8 for the walks' seed grid, 2 for
-// region.
+// region; a negative or non-finite density throws InputError.
 std::unique_ptr<PointLocator> make_locator(const std::string& name, double grid_density = 0);
 
 }  // namespace ddmesh

@@ -321,7 +321,7 @@ void RunFolder::complete() {
 
 RunResult run_simulation(const Scene& scene, const std::string& origin, RunOptions options,
                          const RunHooks& hooks) {
-  if (options.simulation.threads < 1) throw InputError("--threads must be at least 1");
+  check_threads(options.simulation.threads);
   if (options.every < 1) throw InputError("--every must be at least 1");
   if (options.force && options.resume) throw InputError("--force and --resume: choose one");
   if (options.resume) {
