@@ -97,6 +97,11 @@ class Page:
             plt.close(fig)
         self.lines.append(f"![{alt}]({name})\n")
 
+    def picture(self, path, alt):
+        """A picture a command wrote into OUT (path relative to it), shown on the page."""
+        self.images.append(path)
+        self.lines.append(f"![{alt}]({path})\n")
+
     def text(self):
         return "\n".join(self.lines) + "\n"
 
@@ -571,6 +576,51 @@ def vs_openvdb_section(page, v, jobs, manifest):
         page.plot("vs_openvdb.png", "time to the target sphericity against h, log axes", draw)
 
 
+FIDELITY_TESTS = {
+    "enright": "Enright's deformation (Enright, Fedkiw, Ferziger and Mitchell 2002): a sphere of "
+               "radius 0.15 at (0.35, 0.35, 0.35) in the unit cube, stretched into a thin sheet "
+               "by T/2 and brought back by T (period 3)",
+    "zalesak": "Zalesak's slotted sphere turned once about the domain's centre by a solid-body "
+               "rotation: the slot's sharp edges are what a level set rounds",
+}
+
+
+def fidelity_section(page, benches, jobs, manifest):
+    """`ddmesh bench enright|zalesak`: ddmesh and OpenVDB's LevelSetAdvection in one run."""
+    page.add("## Surfaces under deformation: Enright's and Zalesak's tests against OpenVDB\n")
+    page.add("ddmesh (the scene's `velocity_field` motion, RK4, every object point advected) "
+             "and OpenVDB's `tools::LevelSetAdvection` (WENO5, TVD-RK2) of the same field at "
+             "the same voxel size h and the same frames, in one process. Volumes are shares of "
+             "the exact shape's; distances, of the final surface from the exact initial shape, "
+             "in units of h; 'most pieces' and 'fewest faces': over every frame (ddmesh "
+             "only); 'stray': the share of T/2's faces outside its largest piece; crease: the "
+             "99th percentile of the angle between neighbouring faces at T. The targets, and "
+             "what was tried: [fidelity.md](../fidelity.md).\n")
+    for name, b in benches:
+        test = b["test"]
+        page.add(f"### {test.capitalize()}: h {b['h']}, {b['frames']} frames\n")
+        page.add(FIDELITY_TESTS.get(test, test) + ".\n")
+        page.add(*provenance([jobs[name]], manifest))
+        page.add("| method | threads | volume T/2 | volume T | rms (h) | max (h) | pieces at T | "
+                 "most pieces | fewest faces | stray T/2 | crease p99 | seconds | time vs openvdb |",
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        base = {r["threads"]: r["seconds"] for r in b["results"] if r["method"] == "openvdb"}
+        for r in b["results"]:
+            half, end = r["half"], r["end"]
+            mine = r["method"] != "openvdb"
+            vs = base.get(r["threads"])
+            shape = lambda key, form: format(end[key], form) if end["faces"] else "–"  # noqa: E731
+            page.add(f"| {r['method']} | {r['threads']} | {half['volume_share']:.2%} | "
+                     f"{end['volume_share']:.2%} | {shape('rms_distance_h', '.2f')} | "
+                     f"{shape('max_distance_h', '.2f')} | {end['pieces']} | "
+                     f"{r['most_pieces'] if mine else '–'} | {r['least_piece_faces'] if mine else '–'} | "
+                     f"{half['stray_face_share']:.3%} | {shape('crease_p99_deg', '.1f') + ('°' if end['faces'] else '')} | "
+                     f"{r['seconds']:.2f} | {ratio(r['seconds'] / vs) if vs and mine else '–'} |")
+        page.add("")
+        page.picture(f"data/{test}.png", f"{test}: ddmesh (above) and OpenVDB (below), at T/2 "
+                     "(left) and T (right), each numbered with its frame")
+
+
 # --- The plan of --all: every command, per size. ---
 
 SIZES = {
@@ -580,6 +630,8 @@ SIZES = {
                                                           "two_tori_collision": 4,
                                                           "two_gears_collision": 4},
               "openvdb_h": "0.05",
+              "fidelity": {"enright": ["--h", "0.025", "--frames", "120"],
+                           "zalesak": ["--h", "0.025", "--frames", "90"]},
               "about": "small meshes (about 100 k cells), 2 frames, every figure a single run: "
                        "the check that the report runs and produces every table and plot (CI "
                        "runs it), not the documented measurements, which are of size full"},
@@ -589,6 +641,7 @@ SIZES = {
              "run_frames": {"two_tori_weathering": 60, "two_tori_collision": 100,
                             "two_gears_collision": 60},
              "openvdb_h": "0.03,0.02,0.015",
+             "fidelity": {"enright": [], "zalesak": []},  # the tests' own h and frames
              "about": "the documented size: about 3 M cells for the headline benchmarks, medians "
                       "of 3 runs (bench relabel, bench remesh) or of 3 frames (bench frame)"},
 }
@@ -603,7 +656,7 @@ def plan(size, with_openvdb):
     jobs = []
 
     def job(name, kind, args, program="ddmesh"):
-        if kind in ("relabel", "frame", "remesh", "vs_openvdb"):
+        if kind in ("relabel", "frame", "remesh", "vs_openvdb", "fidelity"):
             args = args + ["--json", f"data/{name}.json"]
         jobs.append({"name": name, "kind": kind, "program": program, "args": args})
 
@@ -635,6 +688,9 @@ def plan(size, with_openvdb):
                 job(name, "run", ["run", scene, "--frames", str(n), "--locator", locator,
                                   "--threads", str(t), "--out", f"runs/{name}", "--every",
                                   "1000000", "--checkpoint-every", "0", "--quiet"])
+    for test, args in p["fidelity"].items():
+        job(f"fidelity_{test}", "fidelity", ["bench", test, *args, "--threads", "1,2",
+                                             "--pictures", "data"])
     job("run_cube_weathering", "sphericity", ["run", "cube_weathering", "--threads", "2", "--out",
                                               "runs/run_cube_weathering", "--every", "1000000",
                                               "--checkpoint-every", "0", "--quiet"])
@@ -852,6 +908,9 @@ def results_page(manifest, data, draw, out):
     page.add(*provenance(kind("sphericity"), manifest))
     run_section(page, [(data[j["name"]]["run"]["scene"]["name"], data[j["name"]]["metrics"])
                        for j in kind("sphericity")], heading=None)
+
+    fidelity_section(page, [(j["name"], data[j["name"]]) for j in kind("fidelity")], jobs,
+                     manifest)
 
     if "vs_openvdb" in jobs:
         vs_openvdb_section(page, data["vs_openvdb"], [jobs["vs_openvdb"]], manifest)
