@@ -159,7 +159,9 @@ TEST(Cli, BadScenesAreRefusedWithExitCodeTwo) {
   expect_refused("negative_spacing", with("\"spacing\": 0.12", "\"spacing\": -0.1"),
                  "spacing: must be positive");
   expect_refused("nan_transform", with("[1.3, 0, 0]", "[NaN, 0, 0]"), "not valid JSON");
-  expect_refused("huge_transform", with("[1.3, 0, 0]", "[1e999, 0, 0]"), "");
+  expect_refused(
+      "huge_transform", with("[1.3, 0, 0]", "[1e999, 0, 0]"),
+      "not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'");
   expect_refused("unknown_key", with("\"radius\": 0.5", "\"radius\": 0.5, \"radios\": 1"),
                  "objects[0]: unknown key 'radios'");
   expect_refused("wrong_type", with("\"radius\": 0.5", "\"radius\": \"big\""),

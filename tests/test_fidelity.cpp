@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -152,6 +153,64 @@ TEST(StepLimit, ATooLongStepIsRefusedAndTheSimulationKeepsItsFrame) {
   const Scene slow = sphere_scene(0.05, {{"type", "rigid"}, {"translate_per_frame", {0.1, 0, 0}}});
   Simulation ok(slow, "test scene", SimulationSettings{});
   EXPECT_NO_THROW(ok.step());
+}
+
+// A velocity field's frame too long for the relabel is run as substeps, each through every
+// stage: after the same time it has the surface of a run of that many more frames, and its
+// previous positions are those at the frame's start. The Enright sphere at h 0.05 (lattice
+// 0.15, limit 0.1125; the field's speed is up to about 2): 5 frames of 0.15 time each, against
+// 20 of 0.0375 that need no substeps, both in RK4 steps of at most 0.01875.
+TEST(StepLimit, AVelocityFieldsLongFrameRunsAsSubstepsOfEveryStage) {
+  const json field = {{"type", "velocity_field"}, {"field", "enright"}, {"period", 3}};
+  json fast = field, slow = field;
+  fast["dt"] = 0.15, fast["substeps"] = 8;
+  slow["dt"] = 0.0375, slow["substeps"] = 2;
+  const Scene a = sphere_scene(0.05, fast), b = sphere_scene(0.05, slow);
+  Simulation long_frames(a, "test scene", SimulationSettings{});
+  Simulation short_frames(b, "test scene", SimulationSettings{});
+  int substepped = 0;
+  for (int k = 1; k <= 5; ++k) {
+    const Frame before = long_frames.frame();
+    const FrameMetrics m = long_frames.step();
+    substepped += m.substeps > 1;
+    EXPECT_LE(m.substeps, 6) << "frame " << k;
+    EXPECT_EQ(m.to_json()["substeps"], m.substeps);
+    // Every point that was there at the frame's start has that position as its previous one.
+    std::map<uint64_t, Vec3> was;
+    for (size_t i = 0; i < before.points.size(); ++i)
+      was[before.points.ids[i]] = before.points.positions[i];
+    const Frame& now = long_frames.frame();
+    size_t checked = 0;
+    for (size_t i = 0; i < now.points.size(); ++i)
+      if (auto it = was.find(now.points.ids[i]); it != was.end()) {
+        EXPECT_EQ(long_frames.previous_positions()[i], it->second) << "point " << i;
+        ++checked;
+      }
+    EXPECT_GT(checked, now.points.size() / 2);
+    for (int j = 0; j < 4; ++j) EXPECT_EQ(short_frames.step().substeps, 1);
+  }
+  EXPECT_GE(substepped, 3);  // the field is fastest at t = 0, slowest at T/2 = 1.5
+  // The points of frame 0 that both runs kept followed the same paths (to RK4's error).
+  std::map<uint64_t, Vec3> at;
+  for (size_t i = 0; i < short_frames.frame().points.size(); ++i)
+    at[short_frames.frame().points.ids[i]] = short_frames.frame().points.positions[i];
+  const uint64_t frame_zero_ids =
+      Simulation(a, "test scene", SimulationSettings{}).frame().points.size();
+  size_t compared = 0;
+  for (size_t i = 0; i < long_frames.frame().points.size(); ++i) {
+    const uint64_t id = long_frames.frame().points.ids[i];
+    if (auto it = at.find(id); id < frame_zero_ids && it != at.end()) {
+      EXPECT_LT(norm(long_frames.frame().points.positions[i] - it->second), 1e-5) << "id " << id;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 300u);
+  // And the same surface, within a percent of its volume, in one piece.
+  const MaterialStats va = long_frames.measure().materials.at(1),
+                      vb = short_frames.measure().materials.at(1);
+  EXPECT_NEAR(va.volume, vb.volume, 0.01 * vb.volume);
+  EXPECT_EQ(va.components, 1);
+  EXPECT_TRUE(va.closed);
 }
 
 // `ddmesh run` stops with exit 2 at the frame it cannot follow and says so in run.json.

@@ -348,15 +348,18 @@ Scene small_scene(const std::string& name, double cells) {
 // cavity of any size) is the full rebuild, and a simulation remeshing locally makes the same
 // frames as one rebuilding, on 1 and 2 threads.
 TEST(LocalUpdate, BuiltinScenesMakeTheFramesOfAFullRebuild) {
+  int scenes = 0, all_local_frames = 0;
   for (const auto& [name, text] : builtin_scenes()) {
     SCOPED_TRACE(name);
     Scene scene;
     try {
       scene = small_scene(name, 12000);
-    } catch (const InputError& e) {  // the scenes of CGAL's sample meshes (setup.sh --data)
+    } catch (const InputError& e) {  // only the scenes of CGAL's sample meshes (setup.sh --data)
+      EXPECT_NE(std::string(e.what()).find("setup.sh --data"), std::string::npos) << e.what();
       std::printf("%s skipped: %s\n", name.c_str(), e.what());
       continue;
     }
+    ++scenes;
     for (int threads : {1, 2}) {
       SCOPED_TRACE(threads);
       SimulationSettings rebuild{threads, "region", 0, "rebuild"}, local = rebuild;
@@ -384,6 +387,11 @@ TEST(LocalUpdate, BuiltinScenesMakeTheFramesOfAFullRebuild) {
           "simulation %d\n",
           name.c_str(), threads, threads == 1 ? "" : "s", forced, local_frames);
       EXPECT_GT(forced, 0);
+      all_local_frames += local_frames;
     }
   }
+  // Every scene but the two of the cow's mesh ran, and the simulations did update locally
+  // (else this compared rebuilds with rebuilds).
+  EXPECT_GE(scenes, int(builtin_scenes().size()) - 2);
+  EXPECT_GT(all_local_frames, 0);
 }

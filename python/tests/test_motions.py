@@ -124,14 +124,25 @@ def test_a_motion_that_fails_leaves_the_simulation_as_it_was():
 
 
 def test_a_registered_factory_that_rejects_its_parameters_raises_an_input_error():
+    calls = []
+
     def factory(params):
         if "speed" not in params:
             raise KeyError("speed is required")
-        return lambda frame, index: frame.points
+
+        def motion(frame, index):  # the object moves `speed` hundredths along x
+            calls.append(index)
+            p = frame.points.copy()
+            p[(frame.flags & 1) == 0, 0] += 0.01 * params["speed"]
+            return p
+        return motion
 
     ddmesh.register_motion("needs_speed", factory)
     with pytest.raises(ddmesh.InputError, match="scene dict: motion: 'speed is required'"):
         ddmesh.Simulation(small_cube(type="needs_speed"))
-    sim = ddmesh.Simulation(small_cube(type="needs_speed", speed=1))
+    sim = ddmesh.Simulation(small_cube(type="needs_speed", speed=3))
+    before = sim.surfaces()[0]["vertices"][:, 0].mean()
     sim.step()
-    assert sim.index == 1
+    assert calls == [1]
+    # The scene's parameters reached the motion: its surface moved 0.03 along x.
+    assert sim.surfaces()[0]["vertices"][:, 0].mean() - before == pytest.approx(0.03, abs=3e-3)

@@ -30,15 +30,27 @@ def test_other_python_threads_run_while_a_frame_is_made():
 
 
 def test_reading_or_stepping_during_another_threads_step_raises():
-    sim = ddmesh.Simulation(finer_cube())
+    # The step is held inside its motion (Event.wait releases the GIL) until this thread has
+    # tried: no timing involved.
+    started, tried = threading.Event(), threading.Event()
+
+    def held(frame, index):
+        started.set()
+        assert tried.wait(timeout=60)
+        return frame.points
+
+    sim = ddmesh.Simulation(small_cube(), motion=held)
     stepper = threading.Thread(target=sim.step)
     stepper.start()
-    time.sleep(0.02)
-    with pytest.raises(RuntimeError, match="a step is running"):
-        sim.frame
-    with pytest.raises(RuntimeError, match="a step is running"):
-        sim.step()
-    stepper.join()
+    assert started.wait(timeout=60)
+    try:
+        with pytest.raises(RuntimeError, match="a step is running"):
+            sim.frame
+        with pytest.raises(RuntimeError, match="a step is running"):
+            sim.step()
+    finally:
+        tried.set()
+        stepper.join()
     assert sim.frame.index == 1
 
     def steps_again(frame, index):

@@ -16,6 +16,10 @@ struct RemeshParts {
   double splice = 0;       // the flat arrays: read out of CGAL, or the kept and new cells joined
   double canonical = 0;    // canonicalize
   double total() const { return cavity + triangulate + splice + canonical; }
+  RemeshParts& operator+=(const RemeshParts& o) {
+    cavity += o.cavity, triangulate += o.triangulate, splice += o.splice, canonical += o.canonical;
+    return *this;
+  }
 };
 
 struct Tetrahedralization {

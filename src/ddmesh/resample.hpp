@@ -21,6 +21,12 @@ struct ResampleStats {
   size_t floaters_removed = 0;  // object points far from every surface
   size_t lattice_removed = 0;   // air lattice points an object came too close to
   size_t lattice_restored = 0;  // air lattice points put back where the objects left
+
+  ResampleStats& operator+=(const ResampleStats& o) {
+    inserted += o.inserted, merged += o.merged, floaters_removed += o.floaters_removed;
+    lattice_removed += o.lattice_removed, lattice_restored += o.lattice_restored;
+    return *this;
+  }
 };
 
 // Runs after each motion, on the moved points of a frame.

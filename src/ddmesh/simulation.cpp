@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
@@ -141,6 +142,7 @@ nlohmann::json FrameMetrics::to_json() const {
                       {"materials", mats}};
   if (!remesh_fallback.empty()) j["remesh_fallback"] = remesh_fallback;
   if (identity_drift >= 0) j["identity_drift"] = identity_drift;
+  j["substeps"] = substeps;
   return j;
 }
 
@@ -217,6 +219,19 @@ FrameZero scene_frame_zero(const Scene& scene, const std::string& origin,
   } catch (const InputError& e) {
     throw InputError(origin + ": the initial mesh: " + e.what());
   }
+}
+
+// Adds a substep's seconds and counts into the frame's metrics.
+void add_counts(FrameMetrics& into, const FrameMetrics& part) {
+  into.timings += part.timings;
+  into.queries += part.queries;
+  into.locating += part.locating;
+  into.merged_points += part.merged_points;
+  into.resample += part.resample;
+  into.repaired_cells += part.repaired_cells;
+  into.shard_cells += part.shard_cells;
+  into.gap_cells += part.gap_cells;
+  into.remesh_parts += part.remesh_parts;
 }
 
 // Builds a locator over frame 0; one that cannot be built (a grid too large for memory) is
@@ -391,13 +406,30 @@ NextFrame Simulation::finish_motion(MovedPoints moved, StepTimings timings) {
   return next;
 }
 
+MovedPoints Simulation::motion_part(double from, double to, StepTimings& timings) {
+  build_locator(timings);
+  Stopwatch clock;
+  MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1, &previous_, from, to});
+  timings.motion += clock.lap();
+  return moved;
+}
+
 NextFrame Simulation::move() {
   StepTimings t;
-  build_locator(t);
-  Stopwatch clock;
-  MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1, &previous_});
-  t.motion = clock.lap();
+  MovedPoints moved = motion_part(0, 1, t);
   return finish_motion(std::move(moved), t);
+}
+
+int Simulation::substeps_for(const MovedPoints& moved) const {
+  if (!motion_->divisible()) return 1;
+  double step2 = 0;
+  for (size_t i = 0; i < moved.points.size(); ++i) {
+    const Vec3 d = moved.points.positions[i] - moved.previous[i];
+    step2 = std::max(step2, dot(d, d));
+  }
+  // A tenth in hand: a curved path's part may be a little longer than its share of the chord.
+  const double parts = std::ceil(std::sqrt(step2) / (0.9 * max_step_));
+  return parts > 1 && parts <= kMaxSubsteps ? int(parts) : 1;
 }
 
 NextFrame Simulation::move_to(std::vector<Vec3> positions) {
@@ -491,6 +523,7 @@ FrameMetrics Simulation::advance(NextFrame next) {
   m.cells_kept = next.metrics.cells_kept;
   m.remesh_parts = next.metrics.remesh_parts;
   m.remesh_fallback = next.metrics.remesh_fallback;
+  m.substeps = next.metrics.substeps;
   return m;
 }
 
@@ -527,7 +560,73 @@ FrameMetrics Simulation::run_stages(NextFrame next) {
   return advance(std::move(next));
 }
 
-FrameMetrics Simulation::step() { return run_stages(move()); }
+FrameMetrics Simulation::step() {
+  StepTimings t;
+  MovedPoints moved = motion_part(0, 1, t);
+  const int parts = substeps_for(moved);
+  if (parts == 1) return run_stages(finish_motion(std::move(moved), t));
+  return run_substeps(parts, t);
+}
+
+FrameMetrics Simulation::run_substeps(int parts, StepTimings timings) {
+  // The state a refused substep puts back, so that a frame is refused or retried whole.
+  const Frame saved_frame = frame_;
+  const std::vector<Vec3> saved_previous = previous_;
+  const std::optional<Resampler> saved_resampler = resampler_;
+  const uint64_t saved_next_id = next_id_;
+  const std::string saved_motion = motion_->save_state();
+  for (;;) {
+    try {
+      return substeps(parts, timings);
+    } catch (const InputError&) {
+      frame_ = saved_frame;
+      previous_ = saved_previous;
+      resampler_ = saved_resampler;
+      next_id_ = saved_next_id;
+      motion_->restore_state(saved_motion);
+      surfaces_ = material_surfaces(frame_.mesh);
+      located_ = nullptr;
+      // A part longer than its share of the chord (a path that speeds up): twice the parts.
+      if (2 * parts > kMaxSubsteps) throw;
+      parts *= 2;
+    }
+  }
+}
+
+FrameMetrics Simulation::substeps(int parts, StepTimings timings) {
+  // Where each point was at the frame's start, by id; a point born in a substep, where it was
+  // born (its previous position there).
+  std::unordered_map<uint64_t, Vec3> start;
+  start.reserve(frame_.points.size());
+  for (size_t i = 0; i < frame_.points.size(); ++i)
+    start.emplace(frame_.points.ids[i], frame_.points.positions[i]);
+  FrameMetrics earlier;  // the substeps' before the last
+  for (int k = 0;; ++k) {
+    MovedPoints moved = motion_part(double(k) / parts, double(k + 1) / parts, timings);
+    NextFrame next = finish_motion(std::move(moved), timings);
+    timings = {};
+    for (size_t i = 0; i < next.previous.size(); ++i)
+      start.emplace(next.frame.points.ids[i], next.previous[i]);  // only the born are new
+    remesh(next);
+    relabel(next);
+    repair(next);
+    if (k + 1 == parts) {
+      for (size_t i = 0; i < next.previous.size(); ++i)
+        next.previous[i] = start.at(next.frame.points.ids[i]);
+      add_counts(next.metrics, earlier);
+      next.metrics.substeps = parts;
+      return advance(std::move(next));
+    }
+    // The substep becomes the current state, not a frame: the index stays.
+    Stopwatch clock;
+    add_counts(earlier, next.metrics);
+    frame_ = std::move(next.frame);
+    previous_ = std::move(next.previous);
+    located_ = nullptr;
+    surfaces_ = material_surfaces(frame_.mesh);
+    earlier.timings.surface += clock.lap();
+  }
+}
 
 FrameMetrics Simulation::step(std::vector<Vec3> positions) {
   return run_stages(move_to(std::move(positions)));

@@ -67,6 +67,8 @@ struct FrameMetrics {
   std::string remesh_fallback;  // why a local update gave up and rebuilt, if it did
   double identity_drift = -1;   // frame 0: share of cells relabeled differently by the
                                 // identity motion; -1 elsewhere (not measured)
+  int substeps = 1;             // the parts the frame was run in (Simulation::step); the
+                                // timings and counts above are their sums
   nlohmann::json to_json() const;
 };
 
@@ -111,6 +113,9 @@ struct SimulationSettings {
 // volume kept to 0.1% up to 1.5, 3, 4, 6 h a frame and lost 4%, 16%, 2%, - beyond
 // (docs/performance.md, "Steps the method can take").
 constexpr double kMaxStepInLatticeSpacings = 0.75;
+// The most substeps a frame of a divisible motion is split into (Simulation::step): a frame
+// that would need more is refused as one of an indivisible motion is.
+constexpr int kMaxSubsteps = 64;
 // kMaxStepInLatticeSpacings times the scene's lattice spacing, in scene units.
 double max_step(const Scene& scene);
 
@@ -192,7 +197,11 @@ class Simulation {
   FrameMetrics measure() const;
   // The identity drift of the current frame: relabel it against itself, no displacement.
   double identity_drift();
-  // One frame: move(), remesh, relabel, repair, advance.
+  // One frame: move(), remesh, relabel, repair, advance. A frame whose motion moves a point
+  // farther than max_step(scene), when the motion is divisible (Motion::divisible), is run as
+  // the fewest equal substeps that move no point farther (at most kMaxSubsteps), each through
+  // every stage, the last one the frame: its previous positions are those at the frame's
+  // start, its metrics the sums of the substeps'.
   FrameMetrics step();
   // The same with positions the caller computed (move_to).
   FrameMetrics step(std::vector<Vec3> positions);
@@ -208,6 +217,18 @@ class Simulation {
   void check_step(const MovedPoints& moved) const;
   // Resampling and fresh ids after a motion: the rest of the motion stage.
   NextFrame finish_motion(MovedPoints moved, StepTimings timings);
+  // The motion over the part [from, to] of the frame being made, the locator first built
+  // over the current frame; adds its seconds to `timings`.
+  MovedPoints motion_part(double from, double to, StepTimings& timings);
+  // The substeps a frame whose whole motion is `moved` needs (1 when it is within max_step_,
+  // or when the motion is not divisible: check_step then refuses it).
+  int substeps_for(const MovedPoints& moved) const;
+  // The frame as `parts` substeps; `timings` has the whole-frame motion's seconds. A substep
+  // refused (InputError: it still moved a point too far) puts the simulation back as it was
+  // before the frame, which is tried again in twice the parts, or refused past kMaxSubsteps.
+  FrameMetrics run_substeps(int parts, StepTimings timings);
+  // The substeps themselves.
+  FrameMetrics substeps(int parts, StepTimings timings);
   FrameMetrics run_stages(NextFrame next);
 
   Frame frame_;

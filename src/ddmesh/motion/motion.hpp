@@ -29,6 +29,10 @@ struct MotionInput {
   const std::vector<MaterialSurface>& surfaces;  // material_surfaces(frame.mesh)
   int index;                                     // the frame to make
   const std::vector<Vec3>* previous = nullptr;   // where frame's points were before it, if known
+  // The part of the frame's interval to move over, from its start (0) to its end (1): a
+  // divisible motion (Motion::divisible) is asked for substeps [k / n, (k + 1) / n], `frame`
+  // then holding the points at `from`; any other motion sees only [0, 1].
+  double from = 0, to = 1;
 };
 
 // What a motion returns: the next frame's points, each with where it was in the previous
@@ -52,6 +56,10 @@ class Motion {
   // Moves the points of input.frame to those of frame input.index. It may drop points and
   // add new ones, and must keep every other attribute of a point it keeps.
   virtual MovedPoints advance(const MotionInput& input) = 0;
+  // Whether advance() follows input.from and input.to exactly, so that a frame that moves a
+  // point farther than the relabel can follow is run as substeps (Simulation::step). Motions
+  // that cannot say where a point is partway through a frame are refused such frames.
+  virtual bool divisible() const { return false; }
   // The motion's own state (a random generator's, say) as bytes, kept in every checkpoint: a
   // motion whose advance() depends on more than its input and its parameters saves that here
   // and takes it back in restore_state(), so that a resumed run gives the same frames. The

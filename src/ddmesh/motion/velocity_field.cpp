@@ -77,14 +77,15 @@ double field_max_speed(const VelocityFieldParams& p) {
 
 MovedPoints VelocityFieldMotion::advance(const MotionInput& input) {
   const PointSet& in = input.frame.points;
-  const double t0 = (input.index - 1) * p_.dt, t1 = input.index * p_.dt;
+  const double t0 = (input.index - 1 + input.from) * p_.dt,
+               t1 = (input.index - 1 + input.to) * p_.dt;
+  const int steps = std::max(1, int(std::ceil(p_.substeps * (input.to - input.from) - 1e-9)));
   MovedPoints out;
   out.points.for_each_array([&](auto& a) { a.reserve(in.size()); });
   out.previous.reserve(in.size());
   for (size_t v = 0; v < in.size(); ++v) {
     const Vec3 x = in.positions[v];
-    keep_point(out, in, v,
-               in.flags[v] & kLatticePoint ? x : integrate_path(p_, x, t0, t1, p_.substeps));
+    keep_point(out, in, v, in.flags[v] & kLatticePoint ? x : integrate_path(p_, x, t0, t1, steps));
   }
   return out;
 }

@@ -34,11 +34,14 @@ Vec3 integrate_path(const VelocityFieldParams& p, Vec3 x, double t0, double t1, 
 double field_max_speed(const VelocityFieldParams& p);
 
 // Frame k's points from frame k-1's: every object point (the interior lattice's too) follows
-// the field from t = (k-1) dt to k dt by RK4; air lattice points stay.
+// the field from t = (k-1) dt to k dt by RK4; air lattice points stay. A part [from, to] of
+// the frame is the path from (k-1+from) dt to (k-1+to) dt, in that share of the RK4 steps
+// (at least one).
 class VelocityFieldMotion final : public Motion {
  public:
   explicit VelocityFieldMotion(VelocityFieldParams params) : p_(params) {}
   MovedPoints advance(const MotionInput& input) override;
+  bool divisible() const override { return true; }
 
  private:
   VelocityFieldParams p_;
