@@ -13,6 +13,7 @@
 
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
+#include "ddmesh/scene.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -978,6 +979,9 @@ TEST(Soak, AThousandFramesOfWeatheringStayBounded) {
   ASSERT_EQ(rows.size(), 1001u);
   const auto& first = rows[0]["materials"]["1"];
   const double density0 = first["vertices"].get<double>() / first["area"].get<double>();
+  // Resampling splits frame 0's longest edges (up to 2 h) above split_above h: the surface's
+  // density settles up to (2 / split_above)^2 above frame 0's, and then stays.
+  const double split = ddmesh::ResampleSettings{}.split_above, settled = (2 / split) * (2 / split);
   size_t early_points = 0, late_points = 0, early_memory = 0, late_memory = 0;
   for (int f = 0; f <= 1000; ++f) {
     const auto& m = rows[f]["materials"]["1"];
@@ -985,7 +989,8 @@ TEST(Soak, AThousandFramesOfWeatheringStayBounded) {
     ASSERT_EQ(m["components"], 1) << "frame " << f;
     ASSERT_EQ(m["euler_characteristic"], 2) << "frame " << f;
     const double density = m["vertices"].get<double>() / m["area"].get<double>();
-    ASSERT_NEAR(density / density0, 1.0, 0.25) << "frame " << f;
+    ASSERT_GT(density / density0, 0.75) << "frame " << f;
+    ASSERT_LT(density / density0, 1.1 * settled) << "frame " << f;
     ASSERT_NEAR(m["volume"].get<double>(), first["volume"].get<double>(),
                 0.05 * first["volume"].get<double>())
         << "frame " << f;

@@ -245,11 +245,14 @@ TEST(Resampling, PointCountsFollowTheSurfaceAreaOver50Frames) {
   const auto frames = run_frames(sim, 50);
   expect_all_closed(frames);
   const double d0 = density(frames[0].materials.at(1), h);
+  // Frame 0's Poisson-disk samples have surface edges up to 2 h; resampling splits those above
+  // split_above h, so the density settles up to (2 / split_above)^2 above frame 0's.
+  const double split = ResampleSettings{}.split_above, settled = (2 / split) * (2 / split);
   size_t merged = 0;
   for (const auto& m : frames) {
     const double d = density(m.materials.at(1), h);
     EXPECT_GT(d, 0.8 * d0) << "frame " << m.frame;
-    EXPECT_LT(d, 1.25 * d0) << "frame " << m.frame;
+    EXPECT_LT(d, 1.1 * settled * d0) << "frame " << m.frame;
     merged += m.resample.merged;
   }
   EXPECT_GT(merged, 0u);  // the cube's area shrinks by a fifth: points must go

@@ -141,8 +141,12 @@ def test_a_registered_factory_that_rejects_its_parameters_raises_an_input_error(
     with pytest.raises(ddmesh.InputError, match="scene dict: motion: 'speed is required'"):
         ddmesh.Simulation(small_cube(type="needs_speed"))
     sim = ddmesh.Simulation(small_cube(type="needs_speed", speed=3))
-    before = sim.surfaces()[0]["vertices"][:, 0].mean()
+    before = dict(zip(sim.frame.ids, sim.frame.points))
     sim.step()
     assert calls == [1]
-    # The scene's parameters reached the motion: its surface moved 0.03 along x.
-    assert sim.surfaces()[0]["vertices"][:, 0].mean() - before == pytest.approx(0.03, abs=3e-3)
+    # The scene's parameters reached the motion: every object point it kept moved 0.03 in x.
+    f = sim.frame
+    moved = [p - before[i] for i, p, flags in zip(f.ids, f.points, f.flags)
+             if i in before and not flags & 1]
+    assert len(moved) > 100
+    np.testing.assert_allclose(moved, [[0.03, 0, 0]] * len(moved), atol=1e-12)

@@ -34,7 +34,7 @@ struct SceneObject {
 struct ResampleSettings {
   bool surface = true;            // split, merge and drop surface points (the lattice is kept in
                                   // any case)
-  double split_above = 2.0;       // split surface edges longer than this (units of h)
+  double split_above = 1.8;       // split surface edges longer than this (units of h)
   bool split_on_curve = true;     // the new point on the smooth surface through the edge's ends
                                   // ("split_at": "curve"), or at its midpoint ("midpoint")
   double merge_below = 0.6;       // drop a surface point this close to another (units of h)
