@@ -409,7 +409,8 @@ NextFrame Simulation::finish_motion(MovedPoints moved, StepTimings timings) {
 MovedPoints Simulation::motion_part(double from, double to, StepTimings& timings) {
   build_locator(timings);
   Stopwatch clock;
-  MovedPoints moved = motion_->advance({frame_, surfaces_, index_ + 1, &previous_, from, to});
+  MovedPoints moved =
+      motion_->advance({frame_, surfaces_, index_ + 1, &previous_, from, to, threads_});
   timings.motion += clock.lap();
   return moved;
 }

@@ -33,6 +33,7 @@ struct MotionInput {
   // divisible motion (Motion::divisible) is asked for substeps [k / n, (k + 1) / n], `frame`
   // then holding the points at `from`; any other motion sees only [0, 1].
   double from = 0, to = 1;
+  int threads = 1;  // threads the motion may use (its result must not depend on them)
 };
 
 // What a motion returns: the next frame's points, each with where it was in the previous

@@ -80,13 +80,17 @@ MovedPoints VelocityFieldMotion::advance(const MotionInput& input) {
   const double t0 = (input.index - 1 + input.from) * p_.dt,
                t1 = (input.index - 1 + input.to) * p_.dt;
   const int steps = std::max(1, int(std::ceil(p_.substeps * (input.to - input.from) - 1e-9)));
+  // Each path on its own (the same positions on any thread count), then the points in order.
+  std::vector<Vec3> to(in.size());
+#pragma omp parallel for num_threads(input.threads) schedule(static)
+  for (int64_t v = 0; v < int64_t(in.size()); ++v) {
+    const Vec3 x = in.positions[v];
+    to[v] = in.flags[v] & kLatticePoint ? x : integrate_path(p_, x, t0, t1, steps);
+  }
   MovedPoints out;
   out.points.for_each_array([&](auto& a) { a.reserve(in.size()); });
   out.previous.reserve(in.size());
-  for (size_t v = 0; v < in.size(); ++v) {
-    const Vec3 x = in.positions[v];
-    keep_point(out, in, v, in.flags[v] & kLatticePoint ? x : integrate_path(p_, x, t0, t1, steps));
-  }
+  for (size_t v = 0; v < in.size(); ++v) keep_point(out, in, v, to[v]);
   return out;
 }
 
