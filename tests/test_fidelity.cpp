@@ -24,17 +24,7 @@ namespace {
 
 // Enright's sphere (radius 0.15 at 0.35) in the unit cube at spacing h.
 Scene sphere_scene(double h, json motion) {
-  return parse_scene({{"name", "test"},
-                      {"spacing", h},
-                      {"domain", {{"min", {0, 0, 0}}, {"max", {1, 1, 1}}}},
-                      {"frames", 20},
-                      {"objects",
-                       {{{"shape", "sphere"},
-                         {"radius", 0.15},
-                         {"material", 1},
-                         {"transform", {{"translate", {0.35, 0.35, 0.35}}}}}}},
-                      {"motion", motion}},
-                     "test scene");
+  return parse_scene(test_support::sphere_in_unit_cube(h, motion), "test scene");
 }
 
 // The frame's surfaces as one triangle list over its positions.

@@ -12,6 +12,7 @@
 #include "ddmesh/simulation.hpp"
 #include "ddmesh/surface/extraction.hpp"
 #include "ddmesh/surface/statistics.hpp"
+#include "test_support.hpp"
 
 using namespace ddmesh;
 using json = nlohmann::json;
@@ -21,18 +22,9 @@ namespace {
 // A sphere of radius 0.15 at `center` in the unit cube at spacing h, its air uniform or graded.
 Scene sphere_scene(double h, const std::string& air, json motion = {{"type", "jitter"}},
                    Vec3 center = {0.35, 0.35, 0.35}) {
-  return parse_scene({{"name", "test"},
-                      {"spacing", h},
-                      {"air", air},
-                      {"domain", {{"min", {0, 0, 0}}, {"max", {1, 1, 1}}}},
-                      {"frames", 20},
-                      {"objects",
-                       {{{"shape", "sphere"},
-                         {"radius", 0.15},
-                         {"material", 1},
-                         {"transform", {{"translate", {center.x, center.y, center.z}}}}}}},
-                      {"motion", motion}},
-                     "test scene");
+  json scene = test_support::sphere_in_unit_cube(h, motion, {center.x, center.y, center.z});
+  scene["air"] = air;
+  return parse_scene(scene, "test scene");
 }
 
 std::vector<Vec3> positions_of(const GradedLattice& g, const std::vector<uint64_t>& keys) {

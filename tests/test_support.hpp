@@ -4,8 +4,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace test_support {
@@ -14,6 +16,23 @@ struct Result {
   int code;            // exit code, -1 when killed
   std::string output;  // stdout and stderr
 };
+
+// The scene JSON of Enright's test shape: a sphere of radius 0.15 at `center` in the unit cube,
+// at spacing h, moved by `motion`, for `frames` frames.
+inline nlohmann::json sphere_in_unit_cube(double h, const nlohmann::json& motion,
+                                          std::array<double, 3> center = {0.35, 0.35, 0.35},
+                                          int frames = 20) {
+  return {{"name", "test"},
+          {"spacing", h},
+          {"domain", {{"min", {0, 0, 0}}, {"max", {1, 1, 1}}}},
+          {"frames", frames},
+          {"objects",
+           {{{"shape", "sphere"},
+             {"radius", 0.15},
+             {"material", 1},
+             {"transform", {{"translate", center}}}}}},
+          {"motion", motion}};
+}
 
 // Runs a shell command, capturing stdout and stderr.
 inline Result run_command(const std::string& command) {

@@ -31,16 +31,7 @@ namespace {
 
 // A sphere in the unit cube moved by `motion`, as scene JSON.
 nlohmann::json sphere_in_unit_cube(const nlohmann::json& motion) {
-  return {{"name", "vdb_sphere"},
-          {"spacing", 0.04},
-          {"domain", {{"min", {0, 0, 0}}, {"max", {1, 1, 1}}}},
-          {"frames", 4},
-          {"objects",
-           {{{"shape", "sphere"},
-             {"radius", 0.15},
-             {"material", 1},
-             {"transform", {{"translate", {0.5, 0.75, 0.5}}}}}}},
-          {"motion", motion}};
+  return test_support::sphere_in_unit_cube(0.04, motion, {0.5, 0.75, 0.5}, 4);
 }
 
 #ifdef DDMESH_HAVE_OPENVDB
