@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "ddmesh/error.hpp"
@@ -171,6 +172,14 @@ double lattice_points(const Scene& s, double h) {
   return lattice;
 }
 
+// A count for a message: whole below a billion, else as 2.8e+15 (llround would overflow).
+std::string about(double x) {
+  if (x < 1e9) return std::to_string(std::llround(x));
+  std::ostringstream out;
+  out << std::setprecision(2) << x;
+  return out.str();
+}
+
 // Refuses a scene whose spacing is too coarse for an object, or whose first frame would not
 // fit in memory, before anything is allocated.
 void check_size(const Scene& s, const std::string& origin) {
@@ -195,8 +204,8 @@ void check_size(const Scene& s, const std::string& origin) {
   const double budget = pages > 0 && page > 0 ? 0.8 * double(pages) * double(page) : 1e10;
   if (points > 2e9 || bytes > budget) {
     std::ostringstream msg;
-    msg << origin << ": spacing " << s.spacing << " asks for about " << std::llround(points)
-        << " points (" << std::llround(bytes / (1 << 30))
+    msg << origin << ": spacing " << s.spacing << " asks for about " << about(points) << " points ("
+        << about(bytes / (1 << 30))
         << " GiB), more than this machine's memory allows; use a larger spacing";
     throw InputError(msg.str());
   }

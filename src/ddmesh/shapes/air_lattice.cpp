@@ -10,11 +10,17 @@ namespace ddmesh {
 
 namespace {
 
-// The finest level's steps along each axis: as the uniform lattice's (sample_scene).
+constexpr int64_t kMaxSteps = (int64_t(1) << 21) - 1;
+
+// The finest level's steps along each axis: as the uniform lattice's (sample_scene). A count
+// past kMaxSteps (a spacing absurdly fine for the domain) is kMaxSteps + 1, for the
+// constructor to refuse and the estimate to stay finite.
 std::array<int64_t, 3> finest_steps(const std::array<Vec3, 2>& box, double s) {
   std::array<int64_t, 3> n;
-  for (int a = 0; a < 3; ++a)
-    n[a] = std::max<int64_t>(1, int64_t(std::ceil((box[1][a] - box[0][a]) / s)));
+  for (int a = 0; a < 3; ++a) {
+    const double steps = std::ceil((box[1][a] - box[0][a]) / s);
+    n[a] = steps < double(kMaxSteps + 1) ? std::max<int64_t>(1, int64_t(steps)) : kMaxSteps + 1;
+  }
   return n;
 }
 
@@ -26,8 +32,6 @@ int coarsest_level(const std::array<int64_t, 3>& n) {
   while (level < 10 && (int64_t(4) << (level + 1)) <= longest) ++level;
   return level;
 }
-
-constexpr int64_t kMaxSteps = (int64_t(1) << 21) - 1;
 
 }  // namespace
 
