@@ -168,8 +168,8 @@ target_link_libraries(ddmesh_lib INTERFACE ddmesh_run)
 
 # The benchmarks behind `ddmesh bench`; `bench enright` and `bench zalesak` run OpenVDB beside
 # ddmesh when Debian's libopenvdb-dev is installed (scripts/setup.sh --bench).
-add_library(ddmesh_bench STATIC bench/air.cpp bench/side_by_side.cpp bench/inside_test.cpp bench/fidelity.cpp
-                                ${DDMESH_LEVEL_SET_CPP})
+add_library(ddmesh_bench STATIC bench/air.cpp bench/side_by_side.cpp bench/inside_test.cpp
+                                bench/fidelity.cpp bench/collision.cpp ${DDMESH_LEVEL_SET_CPP})
 target_include_directories(ddmesh_bench PUBLIC bench)
 target_link_libraries(ddmesh_bench PRIVATE ddmesh_lib CGAL::CGAL)
 if(DDMESH_OPENVDB)

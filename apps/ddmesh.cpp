@@ -15,6 +15,7 @@
 
 #include "air.hpp"
 #include "blender_bridge.hpp"
+#include "collision.hpp"
 #include "ddmesh/error.hpp"
 #include "ddmesh/heap.hpp"
 #include "ddmesh/io/atomic_file.hpp"
@@ -494,6 +495,22 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
           bench_enright, bench_zalesak, bench_air};
 }
 
+// `ddmesh bench collision`, under the bench command.
+CLI::App* add_bench_collision(CLI::App& app, ddmesh::CollisionBenchOptions& o) {
+  auto* cmd = app.get_subcommand("bench")->add_subcommand(
+      "collision", "a collision scene's surfaces against the exact shape its motion gives");
+  cmd->add_option("--scene", o.scene,
+                  "a built-in name or scene file: a collision of two objects (default: demo)");
+  cmd->add_option("--every", o.every, "measure every this many frames (and the last)")
+      ->check(in_range(1, 100000));
+  cmd->add_option("--frames", o.frames, "frames to run (default: the scene's)")
+      ->check(in_range(1, 100000));
+  cmd->add_option("--threads", o.threads, "threads")->check(in_range(1, ddmesh::kMaxThreads));
+  cmd->add_option("--json", o.json, "write the results as JSON");
+  cmd->add_option("--pictures", o.pictures, "a folder for SCENE_collision.png");
+  return cmd;
+}
+
 // `ddmesh run`'s options as RunOptions: the formats, --png-size, and the options typed (for
 // a resume to check against the run's).
 void finish_run_options(RunArgs& args, const CLI::App& run_cmd) {
@@ -584,6 +601,8 @@ int main(int argc, char** argv) {
   ddmesh::FidelityOptions fidelity;
   ddmesh::AirBenchOptions air;
   const BenchCommands benches = add_bench_commands(app, bench, inside, fidelity, air);
+  ddmesh::CollisionBenchOptions collision;
+  const CLI::App* bench_collision = add_bench_collision(app, collision);
 
   try {
     app.parse(argc, argv);
@@ -606,6 +625,7 @@ int main(int argc, char** argv) {
     if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
     if (benches.inside->parsed()) return ddmesh::bench_inside(inside);
     if (benches.air->parsed()) return ddmesh::bench_air(air);
+    if (bench_collision->parsed()) return ddmesh::bench_collision(collision);
     for (auto* cmd : {benches.enright, benches.zalesak})
       if (cmd->parsed()) {
         fidelity.test = cmd->get_name();

@@ -49,6 +49,7 @@ set(DDMESH_LONG_TESTS
   Locators.MatchTheExactOracleOnRandomMesh
   LocalUpdate.BuiltinScenesMakeTheFramesOfAFullRebuild
   FidelityBench.ZalesakKeepsTheSlottedSphereThroughATurn
+  CollisionBench.TwoSpheresFollowTheExactShapeOfTheirMotion
   Scene.EveryBuiltinSceneRunsItsFirstFrames)
 list(JOIN DDMESH_LONG_TESTS ":" long_tests)
 # ctest runs two tests at a time on 2 cores, each with 2 threads: OpenMP workers that spin

@@ -6,10 +6,12 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <tuple>
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
+#include "ddmesh/motion/collision.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/random.hpp"
 #include "ddmesh/repair.hpp"
@@ -319,6 +321,53 @@ TEST(FidelityBench, ZalesakKeepsTheSlottedSphereThroughATurn) {
   ASSERT_EQ(j["results"].size(), 2u);
   EXPECT_EQ(j["results"][1]["method"], "openvdb");
 #endif
+}
+
+// The demo's exact shape: two spheres of radius 0.5 at frame 0; at frame 200 the first (the
+// orange, centre (-1.1, 0.25, 0) + 200 (0.011, 0, 0)) has lost the slab the second swept
+// through it (its axis 0.5 below the centre): a point 0.4 above the centre is 0.1 inside it,
+// one 0.4 below lies in the bite, 0.4 from the swept sphere's surface, and the bite's rim is
+// a sharp edge.
+TEST(CollisionShape, TheDemosSpheresAndTheBiteOneLeavesInTheOther) {
+  const Scene demo = load_scene("demo");
+  EXPECT_NEAR(CollisionShape(demo, 0).volume(0.01), 2 * 4.0 / 3 * std::numbers::pi * 0.125, 2e-3);
+  const CollisionShape end(demo, 200);
+  const Vec3 centre{-1.1 + 200 * 0.011, 0.25, 0};
+  EXPECT_NEAR(end.signed_distance(centre + Vec3{0, 0.4, 0}), -0.1, 1e-9);
+  EXPECT_NEAR(end.signed_distance(centre + Vec3{0, -0.4, 0}), 0.4, 1e-9);
+  EXPECT_NEAR(end.signed_distance(Vec3{1.1 - 200 * 0.011, -0.25, 0}), -0.5, 1e-9);
+  // The rim where the sphere meets the bite: y = -0.25, z = sqrt(0.25 - 0.0625) in its plane.
+  const Vec3 rim = centre + Vec3{0, -0.25, std::sqrt(0.1875)};
+  EXPECT_TRUE(end.at_edge(rim, 0.02));
+  EXPECT_FALSE(end.at_edge(centre + Vec3{0, 0.5, 0}, 0.02));  // the sphere, far from the bite
+  EXPECT_LT(end.volume(0.01), 0.85);                          // less the slab the other took
+  EXPECT_THROW(CollisionShape(load_scene("torus"), 0), InputError);
+}
+
+// `ddmesh bench collision` on two_spheres_collision: its surface follows the exact shape in
+// every measured frame, its volume (which falls by a fifth, the slab the second sphere takes
+// from the first) too; through the merge (frame 40) its creases beyond 2 h of the exact
+// shape's edges stay those of a sampled sphere, while at those edges they are sharp.
+TEST(CollisionBench, TwoSpheresFollowTheExactShapeOfTheirMotion) {
+  const auto dir = test_support::temp_dir("bench_collision");
+  const auto r =
+      test_support::run("bench collision --scene two_spheres_collision --every 10 --json " +
+                        (dir / "c.json").string() + " --pictures " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json j = json::parse(std::ifstream(dir / "c.json"));
+  ASSERT_EQ(j["results"].size(), 11u);
+  for (const json& row : j["results"]) {
+    SCOPED_TRACE(row.dump());
+    EXPECT_NEAR(row["volume"].get<double>() / row["exact_volume"].get<double>(), 1.0, 0.02);
+    EXPECT_LT(row["rms_distance_h"].get<double>(), 0.4);
+    if (row["frame"].get<int>() <= 40) EXPECT_LT(row["smooth_crease_p99_deg"].get<double>(), 12);
+  }
+  const json& merged = j["results"][4];
+  EXPECT_GT(merged["crease_p99_deg"].get<double>(), 60);
+  EXPECT_GT(merged["edge_share"].get<double>(), 0.05);
+  EXPECT_LT(j["results"][10]["exact_volume"].get<double>(), 0.85);
+  EXPECT_EQ(j["results"][10]["pieces"], 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "two_spheres_collision_collision.png"));
 }
 
 // Thin air: two slabs of one material (spacing 1), an air gap between them one layer of cells.

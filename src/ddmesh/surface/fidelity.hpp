@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "ddmesh/shapes/solid.hpp"
@@ -19,6 +20,10 @@ struct SurfaceFidelity {
   int64_t largest_piece_faces = 0;  //   and the faces of the largest
   double crease_p99_deg = 0;        // MaterialStats::crease_p99_deg
   int64_t faces = 0;
+  // With an exact shape's sharp edges given: the crease 99th percentile over the edges whose
+  // midpoints are off them, and the share of edges at them.
+  double smooth_crease_p99_deg = 0;
+  double edge_share = 0;
 
   // The share of the faces in pieces other than the largest.
   double stray_share() const;
@@ -28,5 +33,12 @@ struct SurfaceFidelity {
 // `exact` (the shape it should be); pieces and creases as material_stats counts them.
 SurfaceFidelity surface_fidelity(const std::vector<Vec3>& V,
                                  const std::vector<std::array<uint32_t, 3>>& F, const Solid& exact);
+
+// The same against a shape given by its signed distance, with at_edge(p) telling the points
+// at its sharp edges (for smooth_crease_p99_deg and edge_share).
+SurfaceFidelity surface_fidelity(const std::vector<Vec3>& V,
+                                 const std::vector<std::array<uint32_t, 3>>& F,
+                                 const std::function<double(Vec3)>& signed_distance,
+                                 const std::function<bool(Vec3)>& at_edge);
 
 }  // namespace ddmesh
