@@ -18,28 +18,44 @@ class DiskGrid {
  public:
   explicit DiskGrid(double r) : r_(r) {}
 
+  // The 27 cells around p's, its own first, then those sharing a face, an edge, a corner:
+  // a point that is not free mostly has its near point in its own cell or beside it, and
+  // the search stops there (dart throwing asks mostly for points that are not).
   bool free(Vec3 p) const {
     if (points_.empty()) return true;
     const Coord c = cell(p);
-    for (int64_t a = c[0] - 1; a <= c[0] + 1; ++a)
-      for (int64_t b = c[1] - 1; b <= c[1] + 1; ++b)
-        for (int64_t d = c[2] - 1; d <= c[2] + 1; ++d)
-          for (int32_t q = head_[find({a, b, d})]; q >= 0; q = next_[q])
-            if (dot(p - points_[q], p - points_[q]) < r_ * r_) return false;
+    for (const auto& o : kNearestFirst)
+      for (int32_t q = slots_[find({c[0] + o[0], c[1] + o[1], c[2] + o[2]})].head; q >= 0;
+           q = next_[q])
+        if (dot(p - points_[q], p - points_[q]) < r_ * r_) return false;
     return true;
   }
   void insert(Vec3 p) {
-    if (2 * (cells_ + 1) > keys_.size()) grow();
+    if (2 * (cells_ + 1) > slots_.size()) grow();
     const Coord c = cell(p);
-    const size_t s = find(c);
-    if (head_[s] < 0) keys_[s] = c, ++cells_;
-    next_.push_back(head_[s]);
-    head_[s] = int32_t(points_.size());
+    Slot& s = slots_[find(c)];
+    if (s.head < 0) s.key = c, ++cells_;
+    next_.push_back(s.head);
+    s.head = int32_t(points_.size());
     points_.push_back(p);
   }
 
  private:
   using Coord = std::array<int64_t, 3>;
+  struct Slot {  // a cell and the head of its list, together: one cache line a probe
+    Coord key{};
+    int32_t head = -1;  // the last point inserted in the cell, -1: an empty slot
+  };
+  static constexpr std::array<std::array<int8_t, 3>, 27> kNearestFirst = [] {
+    std::array<std::array<int8_t, 3>, 27> out{};
+    size_t n = 0;
+    for (int ring = 0; ring <= 3; ++ring)  // the number of nonzero offsets
+      for (int8_t a = -1; a <= 1; ++a)
+        for (int8_t b = -1; b <= 1; ++b)
+          for (int8_t d = -1; d <= 1; ++d)
+            if ((a != 0) + (b != 0) + (d != 0) == ring) out[n++] = {a, b, d};
+    return out;
+  }();
 
   Coord cell(Vec3 p) const {
     return {int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)),
@@ -54,28 +70,21 @@ class DiskGrid {
   }
   // The slot of cell c: where it is, or the empty slot where it would go.
   size_t find(const Coord& c) const {
-    const size_t mask = keys_.size() - 1;
+    const size_t mask = slots_.size() - 1;
     size_t s = hash(c) & mask;
-    while (head_[s] >= 0 && !same(keys_[s], c)) s = (s + 1) & mask;
+    while (slots_[s].head >= 0 && !same(slots_[s].key, c)) s = (s + 1) & mask;
     return s;
   }
   void grow() {
-    std::vector<Coord> keys = std::move(keys_);
-    std::vector<int32_t> heads = std::move(head_);
-    keys_.assign(keys.empty() ? 64 : 2 * keys.size(), Coord{});
-    head_.assign(keys_.size(), -1);
-    for (size_t s = 0; s < keys.size(); ++s)
-      if (heads[s] >= 0) {
-        const size_t t = find(keys[s]);
-        keys_[t] = keys[s];
-        head_[t] = heads[s];
-      }
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(old.empty() ? 64 : 2 * old.size(), Slot{});
+    for (const Slot& s : old)
+      if (s.head >= 0) slots_[find(s.key)] = s;
   }
 
   double r_;
-  std::vector<Coord> keys_;    // the cell of each slot
-  std::vector<int32_t> head_;  // the last point inserted in the slot's cell, -1: empty slot
-  size_t cells_ = 0;           // occupied slots
+  std::vector<Slot> slots_;
+  size_t cells_ = 0;  // occupied slots
   std::vector<Vec3> points_;
   std::vector<int32_t> next_;  // the point inserted before it in its cell, -1 for none
 };
