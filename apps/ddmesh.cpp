@@ -408,7 +408,7 @@ CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
 
 // `ddmesh bench relabel|frame|remesh`.
 struct BenchCommands {
-  CLI::App *relabel, *frame, *remesh, *inside, *enright, *zalesak, *air;
+  CLI::App *relabel, *frame, *remesh, *inside, *enright, *zalesak, *air, *memory;
 };
 
 BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
@@ -422,7 +422,9 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
       "frame", "time whole frames with the cgal pipeline and with the other locators");
   auto* bench_remesh = bench_cmd->add_subcommand(
       "remesh", "remesh consecutive frames: serial and parallel rebuilds, local update");
-  for (auto* cmd : {bench_relabel, bench_frame, bench_remesh}) {
+  auto* bench_memory = bench_cmd->add_subcommand(
+      "memory", "resident memory by stage and by array, per cell (the last of --threads)");
+  for (auto* cmd : {bench_relabel, bench_frame, bench_remesh, bench_memory}) {
     cmd->add_option("--scene", bench.scene, "scene file or built-in name (torus, cube, ...)");
     cmd->add_option("--air", bench.air,
                     "the scene's air lattice instead of its own: uniform (the thesis') or graded")
@@ -443,7 +445,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
   }
   bench_relabel->add_option("--warmup", bench.warmup, "frames run before the measured one")
       ->check(in_range(0, 1000));
-  for (auto* cmd : {bench_frame, bench_remesh})
+  for (auto* cmd : {bench_frame, bench_remesh, bench_memory})
     cmd->add_option("--frames", bench.frames, "frames to run")->check(in_range(1, 1000));
   auto* bench_inside = bench_cmd->add_subcommand(
       "inside", "the inside test of mesh solids against the tests it replaced");
@@ -492,7 +494,7 @@ BenchCommands add_bench_commands(CLI::App& app, ddmesh::BenchOptions& bench,
   bench_air->add_option("--json", air.json, "write the results as JSON");
 
   return {bench_relabel, bench_frame,   bench_remesh, bench_inside,
-          bench_enright, bench_zalesak, bench_air};
+          bench_enright, bench_zalesak, bench_air,    bench_memory};
 }
 
 // `ddmesh bench collision`, under the bench command.
@@ -623,6 +625,7 @@ int main(int argc, char** argv) {
     if (benches.relabel->parsed()) return ddmesh::bench_relabel(bench);
     if (benches.frame->parsed()) return ddmesh::bench_frame(bench);
     if (benches.remesh->parsed()) return ddmesh::bench_remesh(bench);
+    if (benches.memory->parsed()) return ddmesh::bench_memory(bench);
     if (benches.inside->parsed()) return ddmesh::bench_inside(inside);
     if (benches.air->parsed()) return ddmesh::bench_air(air);
     if (bench_collision->parsed()) return ddmesh::bench_collision(collision);

@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
@@ -420,6 +422,115 @@ int bench_remesh(const BenchOptions& o) {
                       {"air", scene.graded_air ? "graded" : "uniform"},
                       {"spacing", scene.spacing},
                       {"results", results}});
+  return 0;
+}
+
+namespace {
+
+// The process's resident set and its high-water mark (Linux: /proc/self/status), in bytes;
+// 0 where they cannot be read.
+std::pair<size_t, size_t> resident_and_peak() {
+  std::ifstream status("/proc/self/status");
+  size_t rss = 0, hwm = 0;
+  for (std::string line; std::getline(status, line);) {
+    const auto kib = [&](const char* key) {
+      return line.rfind(key, 0) == 0 ? size_t(std::stoull(line.substr(std::strlen(key)))) * 1024
+                                     : size_t(0);
+    };
+    rss = std::max(rss, kib("VmRSS:"));
+    hwm = std::max(hwm, kib("VmHWM:"));
+  }
+  return {rss, hwm};
+}
+
+// Starts a new high-water mark at the current resident set (Linux: clear_refs 5).
+void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+// Bytes allocated by a vector.
+template <typename T>
+size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
+int bench_memory(const BenchOptions& o) {
+  const Scene scene = scaled_scene(o.scene, o.cells, o.air);
+  const int threads = o.threads.empty() ? 1 : o.threads.back();
+  SimulationSettings settings;  // as `ddmesh run` steps it
+  settings.threads = threads;
+  std::printf("bench memory %s: spacing %g, %d frames, %d thread%s\n", scene.name.c_str(),
+              scene.spacing, o.frames, threads, threads == 1 ? "" : "s");
+  std::printf("%-24s %8s %12s %12s %9s %9s\n", "stage", "cells", "RSS before", "peak", "peak B/c",
+              "RSS B/c");
+  nlohmann::json stages = nlohmann::json::array();
+  size_t cells = 0;
+  const auto measure = [&](const std::string& name, auto&& stage) {
+    const size_t before = resident_and_peak().first;
+    reset_peak();
+    stage();
+    const auto [after, peak] = resident_and_peak();
+    const double c = double(std::max<size_t>(cells, 1));
+    std::printf("%-24s %8zu %9.0f MiB %9.0f MiB %9.1f %9.1f\n", name.c_str(), cells,
+                double(before) / (1 << 20), double(peak) / (1 << 20), double(peak) / c,
+                double(after) / c);
+    std::fflush(stdout);
+    stages.push_back({{"stage", name},
+                      {"cells", cells},
+                      {"rss_before", before},
+                      {"peak", peak},
+                      {"rss_after", after}});
+  };
+  std::optional<Simulation> sim;
+  measure("frame 0", [&] {
+    sim.emplace(scene, "bench memory " + scene.name, settings);
+    cells = sim->frame().mesh.size();
+  });
+  for (int k = 1; k <= o.frames; ++k) {
+    NextFrame next;
+    const std::string f = "frame " + std::to_string(k) + ": ";
+    measure(f + "motion", [&] { next = sim->move(); });
+    measure(f + "remesh", [&] { sim->remesh(next); });
+    measure(f + "relabel", [&] { sim->relabel(next); });
+    measure(f + "repair", [&] { sim->repair(next); });
+    measure(f + "surface", [&] { sim->advance(std::move(next)); });
+    cells = sim->frame().mesh.size();
+  }
+  // The arrays the last frame holds, per cell.
+  const Frame& frame = sim->frame();
+  size_t surface = 0;
+  for (const MaterialSurface& s : sim->surfaces())
+    surface += bytes(s.vertices) + bytes(s.faces) + bytes(s.across);
+  const std::vector<std::pair<std::string, size_t>> arrays = {
+      {"cells (4 x uint32)", bytes(frame.mesh.cells)},
+      {"neighbors (4 x int32)", bytes(frame.mesh.neighbors)},
+      {"labels (int32)", bytes(frame.mesh.labels)},
+      {"positions (3 x double)", bytes(frame.points.positions)},
+      {"ids, object, flags, durability", bytes(frame.points.ids) + bytes(frame.points.object) +
+                                             bytes(frame.points.flags) +
+                                             bytes(frame.points.durability)},
+      {"previous positions", bytes(sim->previous_positions())},
+      {"surfaces", surface}};
+  std::printf("\n%-32s %10s %8s\n", "the last frame's arrays", "MiB", "B/cell");
+  nlohmann::json held = nlohmann::json::object();
+  size_t total = 0;
+  for (const auto& [name, b] : arrays) {
+    std::printf("%-32s %10.1f %8.1f\n", name.c_str(), double(b) / (1 << 20),
+                double(b) / double(cells));
+    held[name] = b;
+    total += b;
+  }
+  const size_t rss = resident_and_peak().first;
+  std::printf("%-32s %10.1f %8.1f\n", "together", double(total) / (1 << 20),
+              double(total) / double(cells));
+  std::printf("%-32s %10.1f %8.1f\n", "resident (the heap kept for reuse)", double(rss) / (1 << 20),
+              double(rss) / double(cells));
+  write_json(o.json, {{"scene", scene.name},
+                      {"spacing", scene.spacing},
+                      {"threads", threads},
+                      {"cells", cells},
+                      {"stages", stages},
+                      {"arrays", held}});
   return 0;
 }
 

@@ -33,4 +33,10 @@ int bench_frame(const BenchOptions& options);
 // reports the times, the cells kept, and whether the local update's arrays are the rebuild's.
 int bench_remesh(const BenchOptions& options);
 
+// Runs frame 0 and `frames` frames stage by stage (as Simulation::step does), and reports for
+// each stage the resident memory before it and its high-water mark during it (Linux), per
+// cell of the frame; then the bytes of each array the last frame holds. Uses the last of
+// `threads`.
+int bench_memory(const BenchOptions& options);
+
 }  // namespace ddmesh

@@ -236,6 +236,29 @@ TEST(Cli, RefusesALocatorGridTooLargeForMemoryBeforeWritingAnything) {
   }
 }
 
+// `ddmesh bench memory`: a stage of frame 0 and five a frame, each with a high-water mark no
+// lower than the memory it started with; the frame's arrays as their element sizes say
+// (16 bytes a cell for its vertices, 24 a point for its positions).
+TEST(Cli, BenchMemoryMeasuresEveryStageAndTheFramesArrays) {
+  const fs::path json = temp_dir("bench_memory") / "memory.json";
+  const Result r = run("bench memory --scene sphere --cells 20000 --frames 2 --threads 1 --json " +
+                       json.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  const auto& stages = j.at("stages");
+  ASSERT_EQ(stages.size(), 11u);
+  EXPECT_EQ(stages[0].at("stage"), "frame 0");
+  EXPECT_EQ(stages[10].at("stage"), "frame 2: surface");
+  for (const auto& s : stages) {
+    EXPECT_GE(s.at("peak").get<double>(), s.at("rss_before").get<double>()) << s.dump();
+    EXPECT_GE(s.at("peak").get<double>(), s.at("rss_after").get<double>()) << s.dump();
+  }
+  const double cells = j.at("cells");
+  EXPECT_GT(cells, 10000);
+  EXPECT_GE(j.at("arrays").at("cells (4 x uint32)").get<double>(), 16 * cells);
+  EXPECT_LT(j.at("arrays").at("cells (4 x uint32)").get<double>(), 2 * 16 * cells);
+}
+
 TEST(Cli, BenchRelabelComparesEveryLocatorWithCgal) {
   const fs::path d = temp_dir("bench");
   const fs::path json = d / "bench.json";

@@ -57,17 +57,25 @@ std::vector<int32_t> canonicalize(TetMesh& mesh, size_t vertices) {
       });
   std::vector<int32_t> place(n);
   for (size_t k = 0; k < n; ++k) place[order[k]] = int32_t(k);
-  std::vector<std::array<uint32_t, 4>> sorted_cells(n);
-  std::vector<std::array<int32_t, 4>> sorted_neighbors(n);
+  // In place, without copies of the arrays (a rebuild's peak of memory is here): the
+  // neighbors renamed, then both arrays permuted cycle by cycle (cell order[k] to place k).
+  for (auto& t : mesh.neighbors)
+    for (int32_t& m : t) m = m < 0 ? -1 : place[m];
+  std::vector<bool> done(n, false);
   for (size_t k = 0; k < n; ++k) {
-    sorted_cells[k] = cells[order[k]];
-    for (int i = 0; i < 4; ++i) {
-      const int32_t m = mesh.neighbors[order[k]][i];
-      sorted_neighbors[k][i] = m < 0 ? -1 : place[m];
+    if (done[k]) continue;
+    const std::array<uint32_t, 4> first_cell = mesh.cells[k];
+    const std::array<int32_t, 4> first_neighbors = mesh.neighbors[k];
+    size_t at = k;  // place `at` takes the cell order[at], until the cycle comes back to k
+    for (; size_t(order[at]) != k; at = size_t(order[at])) {
+      mesh.cells[at] = mesh.cells[order[at]];
+      mesh.neighbors[at] = mesh.neighbors[order[at]];
+      done[at] = true;
     }
+    mesh.cells[at] = first_cell;
+    mesh.neighbors[at] = first_neighbors;
+    done[at] = true;
   }
-  mesh.cells = std::move(sorted_cells);
-  mesh.neighbors = std::move(sorted_neighbors);
   return place;
 }
 
