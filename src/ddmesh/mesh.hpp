@@ -1,6 +1,7 @@
 // ddmesh: the labeled Delaunay tetrahedral mesh of one frame, as flat arrays.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -98,6 +99,11 @@ struct TetMesh {
   std::shared_ptr<const CgalTriangulation> triangulation;  // the CGAL triangulation, or null
 
   size_t size() const { return cells.size(); }
+  // The face of cell c that cell d lies across (4 when d is not a neighbor of c).
+  int face_towards(int32_t c, int32_t d) const {
+    const auto& n = neighbors[c];
+    return int(std::find(n.begin(), n.end(), d) - n.begin());
+  }
 };
 
 // One frame: points, their Delaunay mesh, the cell labels.

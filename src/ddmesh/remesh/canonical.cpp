@@ -27,15 +27,6 @@ void canonical_rotation(std::array<uint32_t, 4>& cell, std::array<int32_t, 4>& n
   }
 }
 
-namespace {
-
-// The cell's vertices sorted (cell is canonically rotated: only the last two may be out of order).
-std::array<uint32_t, 4> sorted_tuple(const std::array<uint32_t, 4>& c) {
-  return {c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
-}
-
-}  // namespace
-
 std::vector<int32_t> canonicalize(TetMesh& mesh, size_t vertices) {
   if (!mesh.labels.empty()) throw std::logic_error("canonicalize: the mesh is labeled");
   const size_t n = mesh.size();

@@ -3,6 +3,7 @@
 // a local update) does not show in the arrays.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -17,6 +18,12 @@ namespace ddmesh {
 //   cell       4 vertex indices
 //   neighbors  4 cells opposite them
 void canonical_rotation(std::array<uint32_t, 4>& cell, std::array<int32_t, 4>& neighbors);
+
+// A canonically rotated cell's vertices sorted, the key of the canonical order: only its
+// last two may be out of order.
+inline std::array<uint32_t, 4> sorted_tuple(const std::array<uint32_t, 4>& c) {
+  return {c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
+}
 
 // Puts a mesh's cells in canonical order, in place: each cell rotated (canonical_rotation),
 // the cells sorted by their sorted vertex tuples (so numbered by their lowest vertex first:

@@ -109,17 +109,6 @@ class FaceTable {
   size_t mask_ = 0, entries_ = 0;
 };
 
-// A canonically rotated cell's vertices, sorted (the key of the canonical order).
-std::array<uint32_t, 4> sorted_vertices(const Cell& c) {
-  return {c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
-}
-
-// The index of c among the neighbors of cell n.
-int face_index(const TetMesh& mesh, int32_t n, int32_t c) {
-  const auto& across = mesh.neighbors[n];
-  return int(std::find(across.begin(), across.end(), c) - across.begin());
-}
-
 // A face between the cavity and the rest: a kept cell's (or the hull's), and the cavity's new
 // cell on its other side once found.
 struct BoundaryFace {
@@ -167,7 +156,6 @@ class LocalUpdate {
   bool holds(int32_t c, const Vec3& p) const;
   // The vertex of old cell u opposite its neighbor c.
   uint32_t apex(int32_t u, int32_t c) const;
-  int face_towards(int32_t u, int32_t c) const;
 
   bool map_points();
   bool mark_changed_cells();
@@ -237,12 +225,9 @@ bool LocalUpdate::holds(int32_t c, const Vec3& p) const {
   return orientation(a, b, d, e) > 0 && in_perturbed_sphere(a, b, d, e, p);
 }
 
-int LocalUpdate::face_towards(int32_t u, int32_t c) const {
-  const auto& n = old_.neighbors[u];
-  return int(std::find(n.begin(), n.end(), c) - n.begin());
+uint32_t LocalUpdate::apex(int32_t u, int32_t c) const {
+  return old_.cells[u][old_.face_towards(u, c)];
 }
-
-uint32_t LocalUpdate::apex(int32_t u, int32_t c) const { return old_.cells[u][face_towards(u, c)]; }
 
 bool LocalUpdate::map_points() {
   new_index_.assign(old_positions_.size(), -1);
@@ -373,7 +358,7 @@ void LocalUpdate::find_boundary(bool retriangulated) {
       if (u >= 0 && dead_[u]) continue;
       BoundaryFace b{u, -1, false, {}};
       if (u >= 0) {
-        b.kept_face = int8_t(face_towards(u, d));
+        b.kept_face = int8_t(old_.face_towards(u, d));
         const OrientedFace f = face_of(old_.cells[u], b.kept_face, to_local);
         b.face = f.v, b.inner_odd = !f.odd;
       } else {
@@ -399,13 +384,13 @@ void LocalUpdate::find_boundary(bool retriangulated) {
         if (odd == b.inner_odd)
           b.inner = c, b.inner_face = int8_t(side % 4);
         else if (n >= 0)
-          b.inner = n, b.inner_face = int8_t(face_index(local_, n, c));
+          b.inner = n, b.inner_face = int8_t(local_.face_towards(n, c));
       }
     }
     if (b.inner < 0) continue;  // lost: the round grows the cavity and looks no further
     face_boundary_[4 * b.inner + b.inner_face] = int32_t(id);
     if (const int32_t n = local_.neighbors[b.inner][b.inner_face]; n >= 0)
-      face_boundary_[4 * n + face_index(local_, n, b.inner)] = int32_t(id);
+      face_boundary_[4 * n + local_.face_towards(n, b.inner)] = int32_t(id);
   }
 }
 
@@ -585,7 +570,7 @@ LocalUpdate::CavityCells LocalUpdate::cavity_in_order() const {
     int32_t k;
   };
   std::vector<Keyed> by_tuple(n);
-  for (size_t k = 0; k < n; ++k) by_tuple[k] = {sorted_vertices(cells[k]), int32_t(k)};
+  for (size_t k = 0; k < n; ++k) by_tuple[k] = {sorted_tuple(cells[k]), int32_t(k)};
   bucket_sort(
       by_tuple, positions_.size(), [](const Keyed& x) { return x.tuple[0]; },
       [](const Keyed& x, const Keyed& y) { return x.tuple < y.tuple; });
@@ -638,7 +623,7 @@ bool LocalUpdate::place_cells(const CavityCells& cavity, TetMesh& mesh,
     first_cavity[q + 1] = first_cavity[q];
     for (size_t c = end; kept && c-- > begin;)
       if (!dead_[c]) {
-        last_before[q + 1] = sorted_vertices(mapped(c));
+        last_before[q + 1] = sorted_tuple(mapped(c));
         first_cavity[q + 1] = size_t(
             std::lower_bound(cavity.tuples.begin(), cavity.tuples.end(), last_before[q + 1]) -
             cavity.tuples.begin());
@@ -654,7 +639,7 @@ bool LocalUpdate::place_cells(const CavityCells& cavity, TetMesh& mesh,
     for (size_t c = q * kChunk; c < end; ++c) {
       if (dead_[c]) continue;
       const Cell m = mapped(c);
-      const std::array<uint32_t, 4> t = sorted_vertices(m);
+      const std::array<uint32_t, 4> t = sorted_tuple(m);
       if (!(m[0] < m[1] && m[1] < std::min(m[2], m[3]) && last < t)) in_order[q] = 0;
       last = t;
       // (bounded for an old mesh out of order)
