@@ -109,8 +109,7 @@ ddmesh_layer(ddmesh_remesh
   src/ddmesh/delaunay.cpp
   src/ddmesh/locate/cgal_hierarchy.cpp
   src/ddmesh/remesh/canonical.cpp
-  src/ddmesh/remesh/local_update.cpp
-  src/ddmesh/remesh/predicates.cpp)
+  src/ddmesh/remesh/local_update.cpp)
 target_link_libraries(ddmesh_remesh PUBLIC ddmesh_core
                       PRIVATE CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX)
 

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <set>
 #include <stdexcept>
 
 #include "ddmesh/bucket_sort.hpp"
+#include "ddmesh/delaunay.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
 #include "exact_oracle.hpp"
@@ -18,6 +20,40 @@ TEST(Geometry, OutwardFacesLeaveTheOppositeVertexBehind) {
     const auto& f = kOutwardFace[i];
     EXPECT_LT(orientation(t[f[0]], t[f[1]], t[f[2]], t[i]), 0) << "face " << i;
   }
+}
+
+// in_perturbed_sphere, the test the local update decides with as CGAL's rebuild does: plain
+// where the point is off the sphere, and on the eight cospherical corners of a cube no cell of
+// CGAL's Delaunay triangulation has another corner inside in the perturbed sense, while each
+// corner outside its cells' spheres without perturbation is still outside.
+TEST(Geometry, ThePerturbedSphereTestAgreesWithCgalsTriangulationOfCosphericalPoints) {
+  const Vec3 a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0}, d{0, 0, 1};
+  EXPECT_TRUE(in_perturbed_sphere(a, b, c, d, Vec3{0.25, 0.25, 0.25}));
+  EXPECT_FALSE(in_perturbed_sphere(a, b, c, d, Vec3{2, 2, 2}));
+  std::vector<Vec3> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.push_back(Vec3{double(i & 1), double(i >> 1 & 1), double(i >> 2)});
+  const TetMesh mesh = delaunay_tetrahedralize(corners).mesh;
+  ASSERT_GE(mesh.size(), 5u);
+  int cospherical = 0;
+  for (const auto& t : mesh.cells)
+    for (uint32_t v = 0; v < 8; ++v) {
+      if (std::find(t.begin(), t.end(), v) != t.end()) continue;
+      ++cospherical;
+      EXPECT_FALSE(in_perturbed_sphere(corners[t[0]], corners[t[1]], corners[t[2]], corners[t[3]],
+                                       corners[v]))
+          << "corner " << v;
+    }
+  EXPECT_GT(cospherical, 0);
+  // The same cells with one corner pulled in by 1e-9: strictly inside the spheres it was on.
+  std::vector<Vec3> pulled = corners;
+  pulled[7] = Vec3{1, 1, 1} * (1 - 1e-9) + Vec3{0.5, 0.5, 0.5} * 1e-9;
+  bool inside_one = false;
+  for (const auto& t : mesh.cells)
+    if (std::find(t.begin(), t.end(), 7u) == t.end())
+      inside_one = inside_one || in_perturbed_sphere(pulled[t[0]], pulled[t[1]], pulled[t[2]],
+                                                     pulled[t[3]], pulled[7]);
+  EXPECT_TRUE(inside_one);
 }
 
 TEST(Geometry, OrientationIsExactNearDegeneracy) {

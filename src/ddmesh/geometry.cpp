@@ -2,6 +2,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ddmesh {
@@ -49,6 +50,29 @@ Vec3 circumcenter(const std::array<Vec3, 4>& t) {
 
 double signed_volume(const std::array<Vec3, 4>& t) {
   return dot(t[1] - t[0], cross(t[2] - t[0], t[3] - t[0])) / 6.0;
+}
+
+bool in_perturbed_sphere(Vec3 a, Vec3 b, Vec3 c, Vec3 d, Vec3 p) {
+  const auto P = [](Vec3 v) { return K::Point_3(v.x, v.y, v.z); };
+  const K::Point_3 p0 = P(a), p1 = P(b), p2 = P(c), p3 = P(d), q = P(p);
+  const CGAL::Oriented_side side = CGAL::side_of_oriented_sphere(p0, p1, p2, p3, q);
+  if (side != CGAL::ON_ORIENTED_BOUNDARY) return side == CGAL::ON_POSITIVE_SIDE;
+  // Cospherical: CGAL's perturbation, the points in lexicographic order, the leading
+  // monomials of the perturbed determinant tried from the largest point down (2 suffice).
+  const K::Point_3* points[5] = {&p0, &p1, &p2, &p3, &q};
+  std::sort(points, points + 5, [](const K::Point_3* x, const K::Point_3* y) {
+    return CGAL::compare_xyz(*x, *y) == CGAL::SMALLER;
+  });
+  for (int i = 4; i > 2; --i) {
+    if (points[i] == &q) return false;
+    CGAL::Orientation o = CGAL::COPLANAR;
+    if (points[i] == &p3) o = CGAL::orientation(p0, p1, p2, q);
+    if (points[i] == &p2) o = CGAL::orientation(p0, p1, q, p3);
+    if (points[i] == &p1) o = CGAL::orientation(p0, q, p2, p3);
+    if (points[i] == &p0) o = CGAL::orientation(q, p1, p2, p3);
+    if (o != CGAL::COPLANAR) return o == CGAL::POSITIVE;
+  }
+  return false;  // not reached for distinct points with a, b, c, d not coplanar
 }
 
 }  // namespace ddmesh

@@ -52,6 +52,16 @@ inline int perturbed_side(Vec3 a, Vec3 b, Vec3 c, Vec3 q) {
   return detail::perturbation_sign(a, b, c);
 }
 
+// Whether p lies inside the circumsphere of the positively oriented (a, b, c, d), the tie of
+// five cospherical points broken by the symbolic perturbation of CGAL's
+// Delaunay_triangulation_3::side_of_oriented_sphere (Devillers & Teillaud, "Perturbations for
+// Delaunay and weighted Delaunay 3D triangulations", CGTA 44, 2011): the five points
+// distinct, a cell of CGAL's Delaunay triangulation never has a point of the triangulation
+// inside in this sense.
+// Exact (CGAL's side_of_oriented_sphere, then the perturbation's orientations); the remesh's
+// local update decides with it exactly as a CGAL rebuild would.
+bool in_perturbed_sphere(Vec3 a, Vec3 b, Vec3 c, Vec3 d, Vec3 p);
+
 // Whether q lies inside the positively oriented tetrahedron (t0, t1, t2, t3), points on its
 // boundary decided by the symbolic perturbation of perturbed_side. Exact.
 inline bool tetrahedron_contains(const std::array<Vec3, 4>& t, Vec3 q) {

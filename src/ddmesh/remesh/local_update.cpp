@@ -6,8 +6,8 @@
 #include <unordered_map>
 
 #include "ddmesh/bucket_sort.hpp"
+#include "ddmesh/geometry.hpp"
 #include "ddmesh/remesh/canonical.hpp"
-#include "ddmesh/remesh/predicates.hpp"
 #include "ddmesh/stopwatch.hpp"
 
 namespace ddmesh {
