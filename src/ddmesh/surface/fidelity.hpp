@@ -20,10 +20,8 @@ struct SurfaceFidelity {
   int64_t largest_piece_faces = 0;  //   and the faces of the largest
   double crease_p99_deg = 0;        // MaterialStats::crease_p99_deg
   int64_t faces = 0;
-  // With an exact shape's sharp edges given: the crease 99th percentile over the edges whose
-  // midpoints are off them, and the share of edges at them.
-  double smooth_crease_p99_deg = 0;
-  double edge_share = 0;
+  double smooth_crease_p99_deg = 0;  // MaterialStats' too, with the exact shape's sharp edges
+  double edge_share = 0;             //   given
 
   // The share of the faces in pieces other than the largest.
   double stray_share() const;

@@ -12,9 +12,22 @@
 
 namespace ddmesh {
 
+namespace {
+
+// The 99th percentile of the angles (0 when there are none).
+double p99(std::vector<double>& angles) {
+  if (angles.empty()) return 0;
+  const size_t k = std::min(angles.size() - 1, size_t(0.99 * double(angles.size())));
+  std::nth_element(angles.begin(), angles.begin() + k, angles.end());
+  return angles[k];
+}
+
+}  // namespace
+
 std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
                                               const TetMesh& mesh,
-                                              const std::vector<MaterialSurface>& surfaces) {
+                                              const std::vector<MaterialSurface>& surfaces,
+                                              const std::function<bool(Vec3)>& at_edge) {
   std::map<Label, MaterialStats> stats;
   for (size_t c = 0; c < mesh.size(); ++c) {
     if (mesh.labels[c] == kAir) continue;
@@ -46,7 +59,9 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     std::iota(parent.begin(), parent.end(), 0u);
     int64_t unique_edges = 0;
     bool closed = true;
-    std::vector<double> creases;  // degrees, one an edge of exactly two faces
+    std::vector<double> creases, smooth;  // degrees, one an edge of exactly two faces; those
+                                          // not at_edge
+    size_t sharp = 0;
     for (size_t i = 0; i < edges.size();) {
       size_t j = i;
       while (j < edges.size() && edges[j][0] == edges[i][0] && edges[j][1] == edges[i][1]) {
@@ -56,6 +71,11 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       if (j - i == 2) {
         const double cosine = dot(normals[edges[i][2]], normals[edges[i + 1][2]]);
         creases.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
+        if (at_edge && at_edge(0.5 * (positions[s.vertices[edges[i][0]]] +
+                                      positions[s.vertices[edges[i][1]]])))
+          ++sharp;
+        else if (at_edge)
+          smooth.push_back(creases.back());
       }
       if (j - i != 2 && closed) {
         closed = false;  // the first edge not shared by exactly two faces: where to look
@@ -82,11 +102,11 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
         st.smallest_piece_faces =
             st.components == 1 ? piece[f] : std::min(st.smallest_piece_faces, piece[f]);
       }
-    if (!creases.empty()) {
-      const size_t k = std::min(creases.size() - 1, size_t(0.99 * double(creases.size())));
-      std::nth_element(creases.begin(), creases.begin() + k, creases.end());
-      st.crease_p99_deg = creases[k];
+    if (at_edge) {
+      st.smooth_crease_p99_deg = p99(smooth);
+      st.edge_share = creases.empty() ? 0 : double(sharp) / double(creases.size());
     }
+    st.crease_p99_deg = p99(creases);
   }
   return stats;
 }

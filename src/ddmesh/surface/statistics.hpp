@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct MaterialStats {
   double crease_p99_deg = 0;  // 99th percentile of the angle between the normals of the two
                               // faces of an edge (a roughness measure where the curvature is
                               // known: curvature times edge length on a smooth surface)
+  // With material_stats' at_edge (an exact shape's sharp edges): the same over the edges whose
+  // midpoints are not at them, and the share of the edges of two faces that are.
+  double smooth_crease_p99_deg = 0;
+  double edge_share = 0;
 
   // A closed surface without pinched vertices: a 2-manifold.
   bool manifold() const { return closed && pinched_vertices == 0; }
@@ -35,8 +40,10 @@ struct MaterialStats {
 //   positions  #V frame positions
 //   mesh       labeled cells
 //   surfaces   material_surfaces(mesh)
+//   at_edge    whether a point is at a sharp edge of the shape the surface should be, or empty
 std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
                                               const TetMesh& mesh,
-                                              const std::vector<MaterialSurface>& surfaces);
+                                              const std::vector<MaterialSurface>& surfaces,
+                                              const std::function<bool(Vec3)>& at_edge = {});
 
 }  // namespace ddmesh
