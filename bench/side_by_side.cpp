@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -15,6 +14,7 @@
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
+#include "ddmesh/heap.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/remesh/local_update.hpp"
@@ -427,25 +427,6 @@ int bench_remesh(const BenchOptions& o) {
 
 namespace {
 
-// The process's resident set and its high-water mark (Linux: /proc/self/status), in bytes;
-// 0 where they cannot be read.
-std::pair<size_t, size_t> resident_and_peak() {
-  std::ifstream status("/proc/self/status");
-  size_t rss = 0, hwm = 0;
-  for (std::string line; std::getline(status, line);) {
-    const auto kib = [&](const char* key) {
-      return line.rfind(key, 0) == 0 ? size_t(std::stoull(line.substr(std::strlen(key)))) * 1024
-                                     : size_t(0);
-    };
-    rss = std::max(rss, kib("VmRSS:"));
-    hwm = std::max(hwm, kib("VmHWM:"));
-  }
-  return {rss, hwm};
-}
-
-// Starts a new high-water mark at the current resident set (Linux: clear_refs 5).
-void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
 // Bytes allocated by a vector.
 template <typename T>
 size_t bytes(const std::vector<T>& v) {
@@ -466,10 +447,10 @@ int bench_memory(const BenchOptions& o) {
   nlohmann::json stages = nlohmann::json::array();
   size_t cells = 0;
   const auto measure = [&](const std::string& name, auto&& stage) {
-    const size_t before = resident_and_peak().first;
-    reset_peak();
+    const size_t before = resident_bytes();
+    reset_peak_resident_bytes();
     stage();
-    const auto [after, peak] = resident_and_peak();
+    const size_t after = resident_bytes(), peak = peak_resident_bytes();
     const double c = double(std::max<size_t>(cells, 1));
     std::printf("%-24s %8zu %9.0f MiB %9.0f MiB %9.1f %9.1f\n", name.c_str(), cells,
                 double(before) / (1 << 20), double(peak) / (1 << 20), double(peak) / c,
@@ -520,7 +501,7 @@ int bench_memory(const BenchOptions& o) {
     held[name] = b;
     total += b;
   }
-  const size_t rss = resident_and_peak().first;
+  const size_t rss = resident_bytes();
   std::printf("%-32s %10.1f %8.1f\n", "together", double(total) / (1 << 20),
               double(total) / double(cells));
   std::printf("%-32s %10.1f %8.1f\n", "resident (the heap kept for reuse)", double(rss) / (1 << 20),

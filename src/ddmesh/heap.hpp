@@ -1,7 +1,17 @@
-// ddmesh: how the process's heap treats the large arrays of each frame.
+// ddmesh: the process's memory: how its heap treats the large arrays of each frame, and how
+// much of it is resident.
 #pragma once
 
+#include <cstddef>
+
 namespace ddmesh {
+
+// The process's resident set and its high-water mark (Linux: /proc/self/status), in bytes; 0
+// where they cannot be read.
+size_t resident_bytes();
+size_t peak_resident_bytes();
+// Starts a new high-water mark at the current resident set (Linux: /proc/self/clear_refs).
+void reset_peak_resident_bytes();
 
 // Every frame allocates and frees arrays of tens of megabytes (cells, neighbors, the cavity's
 // places). glibc serves blocks above its mmap threshold (at most 32 MB by default) with fresh

@@ -1,16 +1,14 @@
 #include "ddmesh/simulation.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "ddmesh/delaunay.hpp"
 #include "ddmesh/error.hpp"
+#include "ddmesh/heap.hpp"
 #include "ddmesh/relabel.hpp"
 #include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/repair.hpp"
@@ -38,14 +36,6 @@ void check_moved(const MovedPoints& m) {
   std::sort(ids.begin(), ids.end());
   if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
     throw std::logic_error("motion returned the same point id twice");
-}
-
-// The process's resident set (Linux: /proc/self/statm), 0 where it cannot be read.
-size_t resident_bytes() {
-  std::ifstream statm("/proc/self/statm");
-  size_t pages_total = 0, pages_resident = 0;
-  if (!(statm >> pages_total >> pages_resident)) return 0;
-  return pages_resident * size_t(sysconf(_SC_PAGESIZE));
 }
 
 // The `cgal` locator (the Tychonievich & Jones pipeline) locates in the Delaunay hierarchy
