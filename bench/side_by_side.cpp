@@ -1,7 +1,5 @@
 #include "side_by_side.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -295,9 +293,7 @@ int bench_frame(const BenchOptions& o) {
   // locator with --locators to see its own), per cell of a frame.
   size_t max_cells = 0;
   for (const auto& r : results) max_cells = std::max(max_cells, r["cells"].get<size_t>());
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const double peak = double(usage.ru_maxrss) * 1024.0;  // ru_maxrss is in KiB on Linux
+  const double peak = double(peak_resident_bytes());
   std::printf("peak RSS %.0f MiB: %.0f bytes per cell (old and new frame together)\n",
               peak / (1 << 20), max_cells ? peak / double(max_cells) : 0.0);
   write_json(o.json, {{"scene", scene.name},
