@@ -7,6 +7,7 @@
 
 #include "ddmesh/bucket_sort.hpp"
 #include "ddmesh/delaunay.hpp"
+#include "ddmesh/disk_grid.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
 #include "exact_oracle.hpp"
@@ -142,6 +143,41 @@ ColoredTriangleMesh red_triangle() {
 }
 
 }  // namespace
+
+// DiskGrid answers "is a point closer than r?" as a scan of every point does, for queries
+// anywhere in a cell: points and queries snapped near the cells' faces and middles (cells of
+// 2r; a query at a middle needs the cells on both sides), at distances just under and at r.
+TEST(DiskGrid, FreeIsTrueExactlyWhenNoPointIsCloserThanR) {
+  Rng rng(11);
+  const double r = 0.1;
+  const auto near_grid = [&] {  // mostly on multiples of r (faces and middles), jittered
+    const auto coordinate = [&] {
+      const double k = std::floor(rng.uniform(-20, 20));
+      const int kind = int(rng.next() % 3);
+      return kind == 0   ? k * r
+             : kind == 1 ? k * r + rng.uniform(-1e-12, 1e-12)
+                         : k * r + rng.uniform(0, r);
+    };
+    return Vec3{coordinate(), coordinate(), coordinate()};
+  };
+  DiskGrid grid(r);
+  std::vector<Vec3> points;
+  size_t busy = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 q = near_grid();
+    Vec3 at = q;  // every other query just under or at r from a point, along an axis
+    if (!points.empty() && i % 2) {
+      at = points[rng.next() % points.size()];
+      at[int(rng.next() % 3)] += (rng.next() % 2 ? 1 : -1) * r * (rng.next() % 2 ? 1.0 : 1 - 1e-9);
+    }
+    const bool brute = std::none_of(points.begin(), points.end(),
+                                    [&](Vec3 p) { return dot(p - at, p - at) < r * r; });
+    ASSERT_EQ(grid.free(at), brute) << "query " << i;
+    busy += !brute;
+    if (i % 3 == 0) grid.insert(q), points.push_back(q);
+  }
+  EXPECT_GT(busy, 500u);  // both answers asked often
+}
 
 TEST(BucketSort, GivesStdSortsOrderAndWhereEachKeyBegins) {
   // Edges as the surface code sorts them: (low, high, face), duplicates and empty keys too.

@@ -11,23 +11,35 @@
 
 namespace ddmesh {
 
-// Cells of size r, so that a query looks at the 27 cells around it. Flat arrays: an
+// Cells of size 2r, so that a query looks at the cells that [p - r, p + r] overlaps on each
+// axis: two of them (its own and the nearer neighbor), three when p is within rounding of a
+// cell's middle, so 8 cells, not the 27 that cells of size r would need. Flat arrays: an
 // open-addressing table of the occupied cells (linear probing), each holding the head of a
 // list of its points threaded through `next_`.
 class DiskGrid {
  public:
-  explicit DiskGrid(double r) : r_(r) {}
+  explicit DiskGrid(double r) : r_(r), size_(2 * r) {}
 
-  // The 27 cells around p's, its own first, then those sharing a face, an edge, a corner:
-  // a point that is not free mostly has its near point in its own cell or beside it, and
-  // the search stops there (dart throwing asks mostly for points that are not).
+  // Its own cell first, then the others: a point that is not free mostly has its near point
+  // in its own cell, and the search stops there (dart throwing asks mostly for points that
+  // are not).
   bool free(Vec3 p) const {
     if (points_.empty()) return true;
     const Coord c = cell(p);
-    for (const auto& o : kNearestFirst)
-      for (int32_t q = slots_[find({c[0] + o[0], c[1] + o[1], c[2] + o[2]})].head; q >= 0;
-           q = next_[q])
-        if (dot(p - points_[q], p - points_[q]) < r_ * r_) return false;
+    Coord lo = c, hi = c;  // the cells within r of p on each axis
+    for (int a = 0; a < 3; ++a) {
+      // p's place in its cell, in units of the cell: the interval reaches the lower
+      // neighbor below the middle, the upper one above it, and both within a margin of
+      // rounding (a point's own cell is floor(x / size_) too).
+      const double t = p[a] / size_, f = t - double(c[a]), margin = 1e-7 + 1e-15 * std::fabs(t);
+      if (f < 0.5 + margin) lo[a] = c[a] - 1;
+      if (f > 0.5 - margin) hi[a] = c[a] + 1;
+    }
+    if (near_in(c, p)) return false;
+    for (int64_t x = lo[0]; x <= hi[0]; ++x)
+      for (int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (int64_t z = lo[2]; z <= hi[2]; ++z)
+          if ((x != c[0] || y != c[1] || z != c[2]) && near_in({x, y, z}, p)) return false;
     return true;
   }
   void insert(Vec3 p) {
@@ -46,20 +58,16 @@ class DiskGrid {
     Coord key{};
     int32_t head = -1;  // the last point inserted in the cell, -1: an empty slot
   };
-  static constexpr std::array<std::array<int8_t, 3>, 27> kNearestFirst = [] {
-    std::array<std::array<int8_t, 3>, 27> out{};
-    size_t n = 0;
-    for (int ring = 0; ring <= 3; ++ring)  // the number of nonzero offsets
-      for (int8_t a = -1; a <= 1; ++a)
-        for (int8_t b = -1; b <= 1; ++b)
-          for (int8_t d = -1; d <= 1; ++d)
-            if ((a != 0) + (b != 0) + (d != 0) == ring) out[n++] = {a, b, d};
-    return out;
-  }();
 
+  // Whether a point of cell c is closer than r to p.
+  bool near_in(const Coord& c, Vec3 p) const {
+    for (int32_t q = slots_[find(c)].head; q >= 0; q = next_[q])
+      if (dot(p - points_[q], p - points_[q]) < r_ * r_) return true;
+    return false;
+  }
   Coord cell(Vec3 p) const {
-    return {int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)),
-            int64_t(std::floor(p.z / r_))};
+    return {int64_t(std::floor(p.x / size_)), int64_t(std::floor(p.y / size_)),
+            int64_t(std::floor(p.z / size_))};
   }
   static uint64_t hash(const Coord& c) {
     return mix64(uint64_t(c[0]) * 73856093u ^ uint64_t(c[1]) * 19349663u ^
@@ -82,7 +90,7 @@ class DiskGrid {
       if (s.head >= 0) slots_[find(s.key)] = s;
   }
 
-  double r_;
+  double r_, size_;  // the distance, and the cells' size: 2r
   std::vector<Slot> slots_;
   size_t cells_ = 0;  // occupied slots
   std::vector<Vec3> points_;

@@ -48,9 +48,9 @@ constexpr uint8_t kAnyLattice = kLatticePoint | kInteriorLattice;
 
 // A dense bit grid with cells of size r over the bounding box of some points, a cell's bit set
 // when one of them lies in it or in one of its 26 neighbors. Two points closer than r have
-// cells (floor(x / r), as DiskGrid's) at most one apart in each coordinate, so a position
-// whose bit is clear has none of the points closer than r: most of the air lattice is
-// answered by one bit instead of DiskGrid's 27 cells. Without points, or past kMaxBits cells
+// cells floor(x / r) at most one apart in each coordinate, so a position whose bit is clear
+// has none of the points closer than r: most of the air lattice is answered by one bit
+// instead of DiskGrid's 8 cells. Without points, or past kMaxBits cells
 // (a box too large for its r), every position is "maybe near".
 class NearMask {
  public:
