@@ -10,6 +10,7 @@
 #include "ddmesh/disk_grid.hpp"
 #include "ddmesh/geometry.hpp"
 #include "ddmesh/random.hpp"
+#include "ddmesh/surface/fans.hpp"
 #include "exact_oracle.hpp"
 
 using namespace ddmesh;
@@ -177,6 +178,30 @@ TEST(DiskGrid, FreeIsTrueExactlyWhenNoPointIsCloserThanR) {
     if (i % 3 == 0) grid.insert(q), points.push_back(q);
   }
   EXPECT_GT(busy, 500u);  // both answers asked often
+}
+
+// pinched_keys on corners of n faces (link edges around a cycle of n ends), shuffled: one fan,
+// or two cycles joined only at the corner (pinched), small (n = 6, 8) and large (n = 40:
+// past the linear search's 16 links), and an open fan (a path) of one.
+TEST(Fans, ACornerIsPinchedExactlyWhenItsFacesFormTwoOrMoreFans) {
+  Rng rng(5);
+  for (uint32_t n : {6u, 8u, 40u}) {
+    std::vector<CornerLink> links;
+    const auto cycle = [&](uint32_t corner, uint32_t first_end, uint32_t count) {
+      for (uint32_t k = 0; k < count; ++k)
+        links.push_back({uint64_t(corner) << 32 | 1, first_end + k, first_end + (k + 1) % count});
+    };
+    cycle(0, 100, n);      // vertex 0: one fan
+    cycle(1, 200, n / 2);  // vertex 1: two fans
+    cycle(1, 300, n - n / 2);
+    for (uint32_t k = 0; k + 1 < n; ++k)  // vertex 2: an open fan, one
+      links.push_back({uint64_t(2) << 32 | 1, 400 + k, 401 + k});
+    cycle(2, 500, 3);  // and a closed fan beside it: two
+    for (size_t i = links.size(); i > 1; --i) std::swap(links[i - 1], links[rng.next() % i]);
+    EXPECT_EQ(pinched_keys(links, 3),
+              (std::vector<uint64_t>{uint64_t(1) << 32 | 1, uint64_t(2) << 32 | 1}))
+        << n << " faces a corner";
+  }
 }
 
 TEST(BucketSort, GivesStdSortsOrderAndWhereEachKeyBegins) {

@@ -459,6 +459,35 @@ TEST(Motion, ScenesNameRegisteredMotions) {
   EXPECT_EQ(sim.frame().mesh.labels, before.mesh.labels);
 }
 
+// A motion that gives two points one id is a programming error the step reports, whether the
+// ids are the frame's own (below a few times the point count) or any 64-bit values.
+TEST(Motion, TwoPointsWithOneIdAreRefused) {
+  class SameId final : public Motion {
+   public:
+    explicit SameId(uint64_t id) : id_(id) {}
+    MovedPoints advance(const MotionInput& in) override {
+      MovedPoints out;
+      for (size_t v = 0; v < in.frame.points.size(); ++v)
+        keep_point(out, in.frame.points, v, in.frame.points.positions[v]);
+      out.points.ids[3] = out.points.ids[7] = id_;
+      return out;
+    }
+
+   private:
+    uint64_t id_;
+  };
+  const Scene s = scene_of(kCube, 0.15, {{"type", "rigid"}});
+  for (uint64_t id : {uint64_t(5), uint64_t(1) << 60}) {
+    Simulation sim(initial_frame(s, 1), std::make_unique<SameId>(id), make_locator("walk"), 1);
+    try {
+      sim.step();
+      ADD_FAILURE() << "two points with id " << id << " accepted";
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("the same point id twice"), std::string::npos);
+    }
+  }
+}
+
 TEST(Motion, BadMotionParametersAreInputErrors) {
   auto refused = [](json motion, const std::string& fragment) {
     try {

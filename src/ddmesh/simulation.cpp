@@ -25,17 +25,28 @@ void check_moved(const MovedPoints& m) {
   const size_t n = m.points.size();
   if (!m.points.consistent() || m.previous.size() != n)
     throw std::logic_error("motion returned arrays of different lengths");
-  std::vector<uint64_t> ids;
-  ids.reserve(n);
+  uint64_t largest = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!is_finite(m.points.positions[i]) || !is_finite(m.previous[i]))
       throw std::runtime_error("motion moved point " + std::to_string(i) +
                                " to a non-finite position");
-    if (m.points.ids[i] != kNewId) ids.push_back(m.points.ids[i]);
+    if (m.points.ids[i] != kNewId) largest = std::max(largest, m.points.ids[i]);
   }
-  std::sort(ids.begin(), ids.end());
-  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
-    throw std::logic_error("motion returned the same point id twice");
+  // Ids are handed out in turn, so they are mostly below a few times the point count: one
+  // flag each, else (a motion's own ids) sorted.
+  bool twice = false;
+  if (largest < 4 * uint64_t(n) + 1024) {
+    std::vector<uint8_t> seen(largest + 1, 0);
+    for (uint64_t id : m.points.ids)
+      if (id != kNewId) twice |= seen[id], seen[id] = 1;
+  } else {
+    std::vector<uint64_t> ids;
+    for (uint64_t id : m.points.ids)
+      if (id != kNewId) ids.push_back(id);
+    std::sort(ids.begin(), ids.end());
+    twice = std::adjacent_find(ids.begin(), ids.end()) != ids.end();
+  }
+  if (twice) throw std::logic_error("motion returned the same point id twice");
 }
 
 // The `cgal` locator (the Tychonievich & Jones pipeline) locates in the Delaunay hierarchy
