@@ -59,6 +59,9 @@ TEST(GradedAir, TheWantedPointsAreThoseOfTheDefinition) {
   for (int i = 0; i < 12; ++i)  // a few inside the domain, one just outside it
     objects.push_back({rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)});
   objects.push_back({1.02, 0.5, 0.5});
+  // and two 5 steps outside: beyond level 0's band, within level 1's
+  objects.push_back({1.16, 0.3, 0.6});
+  objects.push_back({0.4, -0.12, 0.5});
   const std::vector<uint64_t> keys = g.wanted(objects);
   ASSERT_TRUE(std::is_sorted(keys.begin(), keys.end()));
   std::vector<Vec3> wanted = positions_of(g, keys);

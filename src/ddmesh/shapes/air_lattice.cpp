@@ -73,8 +73,93 @@ std::vector<int64_t> GradedLattice::coarsest_axis(int a) const {
   return out;
 }
 
+namespace {
+
+constexpr int64_t kOffset = 64;  // cell keys' offset, so that cells just outside stay positive
+
+// The sorted set {c + d e_a : c in cells, d in [-kAirBand, kAirBand + 1]} of sorted cell keys
+// (21 bits an axis, axis 0 lowest), without sorting: the keys alike above axis a form a
+// block, and those alike from axis a up a row (its `mid`, the axis-a index); an output row
+// mid' gathers the rows mid' - kAirBand - 1 .. mid' + kAirBand of its block, whose bits
+// below axis a are merged (each row's are sorted).
+std::vector<uint64_t> dilate(const std::vector<uint64_t>& cells, int a) {
+  constexpr int64_t kBand = GradedLattice::kAirBand;
+  const int shift = 21 * a;
+  const uint64_t below = (uint64_t(1) << shift) - 1;
+  struct Row {
+    uint64_t mid;
+    size_t begin, end;
+  };
+  std::vector<uint64_t> out;
+  std::vector<Row> rows;
+  std::vector<size_t> at;  // the merge's place in each gathered row
+  for (size_t b = 0; b < cells.size();) {
+    const uint64_t block = cells[b] >> (shift + 21);
+    rows.clear();
+    for (; b < cells.size() && cells[b] >> (shift + 21) == block; ++b) {
+      const uint64_t mid = cells[b] >> shift & kMaxSteps;
+      if (rows.empty() || rows.back().mid != mid) rows.push_back({mid, b, b});
+      rows.back().end = b + 1;
+    }
+    const uint64_t high = shift + 21 < 64 ? block << (shift + 21) : 0;
+    size_t first = 0, last = 0;  // the rows gathered for output row m: [first, last)
+    for (uint64_t m = rows[0].mid - kBand;; ++m) {
+      while (first < rows.size() && rows[first].mid + kBand + 1 < m) ++first;
+      if (first == rows.size()) break;
+      if (rows[first].mid > m + kBand) m = rows[first].mid - kBand;  // across a gap
+      while (last < rows.size() && rows[last].mid <= m + kBand) ++last;
+      at.clear();
+      for (size_t r = first; r < last; ++r) at.push_back(rows[r].begin);
+      for (;;) {  // the least bits below axis a not yet given, over the gathered rows
+        uint64_t least = ~uint64_t(0);
+        for (size_t r = first; r < last; ++r)
+          if (at[r - first] < rows[r].end) least = std::min(least, cells[at[r - first]] & below);
+        if (least == ~uint64_t(0)) break;
+        out.push_back(high | m << shift | least);
+        for (size_t r = first; r < last; ++r)
+          if (at[r - first] < rows[r].end && (cells[at[r - first]] & below) == least)
+            ++at[r - first];
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// The level-L cells of the object points near the domain, from their level-0 cells: floor(x /
+// 2^L) = floor(floor(x) / 2^L), and x / 2^L is exact. A point farther than the band from the
+// domain at level 0 (outside it) is placed at every level on its own.
+std::vector<uint64_t> GradedLattice::object_cells(int level, const std::vector<uint64_t>& level0,
+                                                  const std::vector<Vec3>& far) const {
+  std::vector<uint64_t> cells;
+  const auto add = [&](const int64_t(&c)[3]) {
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < -(kAirBand + 1) || c[a] > (n_[a] >> level) + kAirBand + 1) return;
+    cells.push_back(pack(c[0] + kOffset, c[1] + kOffset, c[2] + kOffset));
+  };
+  for (uint64_t k : level0) {
+    const int64_t c[3] = {(int64_t(k & kMaxSteps) - kOffset) >> level,
+                          (int64_t(k >> 21 & kMaxSteps) - kOffset) >> level,
+                          (int64_t(k >> 42 & kMaxSteps) - kOffset) >> level};
+    add(c);
+  }
+  const double scale = 1.0 / double(int64_t(1) << level);
+  for (const Vec3& p : far) {
+    int64_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double t = std::floor((p[a] - lo_[a]) / step_[a] * scale);
+      c[a] = int64_t(std::clamp(t, -1e15, 1e15));
+    }
+    add(c);
+  }
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
 std::vector<uint64_t> GradedLattice::wanted(const std::vector<Vec3>& object_points) const {
-  // The coarsest level everywhere, the domain's faces included.
+  // The coarsest level everywhere, the domain's faces included (in key order).
   std::vector<uint64_t> keys;
   const int coarsest = levels_ - 1;
   const std::vector<int64_t> xs = coarsest_axis(0), ys = coarsest_axis(1), zs = coarsest_axis(2);
@@ -83,35 +168,30 @@ std::vector<uint64_t> GradedLattice::wanted(const std::vector<Vec3>& object_poin
       for (int64_t i : xs) keys.push_back(pack(i, j, k));
   // Each finer level: a point m (level-L coordinates) is wanted when m - c is in
   // [-kAirBand, kAirBand + 1] on every axis for the level-L cell c of an object point, that is
-  // when m is in the cells dilated by that box, done one axis at a time on sorted cell keys
-  // (packed with an offset of 64, so that the cells just outside the domain stay positive);
+  // when m is in the cells dilated by that box, done one axis at a time on sorted cell keys;
   // the points on the domain's faces are left to the coarsest level.
-  constexpr int64_t kOffset = 64;
-  std::vector<uint64_t> cells, dilated;
-  for (int level = 0; level < coarsest; ++level) {
-    cells.clear();
-    const double scale = 1.0 / double(int64_t(1) << level);
-    for (const Vec3& p : object_points) {
-      int64_t c[3];
-      bool near = true;
-      for (int a = 0; a < 3; ++a) {
-        const double t = std::floor((p[a] - lo_[a]) / step_[a] * scale);
-        near = near && t >= -(kAirBand + 1) && t <= double((n_[a] >> level) + kAirBand + 1);
-        c[a] = near ? int64_t(t) : 0;
-      }
-      if (near) cells.push_back(pack(c[0] + kOffset, c[1] + kOffset, c[2] + kOffset));
-    }
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  std::vector<uint64_t> level0;
+  std::vector<Vec3> far;
+  for (const Vec3& p : object_points) {
+    int64_t c[3];
+    bool near = true;
     for (int a = 0; a < 3; ++a) {
-      dilated.clear();
-      const uint64_t unit = uint64_t(1) << (21 * a);
-      for (uint64_t c : cells)
-        for (int64_t d = -kAirBand; d <= kAirBand + 1; ++d) dilated.push_back(c + d * unit);
-      std::sort(dilated.begin(), dilated.end());
-      dilated.erase(std::unique(dilated.begin(), dilated.end()), dilated.end());
-      cells.swap(dilated);
+      const double t = std::floor((p[a] - lo_[a]) / step_[a]);
+      near = near && t >= -(kAirBand + 1) && t <= double(n_[a] + kAirBand + 1);
+      c[a] = near ? int64_t(t) : 0;
     }
+    if (near)
+      level0.push_back(pack(c[0] + kOffset, c[1] + kOffset, c[2] + kOffset));
+    else
+      far.push_back(p);
+  }
+  std::sort(level0.begin(), level0.end());
+  level0.erase(std::unique(level0.begin(), level0.end()), level0.end());
+  std::vector<uint64_t> level_keys, merged;
+  for (int level = 0; level < coarsest; ++level) {
+    std::vector<uint64_t> cells = object_cells(level, level0, far);
+    for (int a = 0; a < 3; ++a) cells = dilate(cells, a);
+    level_keys.clear();  // in key order: the shift and the offset keep it
     for (uint64_t c : cells) {
       int64_t i[3];
       bool inner = true;
@@ -119,11 +199,13 @@ std::vector<uint64_t> GradedLattice::wanted(const std::vector<Vec3>& object_poin
         i[a] = (int64_t(c >> (21 * a) & kMaxSteps) - kOffset) << level;
         inner = inner && i[a] > 0 && i[a] < n_[a];
       }
-      if (inner) keys.push_back(pack(i[0], i[1], i[2]));
+      if (inner) level_keys.push_back(pack(i[0], i[1], i[2]));
     }
+    merged.clear();
+    std::set_union(keys.begin(), keys.end(), level_keys.begin(), level_keys.end(),
+                   std::back_inserter(merged));
+    keys.swap(merged);
   }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   return keys;
 }
 

@@ -43,6 +43,10 @@ class GradedLattice {
   static uint64_t pack(int64_t i, int64_t j, int64_t k) {
     return uint64_t(i) | uint64_t(j) << 21 | uint64_t(k) << 42;
   }
+  // The sorted level-`level` cells (keys offset by 64 an axis) of the object points near the
+  // domain at level 0 (`level0`, their sorted level-0 cells) and of those farther (`far`).
+  std::vector<uint64_t> object_cells(int level, const std::vector<uint64_t>& level0,
+                                     const std::vector<Vec3>& far) const;
   // The coarsest level's indices along axis a: the multiples of its step, and n[a].
   std::vector<int64_t> coarsest_axis(int a) const;
 
