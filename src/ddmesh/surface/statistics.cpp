@@ -14,12 +14,17 @@ namespace ddmesh {
 
 namespace {
 
-// The 99th percentile of the angles (0 when there are none).
-double p99(std::vector<double>& angles) {
-  if (angles.empty()) return 0;
-  const size_t k = std::min(angles.size() - 1, size_t(0.99 * double(angles.size())));
-  std::nth_element(angles.begin(), angles.begin() + k, angles.end());
-  return angles[k];
+// The angle in degrees whose cosine is `cosine`.
+double degrees(double cosine) { return std::acos(cosine) * 180 / std::numbers::pi; }
+
+// The 99th percentile of the angles of these cosines, in degrees (0 when there are none): the
+// angle of the cosine at that rank from the top, since the angle falls as the cosine grows
+// (one acos, not one an edge).
+double p99(std::vector<double>& cosines) {
+  if (cosines.empty()) return 0;
+  const size_t k = std::min(cosines.size() - 1, size_t(0.99 * double(cosines.size())));
+  std::nth_element(cosines.begin(), cosines.begin() + k, cosines.end(), std::greater<>());
+  return degrees(cosines[k]);
 }
 
 }  // namespace
@@ -29,10 +34,14 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
                                               const std::vector<MaterialSurface>& surfaces,
                                               const std::function<bool(Vec3)>& at_edge) {
   std::map<Label, MaterialStats> stats;
+  Label last = kAir;  // the material of the cell before, and its stats
+  MaterialStats* of_last = nullptr;
   for (size_t c = 0; c < mesh.size(); ++c) {
-    if (mesh.labels[c] == kAir) continue;
+    const Label m = mesh.labels[c];
+    if (m == kAir) continue;
+    if (m != last || !of_last) last = m, of_last = &stats[m];
     const auto& v = mesh.cells[c];
-    stats[mesh.labels[c]].volume +=
+    of_last->volume +=
         signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]});
   }
   for (const MaterialSurface& s : surfaces) {
@@ -59,7 +68,7 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     std::iota(parent.begin(), parent.end(), 0u);
     int64_t unique_edges = 0;
     bool closed = true;
-    std::vector<double> creases, smooth;  // degrees, one an edge of exactly two faces; those
+    std::vector<double> creases, smooth;  // cosines, one an edge of exactly two faces; those
                                           // not at_edge
     size_t sharp = 0;
     for (size_t i = 0; i < edges.size();) {
@@ -70,7 +79,7 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       }
       if (j - i == 2) {
         const double cosine = dot(normals[edges[i][2]], normals[edges[i + 1][2]]);
-        creases.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
+        creases.push_back(std::clamp(cosine, -1.0, 1.0));
         if (at_edge && at_edge(0.5 * (positions[s.vertices[edges[i][0]]] +
                                       positions[s.vertices[edges[i][1]]])))
           ++sharp;
