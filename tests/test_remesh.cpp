@@ -304,6 +304,18 @@ TEST(LocalUpdate, ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount) {
     EXPECT_EQ(stats[k].rounds, stats[0].rounds);
   }
   EXPECT_GT(stats[0].dead_cells, 1000u);
+  // Its largest share: the cavity's own share is enough, and a hundredth of it is too small,
+  // on any thread count (the search for changed cells gives up as soon as it counts more; if it
+  // counted a cell twice, the exact share would fail).
+  const double exact = (double(stats[0].dead_cells) + 0.5) / double(t.mesh.size());
+  for (int threads : {1, 2, 4}) {
+    LocalUpdateStats enough, too_small;
+    EXPECT_TRUE(local_delaunay_update(p, t.mesh, q, index, *locator, exact, enough, threads))
+        << enough.fallback;
+    EXPECT_FALSE(
+        local_delaunay_update(p, t.mesh, q, index, *locator, exact / 100, too_small, threads));
+    EXPECT_EQ(too_small.fallback, "the cavity is too large");
+  }
 }
 
 TEST(LocalUpdate, AnOldMeshOutOfCanonicalOrderOrPermutedPointsGiveTheSameArrays) {

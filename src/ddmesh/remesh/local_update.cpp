@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <numeric>
 #include <unordered_map>
 
@@ -275,21 +276,34 @@ bool LocalUpdate::mark_changed_cells() {
           lost || orientation(at(t[0]), at(t[1]), at(t[2]), at(t[3])) <= 0 ? kDying : kPositive;
     }
   if (std::count(hull_moved.begin(), hull_moved.end(), 1)) return fail("the convex hull changed");
+  // The cells that die, counted once each as they are found: past max_dead_ the update gives
+  // up at once, with the reason run() would give after them all (a jittered motion moves every
+  // point, and testing every cell's faces only to fall back cost more than the rebuild saved).
+  std::atomic<size_t> dead(size_t(std::count(status.begin(), status.end(), kDying)));
+  std::vector<std::atomic<uint8_t>> counted(old_.size());  // a cell not kDying, counted
+  const auto count = [&](int32_t c) {
+    if (status[c] != kDying && !counted[c].exchange(1, std::memory_order_relaxed))
+      dead.fetch_add(1, std::memory_order_relaxed);
+  };
   std::vector<std::vector<int32_t>> dying(static_cast<size_t>(chunks));
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
   for (int32_t k = 0; k < chunks; ++k)
     for (int32_t c = k * kChunk; c < std::min(n, (k + 1) * kChunk); ++c) {
       if (status[c] == kDying) dying[k].push_back(c);
       if (status[c] != kPositive) continue;
+      if (dead.load(std::memory_order_relaxed) > max_dead_) break;
       const Cell& t = old_.cells[c];
       for (int i = 0; i < 4; ++i) {
         const int32_t u = old_.neighbors[c][i];
         if (u < 0 || (u < c && status[u] == kPositive)) continue;
         const uint32_t q = apex(u, c);
-        if (!removed(q) && in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), at(q)))
+        if (!removed(q) && in_perturbed_sphere(at(t[0]), at(t[1]), at(t[2]), at(t[3]), at(q))) {
           dying[k].push_back(c), dying[k].push_back(u);
+          count(c), count(u);
+        }
       }
     }
+  if (dead > max_dead_) return fail("the cavity is too large");
   for (const std::vector<int32_t>& cells : dying)
     for (int32_t c : cells) kill(c);
   return true;
