@@ -287,8 +287,8 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces) {
   std::vector<uint32_t> search(mesh.size(), 0);  // the search that reached each cell, from 1
   std::vector<uint32_t> cells, stack;
   std::vector<Piece> small;
-  std::set<Label> large;  // labels with a piece of min_faces faces or more
-  std::map<Label, size_t> across;
+  std::set<Label> large;                         // labels with a piece of min_faces faces or more
+  std::vector<std::pair<Label, size_t>> across;  // faces across to each label (a piece has few)
   uint32_t searches = 0;
   for (uint32_t seed : surface_cells(mesh)) {
     if (search[seed]) continue;
@@ -309,7 +309,12 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces) {
         const Label other = o < 0 ? kAir : mesh.labels[o];
         if (other != label) {
           ++faces;
-          ++across[other];
+          auto a = across.begin();
+          while (a != across.end() && a->first != other) ++a;
+          if (a == across.end())
+            across.emplace_back(other, 1);
+          else
+            ++a->second;
         } else if (o >= 0 && !search[o]) {
           search[o] = id;
           stack.push_back(uint32_t(o));
@@ -324,10 +329,10 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces) {
       cells.resize(begin);  // their search stays set: they are cells of a large piece
       continue;
     }
-    Label to = kAir;
+    Label to = kAir;  // of the labels with the most faces, the least
     size_t most = 0;
     for (const auto& [l, count] : across)
-      if (count > most) most = count, to = l;
+      if (count > most || (count == most && l < to)) most = count, to = l;
     small.push_back({label, to, faces, begin});
   }
   // A label's largest piece stays: of labels without a large piece, the first of most faces.
