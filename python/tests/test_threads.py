@@ -2,7 +2,6 @@
 import os
 import signal
 import threading
-import time
 
 import pytest
 
@@ -17,16 +16,23 @@ def finer_cube():
 
 
 def test_other_python_threads_run_while_a_frame_is_made():
+    # This thread sees a step in progress ("a step is running") only if it runs while the
+    # other thread is inside a step's C++ stages (a built-in motion: no Python is called there).
+    # With the GIL held from a step's start to its end, it could only run between steps, and
+    # would never see one running.
     sim = ddmesh.Simulation(finer_cube())
     stepper = threading.Thread(target=lambda: [sim.step() for _ in range(5)])
-    ticks = 0
+    seen_running = 0
     stepper.start()
     while stepper.is_alive():
-        ticks += 1
-        time.sleep(0.001)
+        try:
+            sim.frame
+        except RuntimeError as e:
+            assert "a step is running" in str(e)
+            seen_running += 1
     stepper.join()
     assert sim.index == 5
-    assert ticks > 20  # with the GIL held through each step, about one tick a step
+    assert seen_running > 0
 
 
 def test_reading_or_stepping_during_another_threads_step_raises():
