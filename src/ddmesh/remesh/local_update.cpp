@@ -715,11 +715,9 @@ void LocalUpdate::splice(Tetrahedralization& out) const {
 
 std::optional<Tetrahedralization> LocalUpdate::run() {
   Stopwatch clock;
-  if (!map_points() || !mark_changed_cells()) return std::nullopt;
-  // Given up before the inserted points' conflicts are searched when the moved ones already
-  // kill too many cells, and after.
-  if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), std::nullopt;
-  if (!mark_conflicts()) return std::nullopt;
+  // Given up when the moved points already kill too many cells (mark_changed_cells), before
+  // the inserted points' conflicts are searched, and after.
+  if (!map_points() || !mark_changed_cells() || !mark_conflicts()) return std::nullopt;
   if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), std::nullopt;
   local_of_.assign(positions_.size(), -1);
   Round r = Round::kDone;

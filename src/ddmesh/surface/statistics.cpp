@@ -14,9 +14,6 @@ namespace ddmesh {
 
 namespace {
 
-// The angle in degrees whose cosine is `cosine`.
-double degrees(double cosine) { return std::acos(cosine) * 180 / std::numbers::pi; }
-
 // The 99th percentile of the angles of these cosines, in degrees (0 when there are none): the
 // angle of the cosine at that rank from the top, since the angle falls as the cosine grows
 // (one acos, not one an edge).
@@ -24,16 +21,12 @@ double p99(std::vector<double>& cosines) {
   if (cosines.empty()) return 0;
   const size_t k = std::min(cosines.size() - 1, size_t(0.99 * double(cosines.size())));
   std::nth_element(cosines.begin(), cosines.begin() + k, cosines.end(), std::greater<>());
-  return degrees(cosines[k]);
+  return std::acos(cosines[k]) * 180 / std::numbers::pi;
 }
 
-}  // namespace
-
-std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
-                                              const TetMesh& mesh,
-                                              const std::vector<MaterialSurface>& surfaces,
-                                              const std::function<bool(Vec3)>& at_edge) {
-  std::map<Label, MaterialStats> stats;
+// Each material's volume, the sum of its cells' (in cell order), into stats.
+void add_volumes(const std::vector<Vec3>& positions, const TetMesh& mesh,
+                 std::map<Label, MaterialStats>& stats) {
   Label last = kAir;  // the material of the cell before, and its stats
   MaterialStats* of_last = nullptr;
   for (size_t c = 0; c < mesh.size(); ++c) {
@@ -44,6 +37,40 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     of_last->volume +=
         signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]});
   }
+}
+
+// The surface's pinched vertices (pinched_keys, one link a face corner).
+int64_t pinched_vertices(const MaterialSurface& s) {
+  std::vector<CornerLink> links;  // key: the surface's vertex
+  links.reserve(3 * s.faces.size());
+  for (const auto& t : s.faces)
+    for (int k = 0; k < 3; ++k)
+      links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
+  return int64_t(pinched_keys(std::move(links), s.vertices.size()).size());
+}
+
+// The pieces of the faces joined in the union-find forest `parent`: their count and the
+// largest and smallest pieces' faces, into st.
+void count_pieces(std::vector<uint32_t>& parent, MaterialStats& st) {
+  std::vector<int64_t> piece(parent.size(), 0);  // faces, at each root
+  for (uint32_t f = 0; f < parent.size(); ++f) ++piece[find_root(parent, f)];
+  for (uint32_t f = 0; f < parent.size(); ++f)
+    if (piece[f] > 0) {
+      ++st.components;
+      st.largest_piece_faces = std::max(st.largest_piece_faces, piece[f]);
+      st.smallest_piece_faces =
+          st.components == 1 ? piece[f] : std::min(st.smallest_piece_faces, piece[f]);
+    }
+}
+
+}  // namespace
+
+std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
+                                              const TetMesh& mesh,
+                                              const std::vector<MaterialSurface>& surfaces,
+                                              const std::function<bool(Vec3)>& at_edge) {
+  std::map<Label, MaterialStats> stats;
+  add_volumes(positions, mesh, stats);
   for (const MaterialSurface& s : surfaces) {
     MaterialStats& st = stats[s.material];
     st.faces = int64_t(s.faces.size());
@@ -95,22 +122,9 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       i = j;
     }
     st.closed = closed && !s.faces.empty();
-    std::vector<CornerLink> links;  // key: the surface's vertex
-    links.reserve(3 * s.faces.size());
-    for (const auto& t : s.faces)
-      for (int k = 0; k < 3; ++k)
-        links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
-    st.pinched_vertices = int64_t(pinched_keys(std::move(links), s.vertices.size()).size());
+    st.pinched_vertices = pinched_vertices(s);
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
-    std::vector<int64_t> piece(parent.size(), 0);  // faces, at each root
-    for (uint32_t f = 0; f < parent.size(); ++f) ++piece[find_root(parent, f)];
-    for (uint32_t f = 0; f < parent.size(); ++f)
-      if (piece[f] > 0) {
-        ++st.components;
-        st.largest_piece_faces = std::max(st.largest_piece_faces, piece[f]);
-        st.smallest_piece_faces =
-            st.components == 1 ? piece[f] : std::min(st.smallest_piece_faces, piece[f]);
-      }
+    count_pieces(parent, st);
     if (at_edge) {
       st.smooth_crease_p99_deg = p99(smooth);
       st.edge_share = creases.empty() ? 0 : double(sharp) / double(creases.size());
