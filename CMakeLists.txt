@@ -43,7 +43,7 @@ add_custom_command(
   DEPENDS ${DDMESH_SCENE_FILES} ${PROJECT_SOURCE_DIR}/cmake/builtin_scenes.cmake
   COMMENT "Embedding the built-in scenes")
 
-# The version of this build (src/ddmesh/version.hpp), its commit read at every build.
+# The version of this build (src/ddmesh/core/version.hpp), its commit read at every build.
 set(DDMESH_VERSION_CPP ${PROJECT_BINARY_DIR}/generated/version.cpp)
 add_custom_target(ddmesh_version_file
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
@@ -78,82 +78,103 @@ else()
   message(STATUS "OpenVDB not found: no VDB files (scripts/setup.sh --bench installs it)")
 endif()
 
-# Flat arrays, exact predicates, file formats, surfaces and their repair.
+# The layers, bottom up, each a folder of src/ddmesh (docs/architecture.md draws them):
+#   core     vocabulary types (points, meshes, errors) and every geometric predicate
+#   io       file formats, atomic writes, JSON input and checkpoints
+#   remesh   the Delaunay tetrahedralization: rebuilt, or updated where it changed
+#   locate   the point locators and the relabel step
+#   shapes   solids: analytic, CSG, and meshes by their winding number
+#   scene    a scene read from JSON, and its air lattice
+#   surface  the material surface, its statistics, repair and fidelity
+#   motion   the motions a scene names
+#   sampling frame 0's sampling and the resampling of every frame
+#   frame    the Simulation: one frame's stages
+#   run      a run into an output folder, what `ddmesh run` does
 ddmesh_layer(ddmesh_core
-  src/ddmesh/checkpoint.cpp
-  src/ddmesh/geometry.cpp
-  src/ddmesh/heap.cpp
+  src/ddmesh/core/geometry.cpp
+  src/ddmesh/core/memory.cpp
+  ${DDMESH_VERSION_CPP})
+add_dependencies(ddmesh_core ddmesh_version_file)
+target_link_libraries(ddmesh_core PRIVATE CGAL::CGAL)
+
+ddmesh_layer(ddmesh_io
   src/ddmesh/io/atomic_file.cpp
+  src/ddmesh/io/checkpoint.cpp
   src/ddmesh/io/json_reader.cpp
   src/ddmesh/io/mesh_file.cpp
   src/ddmesh/io/ply.cpp
   src/ddmesh/io/png.cpp
   src/ddmesh/io/vtu.cpp
-  src/ddmesh/repair.cpp
-  src/ddmesh/surface/curvature.cpp
-  src/ddmesh/surface/extraction.cpp
-  src/ddmesh/surface/fans.cpp
-  src/ddmesh/surface/statistics.cpp
-  ${DDMESH_VDB_CPP}
-  ${DDMESH_VERSION_CPP})
-add_dependencies(ddmesh_core ddmesh_version_file)
-target_link_libraries(ddmesh_core PUBLIC nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PNG::PNG)
+  ${DDMESH_VDB_CPP})
+target_link_libraries(ddmesh_io PUBLIC ddmesh_core nlohmann_json::nlohmann_json
+                      PRIVATE CGAL::CGAL PNG::PNG)
 if(DDMESH_OPENVDB)
-  target_include_directories(ddmesh_core PRIVATE ${OPENVDB_INCLUDE_DIR})
-  target_link_libraries(ddmesh_core PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
+  target_include_directories(ddmesh_io PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(ddmesh_io PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 endif()
 
-# The remesh: CGAL's Delaunay triangulation (full, parallel, or updated where it changed), the
-# canonical cell order, and the hierarchy the `cgal` locator walks.
 ddmesh_layer(ddmesh_remesh
-  src/ddmesh/delaunay.cpp
-  src/ddmesh/locate/cgal_hierarchy.cpp
   src/ddmesh/remesh/canonical.cpp
+  src/ddmesh/remesh/delaunay.cpp
   src/ddmesh/remesh/local_update.cpp)
 target_link_libraries(ddmesh_remesh PUBLIC ddmesh_core
                       PRIVATE CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX)
 
-# The point locators and the relabel step.
 ddmesh_layer(ddmesh_locate
   src/ddmesh/locate/brute_force.cpp
+  src/ddmesh/locate/cgal_hierarchy.cpp
   src/ddmesh/locate/compact_grid.cpp
   src/ddmesh/locate/fast_grid.cpp
   src/ddmesh/locate/locator.cpp
   src/ddmesh/locate/material_regions.cpp
   src/ddmesh/locate/region_grid.cpp
-  src/ddmesh/locate/walk.cpp
-  src/ddmesh/relabel.cpp)
-target_link_libraries(ddmesh_locate PUBLIC ddmesh_remesh PRIVATE OpenMP::OpenMP_CXX)
+  src/ddmesh/locate/relabel.cpp
+  src/ddmesh/locate/walk.cpp)
+target_link_libraries(ddmesh_locate PUBLIC ddmesh_core PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
-# Scenes: solids, surface sampling, motions, and the built-in scenes.
+ddmesh_layer(ddmesh_shapes
+  src/ddmesh/shapes/mesh_solid.cpp
+  src/ddmesh/shapes/solid.cpp
+  src/ddmesh/shapes/winding_number.cpp)
+target_link_libraries(ddmesh_shapes PUBLIC ddmesh_io PRIVATE CGAL::CGAL)
+
 ddmesh_layer(ddmesh_scene
+  src/ddmesh/scene/air_lattice.cpp
+  src/ddmesh/scene/scene.cpp
+  ${DDMESH_SCENES_CPP})
+target_compile_definitions(ddmesh_scene PRIVATE
+                           DDMESH_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
+target_link_libraries(ddmesh_scene PUBLIC ddmesh_shapes)
+
+ddmesh_layer(ddmesh_surface
+  src/ddmesh/surface/curvature.cpp
+  src/ddmesh/surface/extraction.cpp
+  src/ddmesh/surface/faithfulness.cpp
+  src/ddmesh/surface/fans.cpp
+  src/ddmesh/surface/fidelity.cpp
+  src/ddmesh/surface/repair.cpp
+  src/ddmesh/surface/statistics.cpp)
+target_link_libraries(ddmesh_surface PUBLIC ddmesh_scene)
+
+ddmesh_layer(ddmesh_motion
   src/ddmesh/motion/collision.cpp
   src/ddmesh/motion/motion.cpp
   src/ddmesh/motion/rigid.cpp
   src/ddmesh/motion/vdb_velocity.cpp
   src/ddmesh/motion/velocity_field.cpp
-  src/ddmesh/motion/weathering.cpp
-  src/ddmesh/scene.cpp
-  src/ddmesh/shapes/air_lattice.cpp
-  src/ddmesh/shapes/delaunay_refinement.cpp
-  src/ddmesh/shapes/faithfulness.cpp
-  src/ddmesh/shapes/mesh_solid.cpp
-  src/ddmesh/shapes/sampling.cpp
-  src/ddmesh/shapes/solid.cpp
-  src/ddmesh/shapes/winding_number.cpp
-  src/ddmesh/surface/fidelity.cpp
-  ${DDMESH_SCENES_CPP})
-target_compile_definitions(ddmesh_scene PRIVATE
-                           DDMESH_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes")
-target_link_libraries(ddmesh_scene PUBLIC ddmesh_core PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
+  src/ddmesh/motion/weathering.cpp)
+target_link_libraries(ddmesh_motion PUBLIC ddmesh_surface PRIVATE OpenMP::OpenMP_CXX)
 
-# The frame loop: resampling and the Simulation's stages.
-ddmesh_layer(ddmesh_frame
-  src/ddmesh/resample.cpp
-  src/ddmesh/simulation.cpp)
-target_link_libraries(ddmesh_frame PUBLIC ddmesh_scene ddmesh_locate)
+ddmesh_layer(ddmesh_sampling
+  src/ddmesh/sampling/delaunay_refinement.cpp
+  src/ddmesh/sampling/resample.cpp
+  src/ddmesh/sampling/sampling.cpp)
+target_link_libraries(ddmesh_sampling PUBLIC ddmesh_motion ddmesh_locate
+                      PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
-# A run into an output folder: what `ddmesh run` does.
+ddmesh_layer(ddmesh_frame src/ddmesh/frame/simulation.cpp)
+target_link_libraries(ddmesh_frame PUBLIC ddmesh_sampling ddmesh_remesh)
+
 ddmesh_layer(ddmesh_run
   src/ddmesh/run/diagnosis.cpp
   src/ddmesh/run/frame_writers.cpp
@@ -176,8 +197,12 @@ if(DDMESH_OPENVDB)
   target_link_libraries(ddmesh_bench PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 endif()
 
+# The programs' heap setting (apps/heap.hpp), not the library's.
+add_library(ddmesh_heap STATIC apps/heap.cpp)
+target_include_directories(ddmesh_heap PUBLIC apps)
+
 add_executable(ddmesh apps/ddmesh.cpp apps/blender_bridge.cpp)
-target_link_libraries(ddmesh PRIVATE ddmesh_lib ddmesh_bench CLI11::CLI11)
+target_link_libraries(ddmesh PRIVATE ddmesh_lib ddmesh_bench ddmesh_heap CLI11::CLI11)
 # `ddmesh blender` runs scripts/blender_import.py: installed into share/ddmesh next to the
 # program, or from this source tree (the build tree's program).
 target_compile_definitions(ddmesh PRIVATE
@@ -196,7 +221,7 @@ target_link_libraries(user_motion PRIVATE ddmesh_lib)
 if(DDMESH_OPENVDB)
   add_executable(ddmesh_vs_openvdb bench/vs_openvdb.cpp)
   target_include_directories(ddmesh_vs_openvdb PRIVATE ${OPENVDB_INCLUDE_DIR})
-  target_link_libraries(ddmesh_vs_openvdb PRIVATE ddmesh_lib ${OPENVDB_LIBRARY} TBB::tbb
+  target_link_libraries(ddmesh_vs_openvdb PRIVATE ddmesh_lib ddmesh_heap ${OPENVDB_LIBRARY} TBB::tbb
                                                   CLI11::CLI11)
   message(STATUS "OpenVDB found: building ddmesh_vs_openvdb")
 else()

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 
 namespace ddmesh_cli {
 

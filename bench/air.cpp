@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/io/atomic_file.hpp"
-#include "ddmesh/simulation.hpp"
 
 namespace ddmesh {
 

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/motion/collision.hpp"
 #include "ddmesh/run/frame_writers.hpp"
-#include "ddmesh/simulation.hpp"
 #include "ddmesh/surface/fidelity.hpp"
 
 namespace ddmesh {

@@ -9,12 +9,12 @@
 #include <optional>
 #include <tuple>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/run/frame_writers.hpp"
-#include "ddmesh/simulation.hpp"
 #include "ddmesh/surface/fidelity.hpp"
 #include "openvdb_advection.hpp"
 

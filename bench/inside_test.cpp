@@ -15,12 +15,12 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/io/mesh_file.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
-#include "ddmesh/simulation.hpp"
 
 namespace ddmesh {
 

@@ -10,14 +10,14 @@
 #include <optional>
 #include <string>
 
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/error.hpp"
-#include "ddmesh/heap.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/memory.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
-#include "ddmesh/relabel.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
 #include "ddmesh/remesh/local_update.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 namespace ddmesh {
 
@@ -330,9 +330,9 @@ RemeshTimes time_remesh(const Frame& old, const NextFrame& next, const PointLoca
     rebuilt = delaunay_tetrahedralize(P);
     serial.push_back(seconds_since(t0));
     t0 = Clock::now();
-    updated =
-        local_delaunay_update(old.points.positions, old.mesh, P,
-                              old_indices(old.points, next.frame.points), locator, 1.0, t.stats);
+    updated = local_delaunay_update(old.points.positions, old.mesh, P,
+                                    old_indices(old.points, next.frame.points),
+                                    cell_finder(locator), 1.0, t.stats);
     local.push_back(seconds_since(t0));
   }
   t.serial = median(serial);

@@ -27,12 +27,12 @@
 #include <numbers>
 #include <optional>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/heap.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/motion/weathering.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/shapes/sampling.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/sampling/sampling.hpp"
+#include "ddmesh/scene/scene.hpp"
+#include "heap.hpp"
 
 namespace {
 

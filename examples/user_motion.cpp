@@ -16,10 +16,10 @@
 #include <sstream>
 #include <string>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/run/run.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 namespace {
 

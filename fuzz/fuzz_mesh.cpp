@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/motion/motion.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto json = nlohmann::json::parse(data, data + size, nullptr, /*allow_exceptions=*/false);

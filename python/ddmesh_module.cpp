@@ -15,16 +15,16 @@
 #include <string>
 #include <vector>
 
-#include "ddmesh/checkpoint.hpp"
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/version.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/io/checkpoint.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/motion/motion.hpp"
 #include "ddmesh/run/frame_writers.hpp"
 #include "ddmesh/run/output_folder.hpp"
 #include "ddmesh/run/run.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/simulation.hpp"
-#include "ddmesh/version.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;

@@ -67,3 +67,9 @@ add_test(NAME Report.Tests
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/scripts/tests)
 set_tests_properties(Report.Tests PROPERTIES LABELS quick TIMEOUT 120
                      ENVIRONMENT "DDMESH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The folders of src/ddmesh are the layers of CMakeLists.txt, and no file includes a layer that
+# its own does not link (scripts/check_layers.py).
+add_test(NAME Layout.FoldersAreTheLayers
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layout.FoldersAreTheLayers PROPERTIES LABELS quick TIMEOUT 60)

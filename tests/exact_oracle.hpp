@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddmesh/mesh.hpp"
-#include "ddmesh/vec3.hpp"
+#include "ddmesh/core/mesh.hpp"
+#include "ddmesh/core/vec3.hpp"
 
 namespace exact_oracle {
 

@@ -13,7 +13,7 @@
 
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/png.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

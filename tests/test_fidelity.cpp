@@ -9,14 +9,14 @@
 #include <numbers>
 #include <tuple>
 
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/motion/collision.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
-#include "ddmesh/random.hpp"
-#include "ddmesh/repair.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
 #include "ddmesh/surface/fidelity.hpp"
+#include "ddmesh/surface/repair.hpp"
 #include "test_support.hpp"
 
 using namespace ddmesh;

@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <map>
 
-#include "ddmesh/checkpoint.hpp"
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/geometry.hpp"
-#include "ddmesh/random.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/shapes/sampling.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/io/checkpoint.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
+#include "ddmesh/sampling/sampling.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "exact_oracle.hpp"
 
 using namespace ddmesh;

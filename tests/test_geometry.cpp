@@ -5,11 +5,11 @@
 #include <set>
 #include <stdexcept>
 
-#include "ddmesh/bucket_sort.hpp"
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/disk_grid.hpp"
-#include "ddmesh/geometry.hpp"
-#include "ddmesh/random.hpp"
+#include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
+#include "ddmesh/sampling/disk_grid.hpp"
 #include "ddmesh/surface/fans.hpp"
 #include "exact_oracle.hpp"
 

@@ -1,4 +1,4 @@
-// The graded air lattice (shapes/air_lattice.hpp): which points it wants, frame 0 with it, and
+// The graded air lattice (scene/air_lattice.hpp): which points it wants, frame 0 with it, and
 // the lattice a run keeps up with it, against oracles written from its definition.
 #include <gtest/gtest.h>
 
@@ -6,10 +6,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "ddmesh/random.hpp"
-#include "ddmesh/shapes/air_lattice.hpp"
-#include "ddmesh/shapes/sampling.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/sampling/sampling.hpp"
+#include "ddmesh/scene/air_lattice.hpp"
 #include "ddmesh/surface/extraction.hpp"
 #include "ddmesh/surface/statistics.hpp"
 #include "test_support.hpp"

@@ -1,15 +1,15 @@
 // Every locator against the exact oracle (exact_oracle.hpp), on random Delaunay meshes.
 #include <gtest/gtest.h>
 
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/random.hpp"
 #include "ddmesh/locate/brute_force.hpp"
 #include "ddmesh/locate/compact_grid.hpp"
 #include "ddmesh/locate/fast_grid.hpp"
 #include "ddmesh/locate/region_grid.hpp"
-#include "ddmesh/random.hpp"
-#include "ddmesh/relabel.hpp"
+#include "ddmesh/locate/relabel.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
 #include "exact_oracle.hpp"
 
 using namespace ddmesh;

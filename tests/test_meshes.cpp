@@ -13,13 +13,13 @@
 #include <sstream>
 #include <vector>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/io/mesh_file.hpp"
-#include "ddmesh/random.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "ddmesh/shapes/mesh_solid.hpp"
 #include "ddmesh/shapes/winding_number.hpp"
-#include "ddmesh/simulation.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

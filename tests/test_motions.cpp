@@ -9,15 +9,15 @@
 #include <numbers>
 #include <set>
 
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
-#include "ddmesh/random.hpp"
-#include "ddmesh/repair.hpp"
-#include "ddmesh/shapes/sampling.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
+#include "ddmesh/sampling/sampling.hpp"
 #include "ddmesh/surface/curvature.hpp"
 #include "ddmesh/surface/extraction.hpp"
+#include "ddmesh/surface/repair.hpp"
 #include "ddmesh/surface/statistics.hpp"
 
 using namespace ddmesh;

@@ -8,14 +8,14 @@
 #include <set>
 #include <unordered_map>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/motion/rigid.hpp"
-#include "ddmesh/relabel.hpp"
 #include "ddmesh/run/frame_writers.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/shapes/sampling.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/sampling/sampling.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 using namespace ddmesh;
 using nlohmann::json;

@@ -8,13 +8,13 @@
 #include <numeric>
 #include <random>
 
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/error.hpp"
-#include "ddmesh/relabel.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/frame/simulation.hpp"
+#include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/remesh/canonical.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
 #include "ddmesh/remesh/local_update.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 using namespace ddmesh;
 
@@ -172,8 +172,8 @@ bool expect_update_is_rebuild(const std::vector<Vec3>& old_positions, const TetM
   auto locator = make_locator("region");
   locator->build(old_positions, old, 2);
   LocalUpdateStats stats;
-  const auto local =
-      local_delaunay_update(old_positions, old, positions, old_index, *locator, max_share, stats);
+  const auto local = local_delaunay_update(old_positions, old, positions, old_index,
+                                           cell_finder(*locator), max_share, stats);
   if (!local) {
     EXPECT_FALSE(stats.fallback.empty());
     std::printf("the local update gave up: %s\n", stats.fallback.c_str());
@@ -297,7 +297,8 @@ TEST(LocalUpdate, ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount) {
   const Tetrahedralization rebuilt = delaunay_tetrahedralize(q);
   std::vector<LocalUpdateStats> stats(3);
   for (int k = 0; k < 3; ++k) {
-    const auto local = local_delaunay_update(p, t.mesh, q, index, *locator, 1.0, stats[k], 1 << k);
+    const auto local =
+        local_delaunay_update(p, t.mesh, q, index, cell_finder(*locator), 1.0, stats[k], 1 << k);
     ASSERT_TRUE(local) << stats[k].fallback;
     expect_same_mesh(*local, rebuilt);
     EXPECT_EQ(stats[k].dead_cells, stats[0].dead_cells);
@@ -310,10 +311,11 @@ TEST(LocalUpdate, ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount) {
   const double exact = (double(stats[0].dead_cells) + 0.5) / double(t.mesh.size());
   for (int threads : {1, 2, 4}) {
     LocalUpdateStats enough, too_small;
-    EXPECT_TRUE(local_delaunay_update(p, t.mesh, q, index, *locator, exact, enough, threads))
+    EXPECT_TRUE(
+        local_delaunay_update(p, t.mesh, q, index, cell_finder(*locator), exact, enough, threads))
         << enough.fallback;
-    EXPECT_FALSE(
-        local_delaunay_update(p, t.mesh, q, index, *locator, exact / 100, too_small, threads));
+    EXPECT_FALSE(local_delaunay_update(p, t.mesh, q, index, cell_finder(*locator), exact / 100,
+                                       too_small, threads));
     EXPECT_EQ(too_small.fallback, "the cavity is too large");
   }
 }

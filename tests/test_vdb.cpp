@@ -13,12 +13,12 @@
 #include <openvdb/tools/Interpolation.h>
 #endif
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/io/mesh_file.hpp"
 #include "ddmesh/io/vdb.hpp"
 #include "ddmesh/motion/vdb_velocity.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "test_support.hpp"
 
 using namespace ddmesh;

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 
 namespace ddmesh {
 

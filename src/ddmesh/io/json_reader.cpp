@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 
 namespace ddmesh {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "ddmesh/vec3.hpp"
+#include "ddmesh/core/vec3.hpp"
 
 namespace ddmesh {
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 
 namespace ddmesh {
 

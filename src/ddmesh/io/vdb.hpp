@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "ddmesh/vec3.hpp"
+#include "ddmesh/core/vec3.hpp"
 
 namespace ddmesh {
 

@@ -1,5 +1,5 @@
 // ddmesh built without OpenVDB: VDB files are refused, saying how to get it (vdb.hpp).
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/io/vdb.hpp"
 
 namespace ddmesh {

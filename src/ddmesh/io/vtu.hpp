@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "ddmesh/mesh.hpp"
+#include "ddmesh/core/mesh.hpp"
 
 namespace ddmesh {
 

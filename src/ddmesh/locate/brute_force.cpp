@@ -1,6 +1,6 @@
 #include "ddmesh/locate/brute_force.hpp"
 
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/geometry.hpp"
 
 namespace ddmesh {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "ddmesh/cgal_triangulation.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/cgal_triangulation.hpp"
+#include "ddmesh/core/geometry.hpp"
 
 namespace ddmesh {
 

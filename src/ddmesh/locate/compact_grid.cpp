@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
 
 namespace ddmesh {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
 #include "ddmesh/locate/query_chunks.hpp"
 #include "ddmesh/locate/walk.hpp"
 

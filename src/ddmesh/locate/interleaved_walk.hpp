@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/geometry.hpp"
 #include "ddmesh/locate/locator.hpp"
 #include "ddmesh/locate/query_chunks.hpp"
 

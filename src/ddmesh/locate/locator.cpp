@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/locate/brute_force.hpp"
 #include "ddmesh/locate/cgal_hierarchy.hpp"
 #include "ddmesh/locate/compact_grid.hpp"

@@ -2,11 +2,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "ddmesh/mesh.hpp"
+#include "ddmesh/core/mesh.hpp"
 
 namespace ddmesh {
 
@@ -66,6 +67,15 @@ class PointLocator {
   // Whether locate() uses near_vertex (otherwise relabeling need not compute it).
   virtual bool uses_near_vertex() const { return false; }
 };
+
+// locator.locate(q, -1, ·) as a function of q: the old cell of a point, for the local update
+// (remesh/local_update.hpp). The locator must outlive it.
+inline std::function<int32_t(Vec3)> cell_finder(const PointLocator& locator) {
+  return [&locator](Vec3 q) {
+    LocateCounters counters;
+    return locator.locate(q, -1, counters);
+  };
+}
 
 // Throws InputError, naming `what`, when a locator's index would take `bytes`, more than
 // half of this machine's memory: checked before allocating.

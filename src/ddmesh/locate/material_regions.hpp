@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "ddmesh/core/mesh.hpp"
 #include "ddmesh/locate/uniform_grid.hpp"
-#include "ddmesh/mesh.hpp"
 
 namespace ddmesh {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/locate/interleaved_walk.hpp"
 #include "ddmesh/locate/query_chunks.hpp"
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddmesh/vec3.hpp"
+#include "ddmesh/core/vec3.hpp"
 
 namespace ddmesh {
 

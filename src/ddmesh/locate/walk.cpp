@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/geometry.hpp"
 #include "ddmesh/locate/interleaved_walk.hpp"
 
 namespace ddmesh {

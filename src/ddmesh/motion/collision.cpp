@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "ddmesh/error.hpp"
-#include "ddmesh/random.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/random.hpp"
 
 namespace ddmesh {
 

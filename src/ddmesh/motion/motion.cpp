@@ -3,13 +3,13 @@
 #include <map>
 #include <mutex>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/motion/collision.hpp"
 #include "ddmesh/motion/rigid.hpp"
 #include "ddmesh/motion/vdb_velocity.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
 #include "ddmesh/motion/weathering.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 namespace ddmesh {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "ddmesh/core/mesh.hpp"
 #include "ddmesh/io/json_reader.hpp"
-#include "ddmesh/mesh.hpp"
 #include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {

@@ -1,6 +1,6 @@
 #include "ddmesh/motion/rigid.hpp"
 
-#include "ddmesh/random.hpp"
+#include "ddmesh/core/random.hpp"
 
 namespace ddmesh {
 

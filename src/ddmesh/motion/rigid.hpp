@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "ddmesh/motion/motion.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 namespace ddmesh {
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 
 namespace ddmesh {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ddmesh/random.hpp"
+#include "ddmesh/core/random.hpp"
 #include "ddmesh/surface/curvature.hpp"
 
 namespace ddmesh {

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddmesh/mesh.hpp"
+#include "ddmesh/core/mesh.hpp"
 
 namespace ddmesh {
 

@@ -6,10 +6,10 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "ddmesh/bucket_sort.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/stopwatch.hpp"
 #include "ddmesh/remesh/canonical.hpp"
-#include "ddmesh/stopwatch.hpp"
 
 namespace ddmesh {
 
@@ -126,13 +126,13 @@ class LocalUpdate {
  public:
   LocalUpdate(const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
               const std::vector<Vec3>& positions, const std::vector<int32_t>& old_index,
-              const PointLocator& locator, double max_dead_share, int threads,
+              const OldCellOf& old_cell_of, double max_dead_share, int threads,
               LocalUpdateStats& stats)
       : old_positions_(old_positions),
         old_(old_mesh),
         positions_(positions),
         old_index_(old_index),
-        locator_(locator),
+        old_cell_of_(old_cell_of),
         max_dead_(size_t(max_dead_share * double(old_mesh.size()))),
         threads_(std::max(1, threads)),
         stats_(stats) {}
@@ -187,7 +187,7 @@ class LocalUpdate {
   const TetMesh& old_;
   const std::vector<Vec3>& positions_;
   const std::vector<int32_t>& old_index_;
-  const PointLocator& locator_;
+  const OldCellOf& old_cell_of_;
   const size_t max_dead_;
   const int threads_;
   LocalUpdateStats& stats_;
@@ -332,9 +332,8 @@ void LocalUpdate::kill_conflicts(int32_t start, const Vec3& p, int64_t star, int
 
 // The old cells in conflict with each inserted point, from the old cell that contains it.
 bool LocalUpdate::mark_conflicts() {
-  LocateCounters counters;
   for (uint32_t i : inserted_) {
-    const int32_t start = locator_.locate(positions_[i], -1, counters);
+    const int32_t start = old_cell_of_(positions_[i]);
     if (start < 0) return fail("an inserted point is outside the old mesh");
     kill(start);
     kill_conflicts(start, positions_[i], -1, 0);
@@ -456,13 +455,12 @@ LocalUpdate::Round LocalUpdate::cover_points() {
     for (uint32_t o : old_.cells[dead_list_[k]])
       if (const auto it = old_cell.find(o); it != old_cell.end() && it->second < 0)
         it->second = dead_list_[k];
-  LocateCounters counters;
   for (int slack = 3; slack <= 48 && dead_list_.size() == dead; slack *= 2)
     for (size_t v = 0; v < covered.size(); ++v) {
       if (covered[v]) continue;
       const Vec3& p = positions_[local_points_[v]];
       const int32_t o = old_index_[local_points_[v]];
-      if (const int32_t here = locator_.locate(p, -1, counters); here >= 0)
+      if (const int32_t here = old_cell_of_(p); here >= 0)
         kill(here), kill_conflicts(here, p, o, slack);
       if (o >= 0 && old_cell.at(uint32_t(o)) >= 0)
         kill_conflicts(old_cell.at(uint32_t(o)), p, o, slack);
@@ -745,9 +743,9 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
 std::optional<Tetrahedralization> local_delaunay_update(
     const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
     const std::vector<Vec3>& positions, const std::vector<int32_t>& old_index,
-    const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats, int threads) {
+    const OldCellOf& old_cell_of, double max_dead_share, LocalUpdateStats& stats, int threads) {
   stats = LocalUpdateStats{};
-  return LocalUpdate(old_positions, old_mesh, positions, old_index, locator, max_dead_share,
+  return LocalUpdate(old_positions, old_mesh, positions, old_index, old_cell_of, max_dead_share,
                      threads, stats)
       .run();
 }

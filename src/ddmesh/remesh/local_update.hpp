@@ -3,13 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "ddmesh/delaunay.hpp"
-#include "ddmesh/locate/locator.hpp"
-#include "ddmesh/mesh.hpp"
+#include "ddmesh/core/mesh.hpp"
+#include "ddmesh/remesh/delaunay.hpp"
 
 namespace ddmesh {
 
@@ -21,6 +21,9 @@ struct LocalUpdateStats {
   int rounds = 0;         // local triangulations made (the cavity grown rounds-1 times)
   std::string fallback;   // why a full rebuild is needed, empty when the update succeeded
 };
+
+// The old cell containing a point, -1 where no old cell does.
+using OldCellOf = std::function<int32_t(Vec3)>;
 
 // The Delaunay tetrahedralization of `positions` made from the previous frame's: the cavity
 // (the old cells that lost a vertex, that a moved vertex inverted or made fail the local
@@ -34,8 +37,8 @@ struct LocalUpdateStats {
 //   positions      #V this frame's points
 //   old_index      #V each point's index in old_positions, -1 for an inserted point; an old
 //                  point no index names is removed
-//   locator        built over old_positions and old_mesh: finds the old cell of an inserted
-//                  point
+//   old_cell_of    the old cell containing a point, -1 outside every old cell (a point locator
+//                  built over old_positions and old_mesh: locate/locator.hpp's cell_finder)
 //   max_dead_share the cavity's largest share of the old cells before giving up
 //   threads        OpenMP threads of the search for changed cells and of the splice (the
 //                  result does not depend on them)
@@ -45,6 +48,6 @@ struct LocalUpdateStats {
 std::optional<Tetrahedralization> local_delaunay_update(
     const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
     const std::vector<Vec3>& positions, const std::vector<int32_t>& old_index,
-    const PointLocator& locator, double max_dead_share, LocalUpdateStats& stats, int threads = 1);
+    const OldCellOf& old_cell_of, double max_dead_share, LocalUpdateStats& stats, int threads = 1);
 
 }  // namespace ddmesh

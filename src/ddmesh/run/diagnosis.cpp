@@ -1,6 +1,6 @@
 #include "ddmesh/run/diagnosis.hpp"
 
-#include "ddmesh/shapes/faithfulness.hpp"
+#include "ddmesh/surface/faithfulness.hpp"
 
 namespace ddmesh {
 

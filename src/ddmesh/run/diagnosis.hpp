@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "ddmesh/mesh.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/core/mesh.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "ddmesh/surface/extraction.hpp"
 #include "ddmesh/surface/statistics.hpp"
 

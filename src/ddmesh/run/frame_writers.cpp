@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/io/vdb.hpp"
 #include "ddmesh/io/vtu.hpp"

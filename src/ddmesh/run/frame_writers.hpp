@@ -6,10 +6,10 @@
 #include <utility>
 #include <vector>
 
+#include "ddmesh/core/mesh.hpp"
 #include "ddmesh/io/ply.hpp"
 #include "ddmesh/io/png.hpp"
-#include "ddmesh/mesh.hpp"
-#include "ddmesh/scene.hpp"
+#include "ddmesh/scene/scene.hpp"
 #include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <vector>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 
 namespace ddmesh {

@@ -6,11 +6,11 @@
 #include <optional>
 #include <sstream>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
+#include "ddmesh/core/version.hpp"
 #include "ddmesh/io/atomic_file.hpp"
 #include "ddmesh/run/diagnosis.hpp"
 #include "ddmesh/run/output_folder.hpp"
-#include "ddmesh/version.hpp"
 
 namespace ddmesh {
 

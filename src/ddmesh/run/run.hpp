@@ -8,9 +8,9 @@
 #include <set>
 #include <string>
 
+#include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/run/frame_writers.hpp"
-#include "ddmesh/scene.hpp"
-#include "ddmesh/simulation.hpp"
+#include "ddmesh/scene/scene.hpp"
 
 namespace ddmesh {
 

@@ -24,7 +24,7 @@
 #include <set>
 #include <tuple>
 
-#include "ddmesh/error.hpp"
+#include "ddmesh/core/error.hpp"
 #include "ddmesh/io/mesh_file.hpp"
 #include "ddmesh/shapes/winding_number.hpp"
 

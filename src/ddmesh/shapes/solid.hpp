@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "ddmesh/random.hpp"
-#include "ddmesh/vec3.hpp"
+#include "ddmesh/core/random.hpp"
+#include "ddmesh/core/vec3.hpp"
 
 namespace ddmesh {
 

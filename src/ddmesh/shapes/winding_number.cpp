@@ -9,7 +9,7 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/geometry.hpp"
 
 namespace ddmesh {
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
+#include "ddmesh/core/vec3.hpp"
 #include "ddmesh/surface/extraction.hpp"
-#include "ddmesh/vec3.hpp"
 
 namespace ddmesh {
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddmesh/geometry.hpp"
-#include "ddmesh/mesh.hpp"
+#include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/mesh.hpp"
 
 namespace ddmesh {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "ddmesh/bucket_sort.hpp"
+#include "ddmesh/core/bucket_sort.hpp"
 
 namespace ddmesh {
 

@@ -7,8 +7,8 @@
 #include <functional>
 #include <vector>
 
+#include "ddmesh/core/vec3.hpp"
 #include "ddmesh/shapes/solid.hpp"
-#include "ddmesh/vec3.hpp"
 
 namespace ddmesh {
 

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <numeric>
 
-#include "ddmesh/bucket_sort.hpp"
-#include "ddmesh/geometry.hpp"
+#include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/geometry.hpp"
 #include "ddmesh/surface/fans.hpp"
 
 namespace ddmesh {

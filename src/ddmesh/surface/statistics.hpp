@@ -7,7 +7,7 @@
 #include <map>
 #include <vector>
 
-#include "ddmesh/mesh.hpp"
+#include "ddmesh/core/mesh.hpp"
 #include "ddmesh/surface/extraction.hpp"
 
 namespace ddmesh {
