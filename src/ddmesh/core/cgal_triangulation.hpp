@@ -1,4 +1,4 @@
-// ddmesh (private): the CGAL triangulation types. Included only by delaunay.cpp and
+// ddmesh (private): the CGAL triangulation types. Included only by remesh/delaunay.cpp and
 // locate/cgal_hierarchy.cpp, the two translation units that instantiate CGAL's
 // triangulation templates.
 #pragma once
@@ -11,6 +11,9 @@
 #ifdef CGAL_LINKED_WITH_TBB
 #include <CGAL/Spatial_lock_grid_3.h>
 #endif
+
+#include <utility>
+#include <vector>
 
 #include "ddmesh/core/mesh.hpp"
 
@@ -34,6 +37,19 @@ using ParallelDelaunay =
     CGAL::Delaunay_triangulation_3<K, ParallelTds, CGAL::Default,
                                    CGAL::Spatial_lock_grid_3<CGAL::Tag_priority_blocking>>;
 #endif
+
+inline K::Point_3 point(Vec3 p) { return {p.x, p.y, p.z}; }
+
+// positions[first], positions[first + 1], ... as CGAL points, each with its index as info:
+// what a triangulation's insert() takes (it sorts them spatially).
+inline std::vector<std::pair<K::Point_3, uint32_t>> indexed_points(
+    const std::vector<Vec3>& positions, size_t first = 0) {
+  std::vector<std::pair<K::Point_3, uint32_t>> out;
+  out.reserve(positions.size() - first);
+  for (size_t i = first; i < positions.size(); ++i)
+    out.emplace_back(point(positions[i]), uint32_t(i));
+  return out;
+}
 }  // namespace cgal
 
 struct CgalTriangulation {

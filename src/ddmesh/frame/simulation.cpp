@@ -283,12 +283,16 @@ Simulation::Simulation(SceneParts parts, const Scene& scene, const SimulationSet
     : Simulation(std::move(parts.zero.frame), std::move(parts.motion), std::move(parts.locator),
                  settings.threads, scene_resampler(scene), true) {
   sampling_ = std::move(parts.zero.sampling);
+  take_settings(scene, settings);
+  build_first(*locator_, settings, frame_);
+  located_ = &frame_;
+}
+
+void Simulation::take_settings(const Scene& scene, const SimulationSettings& settings) {
+  local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
   max_step_ = max_step(scene);
   min_piece_faces_ = size_t(scene.resample.min_piece_faces);
   close_gaps_below_ = scene.resample.close_gaps_below * scene.spacing;
-  local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
-  build_first(*locator_, settings, frame_);
-  located_ = &frame_;
 }
 
 Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
@@ -336,10 +340,7 @@ Simulation Simulation::resume(const Scene& scene, const std::string& scene_origi
   Simulation sim(std::move(f), std::move(motion),
                  make_locator(settings.locator, settings.grid_density), settings.threads,
                  std::move(resampler), false);
-  sim.local_remesh_ = local_remesh(settings.remesh.empty() ? scene.remesh : settings.remesh);
-  sim.max_step_ = max_step(scene);
-  sim.min_piece_faces_ = size_t(scene.resample.min_piece_faces);
-  sim.close_gaps_below_ = scene.resample.close_gaps_below * scene.spacing;
+  sim.take_settings(scene, settings);
   sim.index_ = c.frame;
   sim.next_id_ = c.next_id;
   sim.previous_ = std::move(c.previous);

@@ -211,6 +211,9 @@ class Simulation {
   Simulation(SceneParts parts, const Scene& scene, const SimulationSettings& settings);
   Simulation(Frame initial, std::unique_ptr<Motion> motion, std::unique_ptr<PointLocator> locator,
              int threads, std::optional<Resampler> resampler, bool initialize);
+  // The scene's and the settings' choices a frame's stages read (a new simulation's and a
+  // resumed one's alike): the remesh, the largest step, the repair's thresholds.
+  void take_settings(const Scene& scene, const SimulationSettings& settings);
   // Builds the locator over the current frame unless it already indexes it.
   void build_locator(StepTimings& timings);
   // Throws InputError when `moved` moves a point farther than max_step_.

@@ -21,7 +21,7 @@ int32_t CgalHierarchyLocator::locate(Vec3 q, int32_t, LocateCounters& counters) 
   using DT = cgal::HierarchyDelaunay;
   DT::Locate_type lt;
   int li, lj;
-  const DT::Cell_handle c = dt.locate(cgal::K::Point_3(q.x, q.y, q.z), lt, li, lj);
+  const DT::Cell_handle c = dt.locate(cgal::point(q), lt, li, lj);
   if (lt == DT::CELL) return c->info();
   if (lt == DT::OUTSIDE_CONVEX_HULL || lt == DT::OUTSIDE_AFFINE_HULL) return -1;
 

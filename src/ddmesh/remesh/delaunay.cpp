@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -12,6 +13,7 @@
 
 #include "ddmesh/core/cgal_triangulation.hpp"
 #include "ddmesh/core/error.hpp"
+#include "ddmesh/core/hash_table.hpp"
 #include "ddmesh/core/stopwatch.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 
@@ -29,8 +31,8 @@ void keep_lowest_duplicate(Delaunay& dt, const std::vector<Vec3>& positions) {
     present[v->info()] = 1;
   struct Hash {
     size_t operator()(const Vec3& p) const {
-      const std::hash<double> h;  // + 0.0: -0 and 0 are the same coordinate
-      return h(p.x + 0.0) ^ (h(p.y + 0.0) * 31) ^ (h(p.z + 0.0) * 1000003);
+      const auto bits = [](double x) { return std::bit_cast<uint64_t>(x + 0.0); };  // -0 is 0
+      return size_t(table_hash(bits(p.x), bits(p.y), bits(p.z)));
     }
   };
   struct Equal {
@@ -52,11 +54,7 @@ void keep_lowest_duplicate(Delaunay& dt, const std::vector<Vec3>& positions) {
 template <typename Delaunay>
 Tetrahedralization triangulate(Delaunay& dt, const std::vector<Vec3>& positions, bool keep_infos) {
   Stopwatch clock;
-  std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
-  input.reserve(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i)
-    input.emplace_back(cgal::K::Point_3(positions[i].x, positions[i].y, positions[i].z),
-                       static_cast<uint32_t>(i));
+  const auto input = cgal::indexed_points(positions);
   dt.insert(input.begin(), input.end());
   if (dt.dimension() < 3) {
     if (positions.size() < 4)
@@ -158,10 +156,7 @@ GrowingDelaunay::GrowingDelaunay() : impl_(std::make_unique<Impl>()) {}
 GrowingDelaunay::~GrowingDelaunay() = default;
 
 bool GrowingDelaunay::insert(const std::vector<Vec3>& points, size_t first) {
-  std::vector<std::pair<cgal::K::Point_3, uint32_t>> input;
-  input.reserve(points.size() - first);
-  for (size_t i = first; i < points.size(); ++i)
-    input.emplace_back(cgal::K::Point_3(points[i].x, points[i].y, points[i].z), uint32_t(i));
+  const auto input = cgal::indexed_points(points, first);
   impl_->dt.insert(input.begin(), input.end());  // spatially sorted, each from the last
   return impl_->dt.number_of_vertices() == points.size();
 }

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddmesh/core/random.hpp"
+#include "ddmesh/core/hash_table.hpp"
 #include "ddmesh/core/vec3.hpp"
 
 namespace ddmesh {
@@ -70,18 +70,16 @@ class DiskGrid {
             int64_t(std::floor(p.z / size_))};
   }
   static uint64_t hash(const Coord& c) {
-    return mix64(uint64_t(c[0]) * 73856093u ^ uint64_t(c[1]) * 19349663u ^
-                 uint64_t(c[2]) * 83492791u);
+    return table_hash(uint64_t(c[0]), uint64_t(c[1]), uint64_t(c[2]));
   }
   static bool same(const Coord& a, const Coord& b) {  // not std::array's ==, a memcmp call
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
   }
   // The slot of cell c: where it is, or the empty slot where it would go.
   size_t find(const Coord& c) const {
-    const size_t mask = slots_.size() - 1;
-    size_t s = hash(c) & mask;
-    while (slots_[s].head >= 0 && !same(slots_[s].key, c)) s = (s + 1) & mask;
-    return s;
+    return probe(
+        hash(c), slots_.size() - 1, [&](size_t s) { return slots_[s].head < 0; },
+        [&](size_t s) { return same(slots_[s].key, c); });
   }
   void grow() {
     std::vector<Slot> old = std::move(slots_);

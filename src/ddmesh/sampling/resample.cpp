@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/hash_table.hpp"
 #include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/sampling/disk_grid.hpp"
 
@@ -23,7 +24,7 @@ void compact(MovedPoints& m, const std::vector<uint8_t>& keep) {
 uint64_t position_key(Vec3 p) {
   uint64_t b[3];
   std::memcpy(b, &p, sizeof b);
-  const uint64_t k = mix64(mix64(mix64(b[0]) ^ b[1]) ^ b[2]);
+  const uint64_t k = table_hash(b[0], b[1], b[2]);
   return k ? k : 1;  // 0 marks KeySet's empty slots
 }
 
@@ -36,10 +37,9 @@ class KeySet {
 
  private:
   size_t find(uint64_t k) const {
-    const size_t mask = slots_.size() - 1;
-    size_t s = k & mask;
-    while (slots_[s] != 0 && slots_[s] != k) s = (s + 1) & mask;
-    return s;
+    return probe(
+        k, slots_.size() - 1, [&](size_t s) { return slots_[s] == 0; },
+        [&](size_t s) { return slots_[s] == k; });
   }
   std::vector<uint64_t> slots_;
 };
