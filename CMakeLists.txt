@@ -53,6 +53,13 @@ add_custom_target(ddmesh_version_file
 
 # The library in layers, each a static library over the one below it; CGAL, TBB, OpenMP and
 # libpng are private to the layers whose files use them (no public header includes them).
+# DDMESH_ASSERT (src/ddmesh/core/assert.hpp) checks the library's invariants in Debug builds,
+# and in any build with this option (scripts/sanitize.sh, tsan.sh and fuzz.sh set it).
+# (Every target, so that an inline function of a header is the same in each.)
+option(DDMESH_ASSERTIONS "DDMESH_ASSERT in every build type" OFF)
+if(DDMESH_ASSERTIONS)
+  add_compile_definitions(DDMESH_ASSERTIONS)
+endif()
 function(ddmesh_layer name)
   add_library(${name} STATIC ${ARGN})
   target_include_directories(${name} PUBLIC src)
@@ -116,7 +123,8 @@ endif()
 ddmesh_layer(ddmesh_remesh
   src/ddmesh/remesh/canonical.cpp
   src/ddmesh/remesh/delaunay.cpp
-  src/ddmesh/remesh/local_update.cpp)
+  src/ddmesh/remesh/local_update.cpp
+  src/ddmesh/remesh/splice.cpp)
 target_link_libraries(ddmesh_remesh PUBLIC ddmesh_core
                       PRIVATE CGAL::CGAL CGAL::TBB_support OpenMP::OpenMP_CXX)
 

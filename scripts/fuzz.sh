@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DDDMESH_TESTS=OFF -DDDMESH_FUZZ=ON \
+  -DDDMESH_TESTS=OFF -DDDMESH_FUZZ=ON -DDDMESH_ASSERTIONS=ON \
   -DDDMESH_SANITIZE=fuzzer-no-link,address,undefined >/dev/null
 cmake --build build-fuzz --target fuzz_scene fuzz_mesh
 for target in scene mesh; do

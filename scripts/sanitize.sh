@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Builds ddmesh with AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ (Debug
-# optimizations -O1) and runs the test suite under them; any report fails the run.
+# Builds ddmesh with AddressSanitizer, UndefinedBehaviorSanitizer and DDMESH_ASSERT into
+# build-asan/ (Debug optimizations -O1) and runs the test suite under them; any report fails
+# the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DDDMESH_SANITIZE=address,undefined >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DDDMESH_SANITIZE=address,undefined \
+  -DDDMESH_ASSERTIONS=ON >/dev/null
 cmake --build build-asan
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -7,7 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build-tsan -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DDDMESH_SANITIZE=thread >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DDDMESH_SANITIZE=thread -DDDMESH_ASSERTIONS=ON \
+  >/dev/null
 cmake --build build-tsan --target ddmesh_tests
 archer="$(dirname "$(dirname "$(clang++ -print-resource-dir)")")/libarcher.so"
 [ -f "$archer" ] || { echo "tsan.sh: no $archer (scripts/setup.sh --fuzz installs libomp-dev)" >&2; exit 2; }

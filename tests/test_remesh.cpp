@@ -13,7 +13,9 @@
 #include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 #include "ddmesh/remesh/delaunay.hpp"
+#include "ddmesh/remesh/face_table.hpp"
 #include "ddmesh/remesh/local_update.hpp"
+#include "ddmesh/remesh/splice.hpp"
 #include "ddmesh/scene/scene.hpp"
 
 using namespace ddmesh;
@@ -181,6 +183,86 @@ bool expect_update_is_rebuild(const std::vector<Vec3>& old_positions, const TetM
   }
   expect_same_mesh(*local, delaunay_tetrahedralize(positions));
   return true;
+}
+
+// Every face of a mesh is found, on a side that has it, and a face no cell has is not; after
+// cells are replaced, their new faces are found and a face only the dead cells had is stale.
+TEST(FaceTable, FindsEveryFaceOnASideThatHasItAndNoStaleOne) {
+  Tetrahedralization t = delaunay_tetrahedralize(lattice_and_random(5, 60, 11));
+  TetMesh& mesh = t.mesh;
+  const auto identity = [](uint32_t v) { return v; };
+  FaceTable table;
+  table.build(mesh);
+  const auto has = [&](int32_t side, const Triple& f) {
+    return side >= 0 && face_of(mesh.cells[side / 4], side % 4, identity).v == f;
+  };
+  for (size_t c = 0; c < mesh.size(); ++c)
+    for (int j = 0; j < 4; ++j) {
+      const Triple f = face_of(mesh.cells[c], j, identity).v;
+      EXPECT_TRUE(has(table.find(f), f)) << "cell " << c << " face " << j;
+    }
+  EXPECT_EQ(table.find({0, 1, 1000}), -1);
+  // Cell 0 becomes a cell of new vertices (the table does not check geometry): its old faces
+  // that no other cell has are stale, its new ones found.
+  const std::array<uint32_t, 4> old = mesh.cells[0];
+  mesh.cells[0] = {2000, 2001, 2002, 2003};
+  table.update({0});
+  for (int j = 0; j < 4; ++j) {
+    const Triple gone = face_of(old, j, identity).v;
+    const int32_t n = mesh.neighbors[0][j];
+    if (n < 0) EXPECT_EQ(table.find(gone), -1) << "hull face " << j;
+    const Triple made = face_of(mesh.cells[0], j, identity).v;
+    EXPECT_EQ(table.find(made), 4 * 0 + j);
+  }
+}
+
+// The splice of a cavity re-triangulated as it was gives back the old mesh, whichever cells are
+// dead and on any thread count; with the old mesh out of canonical order, the canonical one.
+TEST(Splice, ACavityFilledWithItsOwnCellsGivesTheOldMesh) {
+  const Tetrahedralization t = delaunay_tetrahedralize(lattice_and_random(6, 200, 5));
+  const size_t points = t.kept.size();
+  const std::vector<int32_t> same_points = [&] {
+    std::vector<int32_t> index(points);
+    std::iota(index.begin(), index.end(), 0);
+    return index;
+  }();
+  for (int every : {2, 7, 1000000})
+    for (bool shuffled : {false, true})
+      for (int threads : {1, 2}) {
+        TetMesh old = t.mesh;
+        if (shuffled) {  // cells in reverse order: the old mesh is not canonical
+          std::reverse(old.cells.begin(), old.cells.end());
+          std::reverse(old.neighbors.begin(), old.neighbors.end());
+          const int32_t last = int32_t(old.size()) - 1;
+          for (auto& n : old.neighbors)
+            for (int32_t& u : n) u = u < 0 ? u : last - u;
+        }
+        std::vector<uint8_t> dead(old.size(), 0);
+        std::vector<int32_t> dead_list, cavity_of(old.size(), -1);
+        for (size_t c = 0; c < old.size(); c += every) {
+          dead[c] = 1;
+          cavity_of[c] = int32_t(dead_list.size());
+          dead_list.push_back(int32_t(c));
+        }
+        CavityCells cavity;
+        std::vector<CavityLink> links;
+        for (int32_t d : dead_list) {
+          cavity.cells.push_back(old.cells[d]);
+          std::array<int32_t, 4> refs;
+          for (int j = 0; j < 4; ++j) {
+            const int32_t u = old.neighbors[d][j];
+            refs[j] = u < 0 ? -1 : dead[u] ? -2 - cavity_of[u] : u;
+            if (u >= 0 && !dead[u])
+              links.push_back({u, int8_t(old.face_towards(u, d)), cavity_of[d]});
+          }
+          cavity.refs.push_back(refs);
+        }
+        const Tetrahedralization out =
+            splice_cavity(old, same_points, points, dead, dead_list, cavity, links, threads);
+        SCOPED_TRACE("every " + std::to_string(every) + (shuffled ? ", reversed" : "") + ", " +
+                     std::to_string(threads) + " threads");
+        expect_same_mesh(out, t);
+      }
 }
 
 std::vector<int32_t> identity_index(size_t n) {
@@ -409,3 +491,19 @@ TEST(LocalUpdate, BuiltinScenesMakeTheFramesOfAFullRebuild) {
   EXPECT_GE(scenes, int(builtin_scenes().size()) - 2);
   EXPECT_GT(all_local_frames, 0);
 }
+
+#if !defined(NDEBUG) || defined(DDMESH_ASSERTIONS)
+// With DDMESH_ASSERT on (Debug, scripts/sanitize.sh and tsan.sh), a broken invariant of the
+// splice stops the program, naming it, instead of reading index -1.
+TEST(SpliceDeathTest, ALinkFromADeadCellStopsTheProgram) {
+  const Tetrahedralization t = delaunay_tetrahedralize(lattice_and_random(4, 20, 3));
+  std::vector<int32_t> same_points(t.kept.size());
+  std::iota(same_points.begin(), same_points.end(), 0);
+  std::vector<uint8_t> dead(t.mesh.size(), 0);
+  dead[0] = 1;
+  const CavityCells cavity{{t.mesh.cells[0]}, {{-1, -1, -1, -1}}};
+  EXPECT_DEATH(
+      splice_cavity(t.mesh, same_points, same_points.size(), dead, {0}, cavity, {{0, 0, 0}}, 1),
+      "DDMESH_ASSERT");
+}
+#endif

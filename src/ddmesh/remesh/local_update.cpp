@@ -3,112 +3,19 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <numeric>
 #include <unordered_map>
 
-#include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/assert.hpp"
 #include "ddmesh/core/geometry.hpp"
 #include "ddmesh/core/stopwatch.hpp"
-#include "ddmesh/remesh/canonical.hpp"
+#include "ddmesh/remesh/face_table.hpp"
+#include "ddmesh/remesh/splice.hpp"
 
 namespace ddmesh {
 
 namespace {
 
 using Cell = std::array<uint32_t, 4>;
-using Triple = std::array<uint32_t, 3>;
-
-struct TripleHash {
-  size_t operator()(const Triple& t) const {
-    uint64_t h = t[0] * 0x9E3779B97F4A7C15ull;
-    h = (h ^ t[1]) * 0xC2B2AE3D27D4EB4Full;
-    h = (h ^ t[2]) * 0x165667B19E3779F9ull;
-    return size_t(h ^ (h >> 32));
-  }
-};
-
-// The face of a cell opposite its corner i: its vertices (mapped by `to`) sorted, and whether
-// (sorted face, corner i) is an odd permutation of the cell. Two cells sharing a face see it
-// with opposite parities; a cell on the same side of it as another, with the same parity.
-struct OrientedFace {
-  Triple v;
-  bool odd;
-};
-
-template <typename Map>
-OrientedFace face_of(const Cell& cell, int i, Map to) {
-  Triple f;
-  for (int j = 0, k = 0; j < 4; ++j)
-    if (j != i) f[k++] = to(cell[j]);
-  bool odd = (3 - i) % 2 == 1;  // moving corner i last passes the 3 - i corners after it
-  for (auto [a, b] : {std::pair{0, 1}, {1, 2}, {0, 1}})
-    if (f[a] > f[b]) {
-      std::swap(f[a], f[b]);
-      odd = !odd;
-    }
-  return {f, odd};
-}
-
-// The faces of a mesh by their sorted vertices (open addressing): one side of each, as
-// 4 * cell + corner; the other side is the cell's neighbor there. After the mesh changed in
-// some slots (GrowingDelaunay::update), `update` adds their cells' faces, each over the entry
-// of the same face; a face whose cells all died keeps a stale entry, which `find` recognizes
-// (the cell in that slot now lacks the face). A face that lives on has a new cell on the side
-// where one died, so its entry is renewed.
-class FaceTable {
- public:
-  void build(const TetMesh& mesh) {
-    mesh_ = &mesh;
-    size_t capacity = 16;
-    while (capacity < 5 * mesh.size()) capacity *= 2;  // about 2 faces a cell: load under 0.4
-    mask_ = capacity - 1;
-    entries_ = 0;
-    keys_.resize(capacity);
-    sides_.assign(capacity, -1);
-    for (size_t c = 0; c < mesh.size(); ++c)
-      for (int j = 0; j < 4; ++j) {
-        const int32_t n = mesh.neighbors[c][j];
-        if (n >= 0 && size_t(n) < c) continue;  // the face is there from n already
-        const Triple f = face_of(mesh.cells[c], j, [](uint32_t v) { return v; }).v;
-        size_t slot = TripleHash{}(f)&mask_;
-        while (sides_[slot] >= 0) slot = (slot + 1) & mask_;
-        keys_[slot] = f;
-        sides_[slot] = int32_t(4 * c + j);
-        ++entries_;
-      }
-  }
-  void update(const std::vector<int32_t>& cells) {
-    // build leaves the load at most 0.5 (hull faces are entries of their own): up to 0.7 here
-    if (10 * (entries_ + 4 * cells.size()) > 7 * keys_.size()) return build(*mesh_);
-    for (int32_t c : cells)
-      for (int j = 0; j < 4; ++j) {
-        const Triple f = face_of(mesh_->cells[c], j, [](uint32_t v) { return v; }).v;
-        size_t slot = TripleHash{}(f)&mask_;
-        while (sides_[slot] >= 0 && keys_[slot] != f) slot = (slot + 1) & mask_;
-        entries_ += sides_[slot] < 0;
-        keys_[slot] = f;
-        sides_[slot] = 4 * c + j;
-      }
-  }
-  // One side of face f, or -1 when no cell has it.
-  int32_t find(const Triple& f) const {
-    for (size_t slot = TripleHash{}(f)&mask_; sides_[slot] >= 0; slot = (slot + 1) & mask_)
-      if (keys_[slot] == f) {
-        const int32_t c = sides_[slot] / 4;
-        const bool live =
-            size_t(c) < mesh_->size() &&
-            face_of(mesh_->cells[c], sides_[slot] % 4, [](uint32_t v) { return v; }).v == f;
-        return live ? sides_[slot] : -1;
-      }
-    return -1;
-  }
-
- private:
-  const TetMesh* mesh_ = nullptr;
-  std::vector<Triple> keys_;
-  std::vector<int32_t> sides_;
-  size_t mask_ = 0, entries_ = 0;
-};
 
 // A face between the cavity and the rest: a kept cell's (or the hull's), and the cavity's new
 // cell on its other side once found.
@@ -143,9 +50,14 @@ class LocalUpdate {
   enum class Round { kDone, kGrown, kFailed };
   static constexpr int kMaxRounds = 16;
 
+  // Gives up, saying why: false, or the failed round.
   bool fail(const char* why) {
     stats_.fallback = why;
     return false;
+  }
+  Round failed(const char* why) {
+    fail(why);
+    return Round::kFailed;
   }
   void kill(int32_t c) {
     if (!dead_[c]) dead_[c] = 1, dead_list_.push_back(c);
@@ -171,17 +83,7 @@ class LocalUpdate {
   Round fill_cavity();
   Round cover_points();
   Round check_boundary();
-  // The cavity's new cells, canonically rotated, in the order of their sorted vertices.
-  struct CavityCells {
-    std::vector<Cell> cells;
-    std::vector<std::array<int32_t, 4>> refs;     // neighbors: kept c, cavity k as -2 - k, hull -1
-    std::vector<std::array<uint32_t, 4>> tuples;  // sorted vertices, increasing
-    std::vector<int32_t> rank;                    // the place of cavity_cells_[k] among them
-  };
-  CavityCells cavity_in_order() const;
-  bool place_cells(const CavityCells& cavity, TetMesh& mesh, std::vector<int32_t>& old_place,
-                   std::vector<int32_t>& cavity_place) const;
-  void splice(Tetrahedralization& out) const;
+  Tetrahedralization splice() const;
 
   const std::vector<Vec3>& old_positions_;
   const TetMesh& old_;
@@ -363,7 +265,11 @@ void LocalUpdate::find_boundary(bool retriangulated) {
   for (const BoundaryFace& b : boundary_)
     if (b.kept < 0 || !dead_[b.kept]) boundary_[known++] = b;
   boundary_.resize(known);
-  const auto to_local = [&](uint32_t o) { return uint32_t(local_of_[new_index_[o]]); };
+  const auto to_local = [&](uint32_t o) {
+    // a boundary face's vertices are a kept cell's (or the unchanged hull's), collected
+    DDMESH_ASSERT(!removed(o) && local_of_[new_index_[o]] >= 0);
+    return uint32_t(local_of_[new_index_[o]]);
+  };
   for (; bounded_ < dead_list_.size(); ++bounded_) {  // the faces of the cells taken in since
     const int32_t d = dead_list_[bounded_];
     for (int i = 0; i < 4; ++i) {
@@ -421,11 +327,11 @@ LocalUpdate::Round LocalUpdate::fill_cavity() {
     for (int j = 0; j < 4; ++j) {
       const int32_t b = face_boundary_[4 * c + j];
       if (b >= 0) {
-        if (boundary_[b].inner != c) return fail("the cavity is not a manifold"), Round::kFailed;
+        if (boundary_[b].inner != c) return failed("the cavity is not a manifold");
         continue;
       }
       const int32_t n = local_.neighbors[c][j];
-      if (n < 0) return fail("the cavity leaks out of its points' hull"), Round::kFailed;
+      if (n < 0) return failed("the cavity leaks out of its points' hull");
       add(n);
     }
   }
@@ -466,15 +372,17 @@ LocalUpdate::Round LocalUpdate::cover_points() {
         kill_conflicts(old_cell.at(uint32_t(o)), p, o, slack);
     }
   if (dead_list_.size() > dead) return Round::kGrown;
-  return fail("a point lies outside its cavity"), Round::kFailed;
+  return failed("a point lies outside its cavity");
 }
 
 // Whether old cell c has only local vertices but is not a cell of their triangulation.
 bool LocalUpdate::not_local_delaunay(int32_t c) const {
   const Cell& t = old_.cells[c];
   Cell local;
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < 4; ++i) {
+    DDMESH_ASSERT(!removed(t[i]));  // c is kept: it lost no vertex
     if ((local[i] = uint32_t(local_of_[new_index_[t[i]]])) == UINT32_MAX) return false;
+  }
   const int32_t side = local_faces_.find(face_of(local, 0, [](uint32_t v) { return v; }).v);
   if (side < 0) return true;
   const int32_t a = side / 4, b = local_.neighbors[a][side % 4];
@@ -525,23 +433,22 @@ LocalUpdate::Round LocalUpdate::check_boundary() {
 }
 
 LocalUpdate::Round LocalUpdate::triangulate_cavity() {
-  if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), Round::kFailed;
+  if (dead_list_.size() > max_dead_) return failed("the cavity is too large");
   const size_t known = local_points_.size();
   collect_cavity_points();
   const bool retriangulated = local_points_.size() > known;
   if (retriangulated) {  // else the triangulation of the last round stands
     Stopwatch clock;
     if (known == 0) {
-      if (!local_dt_.insert(local_positions_, 0))
-        return fail("two points coincide"), Round::kFailed;
-      if (!local_dt_.is_3d()) return fail("the cavity's points are flat"), Round::kFailed;
+      if (!local_dt_.insert(local_positions_, 0)) return failed("two points coincide");
+      if (!local_dt_.is_3d()) return failed("the cavity's points are flat");
       local_dt_.cells(local_);
       parts_.triangulate += clock.lap();
       local_faces_.build(local_);
       changed_.assign(local_.size(), 1);
     } else {  // a few points more: only the cells around them change
       if (!local_dt_.update(local_positions_, known, local_, placed_))
-        return fail("two points coincide"), Round::kFailed;
+        return failed("two points coincide");
       parts_.triangulate += clock.lap();
       local_faces_.update(placed_);
       changed_.assign(local_.size(), 0);
@@ -552,7 +459,7 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   bool grown = false;
   for (const BoundaryFace& b : boundary_)
     if (b.inner < 0) {  // the face is not in the cavity's triangulation: take the cell beyond
-      if (b.kept < 0) return fail("a hull face is lost"), Round::kFailed;
+      if (b.kept < 0) return failed("a hull face is lost");
       kill_not_local_delaunay(b.kept);
       grown = true;
     }
@@ -561,154 +468,28 @@ LocalUpdate::Round LocalUpdate::triangulate_cavity() {
   return check_boundary();
 }
 
-// The cavity's cells over this frame's points, canonically rotated, in the order of their
-// sorted vertices; their neighbors as references: a kept old cell c as c, a cavity cell k
-// (cells[k]) as -2 - k, the hull as -1.
-LocalUpdate::CavityCells LocalUpdate::cavity_in_order() const {
+// The cavity's cells over this frame's points, with their neighbors and links to the kept
+// cells, spliced with the kept cells (remesh/splice.hpp).
+Tetrahedralization LocalUpdate::splice() const {
+  CavityCells cavity;
   const size_t n = cavity_cells_.size();
-  std::vector<Cell> cells(n);
-  std::vector<std::array<int32_t, 4>> refs(n);
+  cavity.cells.resize(n);
+  cavity.refs.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const int32_t c = cavity_cells_[k];
     for (int j = 0; j < 4; ++j) {
-      cells[k][j] = local_points_[local_.cells[c][j]];
+      cavity.cells[k][j] = local_points_[local_.cells[c][j]];
       const int32_t b = face_boundary_[4 * c + j];
-      refs[k][j] = b >= 0 ? boundary_[b].kept : -2 - in_cavity_[local_.neighbors[c][j]];
-    }
-    canonical_rotation(cells[k], refs[k]);
-  }
-  struct Keyed {
-    std::array<uint32_t, 4> tuple;
-    int32_t k;
-  };
-  std::vector<Keyed> by_tuple(n);
-  for (size_t k = 0; k < n; ++k) by_tuple[k] = {sorted_tuple(cells[k]), int32_t(k)};
-  bucket_sort(
-      by_tuple, positions_.size(), [](const Keyed& x) { return x.tuple[0]; },
-      [](const Keyed& x, const Keyed& y) { return x.tuple < y.tuple; });
-  CavityCells out;
-  out.rank.resize(n);
-  for (size_t k = 0; k < n; ++k) out.rank[by_tuple[k].k] = int32_t(k);
-  out.cells.resize(n);
-  out.refs.resize(n);
-  out.tuples.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    const int32_t from = by_tuple[k].k;
-    out.cells[k] = cells[from];
-    out.tuples[k] = by_tuple[k].tuple;
-    for (int j = 0; j < 4; ++j) {
-      const int32_t r = refs[from][j];
-      out.refs[k][j] = r <= -2 ? -2 - out.rank[-2 - r] : r;
+      DDMESH_ASSERT(b >= 0 || in_cavity_[local_.neighbors[c][j]] >= 0);
+      cavity.refs[k][j] = b >= 0 ? boundary_[b].kept : -2 - in_cavity_[local_.neighbors[c][j]];
     }
   }
-  return out;
-}
-
-// Places the kept cells (mapped to this frame's points) and the cavity's, each cavity cell
-// before the first greater kept cell: old_place and cavity_place, and mesh.cells. In chunks of
-// old cells over the threads: a chunk starts after the kept cells before it and the cavity
-// cells below the last of them. Returns whether the kept cells were in canonical order; if not,
-// the places are any, for canonicalize.
-bool LocalUpdate::place_cells(const CavityCells& cavity, TetMesh& mesh,
-                              std::vector<int32_t>& old_place,
-                              std::vector<int32_t>& cavity_place) const {
-  const size_t n_cavity = cavity.cells.size();
-  const auto mapped = [&](size_t c) {
-    const Cell& o = old_.cells[c];
-    return Cell{uint32_t(new_index_[o[0]]), uint32_t(new_index_[o[1]]), uint32_t(new_index_[o[2]]),
-                uint32_t(new_index_[o[3]])};
-  };
-  const auto place_cavity = [&](size_t k, size_t& placed) {
-    cavity_place[k] = int32_t(placed);
-    mesh.cells[placed++] = cavity.cells[k];
-  };
-  constexpr size_t kChunk = 1 << 15;
-  const size_t chunks = (old_.size() + kChunk - 1) / kChunk;
-  std::vector<size_t> first_place(chunks + 1, 0), first_cavity(chunks + 1, 0);
-  for (int32_t d : dead_list_) ++first_place[d / kChunk + 1];    // the dead cells of each chunk
-  std::vector<std::array<uint32_t, 4>> last_before(chunks + 1);  // last kept tuple before
-  for (size_t q = 0; q < chunks; ++q) {
-    const size_t begin = q * kChunk, end = std::min(old_.size(), begin + kChunk);
-    const size_t kept = end - begin - first_place[q + 1];
-    first_place[q + 1] = first_place[q] + kept;
-    last_before[q + 1] = last_before[q];
-    first_cavity[q + 1] = first_cavity[q];
-    for (size_t c = end; kept && c-- > begin;)
-      if (!dead_[c]) {
-        last_before[q + 1] = sorted_tuple(mapped(c));
-        first_cavity[q + 1] = size_t(
-            std::lower_bound(cavity.tuples.begin(), cavity.tuples.end(), last_before[q + 1]) -
-            cavity.tuples.begin());
-        break;
-      }
-  }
-  std::vector<uint8_t> in_order(chunks, 1);
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-  for (size_t q = 0; q < chunks; ++q) {
-    size_t k = first_cavity[q], placed = first_place[q] + first_cavity[q];
-    std::array<uint32_t, 4> last = last_before[q];
-    const size_t end = std::min(old_.size(), (q + 1) * kChunk);
-    for (size_t c = q * kChunk; c < end; ++c) {
-      if (dead_[c]) continue;
-      const Cell m = mapped(c);
-      const std::array<uint32_t, 4> t = sorted_tuple(m);
-      if (!(m[0] < m[1] && m[1] < std::min(m[2], m[3]) && last < t)) in_order[q] = 0;
-      last = t;
-      // (bounded for an old mesh out of order)
-      for (; k < first_cavity[q + 1] && cavity.tuples[k] < t; ++k) place_cavity(k, placed);
-      old_place[c] = int32_t(placed);
-      mesh.cells[placed++] = m;
-    }
-  }
-  for (size_t k = first_cavity[chunks], placed = first_place[chunks] + k; k < n_cavity; ++k)
-    place_cavity(k, placed);  // the cavity cells above every kept one
-  if (std::count(in_order.begin(), in_order.end(), 0) == 0) return true;
-  size_t placed = 0;  // the places above assumed the order: any places
-  for (size_t c = 0; c < old_.size(); ++c)
-    if (!dead_[c]) old_place[c] = int32_t(placed), mesh.cells[placed++] = mapped(c);
-  for (size_t k = 0; k < n_cavity; ++k) place_cavity(k, placed);
-  return false;
-}
-
-// The kept cells and the cavity's new ones, in canonical order (canonicalize). The old mesh is
-// canonical and the old points keep their order, so the kept cells stay canonically rotated
-// and sorted: only the cavity's cells are rotated and sorted, then merged with them. Should
-// the old mesh not be canonical, the whole mesh is canonicalized instead.
-void LocalUpdate::splice(Tetrahedralization& out) const {
-  Stopwatch clock;
-  out.kept.resize(positions_.size());
-  std::iota(out.kept.begin(), out.kept.end(), 0u);
-  const CavityCells cavity = cavity_in_order();
-  const size_t n_cavity = cavity.cells.size();
-  TetMesh& mesh = out.mesh;
-  mesh.cells.resize(old_.size() - dead_list_.size() + n_cavity);
-  mesh.neighbors.resize(mesh.cells.size());
-  std::vector<int32_t> old_place(old_.size(), -1), cavity_place(n_cavity);
-  const bool canonical = place_cells(cavity, mesh, old_place, cavity_place);
-  // The neighbors, now that every cell has its place.
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (size_t c = 0; c < old_.size(); ++c) {
-    if (dead_[c]) continue;
-    auto& to = mesh.neighbors[old_place[c]];
-    for (int j = 0; j < 4; ++j) {
-      const int32_t u = old_.neighbors[c][j];
-      to[j] = u < 0 ? -1 : old_place[u];  // -1 for the cavity: set below
-    }
-  }
+  std::vector<CavityLink> links;
+  links.reserve(boundary_.size());
   for (const BoundaryFace& b : boundary_)
-    if (b.kept >= 0)
-      mesh.neighbors[old_place[b.kept]][b.kept_face] =
-          cavity_place[cavity.rank[in_cavity_[b.inner]]];
-  for (size_t q = 0; q < n_cavity; ++q)
-    for (int j = 0; j < 4; ++j) {
-      const int32_t r = cavity.refs[q][j];
-      mesh.neighbors[cavity_place[q]][j] = r == -1  ? -1
-                                           : r >= 0 ? old_place[r]
-                                                    : cavity_place[-2 - r];
-    }
-  out.parts.splice = clock.lap();
-  if (!canonical) canonicalize(mesh, positions_.size());
-  out.parts.canonical = clock.lap();
+    if (b.kept >= 0) links.push_back({b.kept, b.kept_face, in_cavity_[b.inner]});
+  return splice_cavity(old_, new_index_, positions_.size(), dead_, dead_list_, std::move(cavity),
+                       links, threads_);
 }
 
 std::optional<Tetrahedralization> LocalUpdate::run() {
@@ -716,7 +497,10 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
   // Given up when the moved points already kill too many cells (mark_changed_cells), before
   // the inserted points' conflicts are searched, and after.
   if (!map_points() || !mark_changed_cells() || !mark_conflicts()) return std::nullopt;
-  if (dead_list_.size() > max_dead_) return fail("the cavity is too large"), std::nullopt;
+  if (dead_list_.size() > max_dead_) {
+    fail("the cavity is too large");
+    return std::nullopt;
+  }
   local_of_.assign(positions_.size(), -1);
   Round r = Round::kDone;
   for (stats_.rounds = 0; !dead_list_.empty() && stats_.rounds < kMaxRounds;) {
@@ -727,13 +511,16 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
     if (r == Round::kDone) break;
     if (stats_.rounds >= 2) pad(before);
   }
-  if (r == Round::kGrown) return fail("the cavity kept growing"), std::nullopt;
+  if (r == Round::kGrown) {
+    fail("the cavity kept growing");
+    return std::nullopt;
+  }
   stats_.dead_cells = dead_list_.size();
   stats_.kept_cells = old_.size() - dead_list_.size();
-  Tetrahedralization out;
+  const double cavity = clock.lap() - parts_.triangulate;
+  Tetrahedralization out = splice();
   out.parts.triangulate = parts_.triangulate;
-  out.parts.cavity = clock.lap() - parts_.triangulate;
-  splice(out);
+  out.parts.cavity = cavity;
   stats_.new_cells = out.mesh.size();
   return out;
 }
