@@ -192,8 +192,8 @@ int bench_relabel(const BenchOptions& o) {
 
   std::vector<std::string> names = o.locators;
   if (names.empty()) {
-    names = {"cgal", "grid", "grid+", "walk", "walk-lagrange", "region"};
-    if (queries <= 30000) names.push_back("brute");
+    names = locator_names();
+    if (queries > 30000) std::erase(names, "brute");  // a scan of every cell per query
   }
   // cgal first: every other row is compared with it.
   names.erase(std::remove(names.begin(), names.end(), "cgal"), names.end());
@@ -250,7 +250,13 @@ int bench_relabel(const BenchOptions& o) {
 int bench_frame(const BenchOptions& o) {
   const Scene scene = scaled_scene(o.scene, o.cells, o.air);
   std::vector<std::string> names = o.locators;
-  if (names.empty()) names = {"cgal", "grid", "grid+", "walk", "region"};
+  if (names.empty()) {
+    // Every locator but the scan (too slow at these sizes) and walk-lagrange (never in the
+    // frame comparison).
+    names = locator_names();
+    std::erase(names, "brute");
+    std::erase(names, "walk-lagrange");
+  }
   names.erase(std::remove(names.begin(), names.end(), "cgal"), names.end());
   names.insert(names.begin(), "cgal");  // the pipeline every ratio is quoted against
   nlohmann::json results = nlohmann::json::array();
@@ -296,10 +302,14 @@ int bench_frame(const BenchOptions& o) {
   const double peak = double(peak_resident_bytes());
   std::printf("peak RSS %.0f MiB: %.0f bytes per cell (old and new frame together)\n",
               peak / (1 << 20), max_cells ? peak / double(max_cells) : 0.0);
+  nlohmann::json stages = nlohmann::json::array();  // the steps each result has, STEP_s, in order
+  for (const auto& [stage, field] : StepTimings::kStages)
+    if (field != &StepTimings::output) stages.push_back(stage);
   write_json(o.json, {{"scene", scene.name},
                       {"air", scene.graded_air ? "graded" : "uniform"},
                       {"spacing", scene.spacing},
                       {"frames", o.frames},
+                      {"stages", stages},
                       {"peak_rss_bytes", peak},
                       {"peak_bytes_per_cell", max_cells ? peak / double(max_cells) : 0.0},
                       {"results", results}});

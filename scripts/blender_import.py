@@ -197,6 +197,13 @@ def read_run(folder):
         raise InputError(f"{run_json}: not valid JSON: {e}")
     if not isinstance(run, dict) or not isinstance(run.get("scene"), dict):
         raise InputError(f"{run_json}: not a ddmesh run.json (no scene)")
+    # The colors and the camera are ddmesh's own (scene.cpp's palette, png.cpp's framing):
+    # read, not computed again here.
+    view = run.get("view")
+    if not (isinstance(view, dict) and isinstance(view.get("materials"), dict) and
+            isinstance(view.get("camera"), dict) and isinstance(view.get("domain"), dict)):
+        raise InputError(f"{run_json}: no \"view\" (colors, camera, domain), which ddmesh writes "
+                         "since issue 18: run the scene again with this ddmesh")
     frames_dir = os.path.join(folder, "frames")
     names = os.listdir(frames_dir) if os.path.isdir(frames_dir) else []
     frames = sorted((int(m.group(1)), os.path.join(frames_dir, n))
@@ -204,42 +211,6 @@ def read_run(folder):
     if not frames:
         raise InputError(f"{folder}: no PLY frames in frames/ (run with --format ply, the default)")
     return run, frames
-
-
-PALETTE = [(0.85, 0.55, 0.30), (0.30, 0.55, 0.85), (0.45, 0.75, 0.35), (0.80, 0.35, 0.40),
-           (0.65, 0.50, 0.80), (0.85, 0.80, 0.35)]  # ddmesh's palette (scene.cpp)
-
-
-def scene_colors(scene):
-    """Each material's color from the scene's objects (run.json's "view" has them since issue 18)."""
-    colors = {}
-    for o in scene.get("objects", []):
-        k = str(o.get("material", 1))
-        colors.setdefault(k, o.get("color", PALETTE[(int(k) - 1) % 6]))
-    return colors
-
-
-def fallback_view(scene, lo, hi):
-    """run.json's "view" for a run written before ddmesh wrote one: the scene's domain, or the
-    frames' bounding box grown by its margin, and Camera::framing's camera (io/png.cpp)."""
-    if isinstance(scene.get("domain"), dict):
-        lo, hi = scene["domain"]["min"], scene["domain"]["max"]
-    else:
-        m = scene.get("domain_margin", 0.5)
-        lo, hi = [a - m for a in lo], [b + m for b in hi]
-    center = Vector([(a + b) / 2 for a, b in zip(lo, hi)])
-    forward = Vector((-0.55, 0.8, -0.45)).normalized()
-    right = forward.cross(Vector((0, 0, 1))).normalized()
-    up = right.cross(forward)
-    w = h = 0
-    for k in range(8):
-        p = Vector((hi[0] if k & 1 else lo[0], hi[1] if k & 2 else lo[1], hi[2] if k & 4 else lo[2]))
-        w, h = max(w, abs((p - center).dot(right))), max(h, abs((p - center).dot(up)))
-    half_width = 1.05 * max(w, h * 960 / 720)
-    return {"domain": {"min": list(lo), "max": list(hi)}, "materials": scene_colors(scene),
-            "camera": {"center": list(center), "right": list(right), "up": list(up),
-                       "forward": list(forward), "half_width": half_width,
-                       "half_height": half_width * 720 / 960, "width": 960, "height": 720}}
 
 
 # --- the Blender scene --------------------------------------------------------------------
@@ -373,25 +344,21 @@ def add_frame(collection, frame, mesh, materials, slot_of):
 
 def import_run(run, frames):
     """The run (run.json, its written frames [(frame, path)]) as the current scene."""
-    view = run.get("view")
+    view = run["view"]
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     scene.name = str(run["scene"].get("name", "ddmesh"))
     collection = bpy.data.collections.new("ddmesh")
     scene.collection.children.link(collection)
-    colors = view["materials"] if view else scene_colors(run["scene"])
+    colors = view["materials"]
     ids = sorted(int(k) for k in colors)
     materials = [make_material(m, colors[str(m)]) for m in ids]
     slot_of = {m: s for s, m in enumerate(ids)}
     t0 = time.time()
     objects, vertices, faces = [], 0, 0
-    lo, hi = [math.inf] * 3, [-math.inf] * 3
     for frame, path in frames:
         mesh = read_ply(path)
         co = mesh[0]
-        if view is None and len(co):
-            for a in range(3):
-                lo[a], hi[a] = min(lo[a], min(co[a::3])), max(hi[a], max(co[a::3]))
         objects.append(add_frame(collection, frame, mesh, materials, slot_of))
         vertices += len(co) // 3
         faces += len(mesh[2]) // 3
@@ -405,7 +372,7 @@ def import_run(run, frames):
     scene.render.fps = max(1, round(rate))
     scene.render.fps_base = scene.render.fps / rate
     scene.frame_set(first)
-    add_camera_and_light(scene, view or fallback_view(run["scene"], lo, hi))
+    add_camera_and_light(scene, view)
     say(f"read {len(objects)} frames, {vertices} vertices, {faces} faces in {time.time() - t0:.2f} s")
     return scene
 

@@ -195,6 +195,14 @@ TEST(Blender, BadFoldersAndNoBlenderAreRefusedWithNothingWritten) {
   const fs::path png_run = small_run(d / "png", "--frames 1 --format png");
   fs::create_directories(d / "other");
   std::ofstream(d / "other" / "notes.txt") << "not a run\n";
+  // A run folder whose run.json has no "view" (the colors and camera ddmesh decides).
+  const fs::path no_view = d / "no_view";
+  fs::copy(ply_run, no_view, fs::copy_options::recursive);
+  {
+    auto run_json = nlohmann::json::parse(std::ifstream(no_view / "run.json"));
+    run_json.erase("view");
+    std::ofstream(no_view / "run.json") << run_json.dump();
+  }
   struct Case {
     std::string args, fragment;
   } cases[] = {
@@ -216,12 +224,16 @@ TEST(Blender, BadFoldersAndNoBlenderAreRefusedWithNothingWritten) {
   EXPECT_EQ(absent.code, 2) << absent.output;
   EXPECT_NE(absent.output.find("apt-get install blender"), std::string::npos) << absent.output;
   EXPECT_EQ(std::count(absent.output.begin(), absent.output.end(), '\n'), 1) << absent.output;
-  if (have_blender()) {  // a frame to render that the run did not write: refused by the script
-    const Result r = run("blender " + ply_run.string() + " --render --frames 7");
-    EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find("frame 7 is not among the run's written frames"), std::string::npos)
-        << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  if (have_blender()) {  // refused by the script: a frame the run did not write, no view
+    for (const Case& c : {Case{"blender " + ply_run.string() + " --render --frames 7",
+                               "frame 7 is not among the run's written frames"},
+                          Case{"blender " + no_view.string(), "no \"view\" (colors, camera"}}) {
+      SCOPED_TRACE(c.args);
+      const Result r = run(c.args);
+      EXPECT_EQ(r.code, 2) << r.output;
+      EXPECT_NE(r.output.find(c.fragment), std::string::npos) << r.output;
+      EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    }
   }
   EXPECT_EQ(listing(d), before);
 }

@@ -112,6 +112,20 @@ TEST(Cli, RunWritesFramesMetricsAndRunJson) {
   const auto run_json = nlohmann::json::parse(std::ifstream(d / "out" / "run.json"));
   EXPECT_EQ(run_json.at("status"), "complete");
   EXPECT_EQ(run_json.at("scene").at("name"), "small");
+  // Its stages, in order, are the keys of every frame's timings but their total (what
+  // report.py plots, in that order).
+  std::set<std::string> stages;
+  for (const auto& s : run_json.at("stages")) stages.insert(s.get<std::string>());
+  EXPECT_EQ(stages.size(), run_json.at("stages").size());
+  EXPECT_EQ(run_json.at("stages").front(), "motion");
+  std::ifstream again(d / "out" / "metrics.jsonl");
+  for (std::string row; std::getline(again, row);) {
+    const auto frame = nlohmann::json::parse(row);
+    std::set<std::string> keys;
+    for (const auto& [k, v] : frame.at("timings_s").items())
+      if (k != "total") keys.insert(k);
+    EXPECT_EQ(keys, stages);
+  }
 }
 
 TEST(Cli, ScenesListsTheBuiltInScenes) {

@@ -8,8 +8,15 @@ import statistics
 from .errors import fail
 from .plan import SIZES, plan
 
-# The steps of a frame, each a key STEP_s of `bench frame`'s results.
-STEPS = ["motion", "remesh", "locator_build", "relabel", "repair", "surface"]
+
+def stages_of(source, what):
+    """The names of a frame's stages in order, as ddmesh writes them beside its timings: a
+    `bench frame` JSON's "stages" (each a key STAGE_s of its results) or run.json's (each a key
+    of metrics.jsonl's timings_s). `what` names the source in the message if it has none."""
+    stages = source.get("stages") if isinstance(source, dict) else None
+    if not (isinstance(stages, list) and stages and all(isinstance(s, str) for s in stages)):
+        fail(f"{what}: no \"stages\" (written by a ddmesh before issue 30): measure it again")
+    return stages
 
 
 def load_json(path):

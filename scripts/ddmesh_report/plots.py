@@ -2,7 +2,7 @@
 what its section has read, and returns it (Page.plot saves it)."""
 import math
 
-from .data import STEPS, sphericity
+from .data import sphericity, stages_of
 
 
 def relabel_bars(plt, b, names, threads):
@@ -57,7 +57,7 @@ def frame_steps(plt, b, cells):
     fig, ax = plt.subplots(figsize=(7, 4))
     labels = [f"{r['locator']}\n{r['threads']} thr." for r in b["results"]]
     bottom = [0.0] * len(labels)
-    for s in STEPS:
+    for s in stages_of(b, f"`bench frame` of {b['scene']}"):
         values = [r[s + "_s"] for r in b["results"]]
         ax.bar(range(len(labels)), values, 0.6, bottom=bottom, label=s)
         bottom = [x + y for x, y in zip(bottom, values)]
@@ -99,11 +99,11 @@ def per_material(ax, rows, frames, materials, value, ylabel, title):
     ax.set_title(title)
 
 
-def run_curves(plt, name, rows, frames, materials):
+def run_curves(plt, name, stages, rows, frames, materials):
     """A run's curves over its frames (rows of metrics.jsonl): step times, volume, sphericity,
     points, surface sampling density, surface pieces."""
     fig, ((a, b, c), (d, e, f)) = plt.subplots(2, 3, figsize=(14, 7))
-    for step in ["motion", "remesh", "locator_build", "relabel", "repair", "surface", "output"]:
+    for step in stages:
         a.plot(frames, [r["timings_s"].get(step, 0) for r in rows], label=step)
     a.set_xlabel("frame")
     a.set_ylabel("seconds")

@@ -24,6 +24,7 @@ def report_files(args):
         frame_section(page, frames)
     if runs:
         whole_runs_section(page, [(info, rows) for _, info, rows in runs])
-        run_section(page, [(os.path.basename(os.path.normpath(d)), rows) for d, _, rows in runs])
+        run_section(page, [(os.path.basename(os.path.normpath(d)), info, rows)
+                           for d, info, rows in runs])
     write_text(os.path.join(args.out, "report.md"), page.text())
     print(f"wrote {os.path.join(args.out, 'report.md')}")

@@ -111,8 +111,8 @@ def sphericity_part(page, manifest, data):
     runs = jobs_of_kind(manifest, "sphericity")
     page.add("## The cube's sphericity and point counts over frames\n")
     page.add(*provenance(runs, manifest))
-    run_section(page, [(data[j["name"]]["run"]["scene"]["name"], data[j["name"]]["metrics"])
-                       for j in runs], heading=None)
+    run_section(page, [(data[j["name"]]["run"]["scene"]["name"], data[j["name"]]["run"],
+                        data[j["name"]]["metrics"]) for j in runs], heading=None)
 
 
 def commands_part(page, manifest):

@@ -1,8 +1,8 @@
 """The sections of the pages, Markdown and plots from the JSON only: relabeling, frames,
 remeshing, runs, whole runs, against OpenVDB, fidelity, and the summary of speedups."""
 from . import plots
-from .data import (STEPS, commit_text, fastest, frame_cells, frame_ratio, group_by_scene,
-                   run_speedups, speed, sphericity, whole_run_entries, whole_run_ratios)
+from .data import (commit_text, fastest, frame_cells, frame_ratio, group_by_scene, run_speedups,
+                   speed, sphericity, stages_of, whole_run_entries, whole_run_ratios)
 from .page import cells_text, num, ratio, ratio_range
 
 THESIS = {"relabel, serial": 2.145, "relabel, 4 cores": 3.979, "whole run, serial": 1.455,
@@ -130,13 +130,15 @@ def whole_frame_table(page, b):
              "hierarchy, then its `locate`); the others are `ddmesh run`'s pipeline (local "
              "remesh, the locator named). \"motion\" includes the resampling; the relabel share "
              "is build plus relabel over the frame.\n")
-    page.add("| locator | threads | motion | remesh | build | relabel | repair | surface | frame | "
-             "relabel share | frame vs T&J |", "|---|---|---|---|---|---|---|---|---|---|---|")
+    stages = stages_of(b, f"`bench frame` of {b['scene']}")
+    heads = [{"locator_build": "build"}.get(s, s) for s in stages]  # (a shorter column)
+    page.add("| locator | threads | " + " | ".join(heads) + " | frame | relabel share | frame vs T&J |",
+             "|---|---|" + "---|" * len(stages) + "---|---|---|")
     base = {r["threads"]: r["frame_s"] for r in b["results"] if r["locator"] == "cgal"}
     for r in b["results"]:
         vs = ratio(base[r["threads"]] / r["frame_s"]) if r["threads"] in base else "–"
         page.add(f"| {r['locator']} | {r['threads']} | " +
-                 " | ".join(f"{r[s + '_s']:.3f}" for s in STEPS) +
+                 " | ".join(f"{r[s + '_s']:.3f}" for s in stages) +
                  f" | {r['frame_s']:.3f} | {100 * r['relabel_share']:.1f}% | "
                  f"{vs if r['locator'] == 'cgal' else f'**{vs}**'} |")
     page.add("", f"Peak resident memory of the benchmark's process: "
@@ -177,10 +179,10 @@ def remesh_scaling_plot(page, summaries, name):
 
 
 def run_section(page, runs, heading="## Runs\n"):
-    """runs: (name, rows of metrics.jsonl). Each run's curves over its frames."""
+    """runs: (name, run.json, rows of metrics.jsonl). Each run's curves over its frames."""
     if heading:
         page.add(heading)
-    for name, rows in runs:
+    for name, info, rows in runs:
         frames = [r["frame"] for r in rows]
         materials = sorted({k for r in rows for k in r["materials"]}, key=int)
         closed = all(m["closed"] for r in rows for m in r["materials"].values())
@@ -189,7 +191,9 @@ def run_section(page, runs, heading="## Runs\n"):
         for m in materials:
             page.add(material_line(rows, m))
         page.add("")
-        page.plot(f"run_{name}.png", name, plots.run_curves, name, rows, frames, materials, dpi=90)
+        stages = stages_of(info, f"{name}'s run.json")
+        page.plot(f"run_{name}.png", name, plots.run_curves, name, stages, rows, frames, materials,
+                  dpi=90)
 
 
 def material_line(rows, m):

@@ -90,6 +90,12 @@ nlohmann::json StepTimings::to_json() const {
   return j;
 }
 
+nlohmann::json StepTimings::stage_names() {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& stage : kStages) j.push_back(stage.first);
+  return j;
+}
+
 nlohmann::json FrameMetrics::to_json() const {
   nlohmann::json mats = nlohmann::json::object();
   for (const auto& [m, s] : materials) {

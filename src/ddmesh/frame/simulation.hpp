@@ -43,6 +43,8 @@ struct StepTimings {
   double total() const;
   StepTimings& operator+=(const StepTimings& o);
   nlohmann::json to_json() const;  // {stage: seconds}
+  // The stages' names in order (run.json's "stages"; JSON objects lose their keys' order).
+  static nlohmann::json stage_names();
 };
 
 // What one frame measured; one line of metrics.jsonl.

@@ -197,6 +197,7 @@ void RunFolder::start(const std::string& origin, const std::string& not_resumabl
   if (!not_resumable.empty()) run_["not_resumable"] = not_resumable;
   writers_.emplace(scene_, dir_, o_.formats);
   run_["view"] = view_json(scene_, writers_->camera());
+  run_["stages"] = StepTimings::stage_names();
 }
 
 void RunFolder::resume(const std::string& origin) {
@@ -241,6 +242,7 @@ void RunFolder::resume(const std::string& origin) {
   }
   writers_.emplace(scene_, dir_, o_.formats, std::move(series));
   run_["view"] = view_json(scene_, writers_->camera());  // a folder of an older ddmesh has none
+  run_["stages"] = StepTimings::stage_names();           // nor these
 }
 
 void RunFolder::first_frame(const RunHooks& hooks) {
