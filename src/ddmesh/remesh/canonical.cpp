@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "ddmesh/core/bucket_sort.hpp"
+
 namespace ddmesh {
 
 void canonical_rotation(std::array<uint32_t, 4>& cell, std::array<int32_t, 4>& neighbors) {
@@ -31,21 +33,19 @@ std::vector<int32_t> canonicalize(TetMesh& mesh, size_t vertices) {
   if (!mesh.labels.empty()) throw std::logic_error("canonicalize: the mesh is labeled");
   const size_t n = mesh.size();
   for (size_t c = 0; c < n; ++c) canonical_rotation(mesh.cells[c], mesh.neighbors[c]);
-  // Counting sort by lowest vertex, then each vertex's few cells sorted by the rest.
-  std::vector<int32_t> start(vertices + 1, 0);
-  for (const auto& t : mesh.cells) ++start[t[0] + 1];
-  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  // Counting sort by lowest vertex, then each vertex's few cells sorted by the rest
+  // (bucket_sort's, over the cells' indices: no copy of the cells at the rebuild's peak).
+  const auto& cells = mesh.cells;
+  const std::vector<uint32_t> start =
+      key_starts(cells, vertices, [](const std::array<uint32_t, 4>& t) { return t[0]; });
   std::vector<int32_t> order(n);  // order[k]: the cell at place k
   {
-    std::vector<int32_t> next(start.begin(), start.end() - 1);
-    for (size_t c = 0; c < n; ++c) order[next[mesh.cells[c][0]]++] = int32_t(c);
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < n; ++c) order[next[cells[c][0]]++] = int32_t(c);
   }
-  const auto& cells = mesh.cells;
-  for (size_t v = 0; v < vertices; ++v)
-    if (start[v + 1] - start[v] > 1)
-      std::sort(order.begin() + start[v], order.begin() + start[v + 1], [&](int32_t a, int32_t b) {
-        return sorted_tuple(cells[a]) < sorted_tuple(cells[b]);
-      });
+  sort_each_key(order.begin(), start, [&](int32_t a, int32_t b) {
+    return sorted_tuple(cells[a]) < sorted_tuple(cells[b]);
+  });
   std::vector<int32_t> place(n);
   for (size_t k = 0; k < n; ++k) place[order[k]] = int32_t(k);
   // In place, without copies of the arrays (a rebuild's peak of memory is here): the
