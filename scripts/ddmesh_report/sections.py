@@ -100,19 +100,22 @@ def frame_section(page, frames, heading=True):
     """The relabel step and the rest of the frame against cells, per scene (Figures 20-22)."""
     if heading:
         page.add("## The relabel step and the rest of the frame against detail\n")
+    relabel = ("locator_build", "relabel")  # the relabel step's stages
+    rest = [s for s in stages_of(frames[0], f"`bench frame` of {frames[0]['scene']}")
+            if s not in relabel]
     page.add("Median seconds a frame of `ddmesh bench frame`; the relabel step is the locator's "
-             "build and the queries, the rest is motion, remesh and surface.\n")
+             f"build and the queries, the rest is {', '.join(rest[:-1])} and {rest[-1]}.\n")
     page.add("| scene | cells | locator | threads | relabel step s | rest of frame s | relabel share |",
              "|---|---|---|---|---|---|---|")
     for scene, runs in group_by_scene(frames, frame_cells).items():
         series = {}
         for b in runs:
             for r in b["results"]:
-                step = r["locator_build_s"] + r["relabel_s"]
-                rest = r["frame_s"] - step
-                series.setdefault((r["locator"], r["threads"]), []).append((r["cells"], step, rest))
+                step = sum(r[s + "_s"] for s in relabel)
+                others = r["frame_s"] - step
+                series.setdefault((r["locator"], r["threads"]), []).append((r["cells"], step, others))
                 page.add(f"| {scene} | {r['cells']} | {r['locator']} | {r['threads']} | {step:.4f} | "
-                         f"{rest:.4f} | {100 * step / r['frame_s']:.1f}% |")
+                         f"{others:.4f} | {100 * step / r['frame_s']:.1f}% |")
         if len(runs) < 2:
             continue
         page.add("")
