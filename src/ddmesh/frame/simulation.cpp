@@ -517,38 +517,30 @@ FrameMetrics Simulation::advance(NextFrame next) {
   located_ = nullptr;
   ++index_;
   surfaces_ = material_surfaces(frame_.mesh);
-  const double extraction = clock.lap();
-  FrameMetrics m = measure();
-  m.timings = next.metrics.timings;
-  m.timings.surface += extraction + clock.lap();
-  m.queries = next.metrics.queries;
-  m.locating = next.metrics.locating;
-  m.merged_points = next.metrics.merged_points;
-  m.resample = next.metrics.resample;
-  m.repaired_cells = next.metrics.repaired_cells;
-  m.shard_cells = next.metrics.shard_cells;
-  m.gap_cells = next.metrics.gap_cells;
-  m.remesh_mode = next.metrics.remesh_mode;
-  m.cells_kept = next.metrics.cells_kept;
-  m.remesh_parts = next.metrics.remesh_parts;
-  m.remesh_fallback = next.metrics.remesh_fallback;
-  m.substeps = next.metrics.substeps;
+  FrameMetrics m = std::move(next.metrics);  // the stages' timings and counts
+  measure_into(m);
+  m.timings.surface += clock.lap();
   return m;
 }
 
 FrameMetrics Simulation::measure() const {
   FrameMetrics m;
+  measure_into(m);
+  return m;
+}
+
+void Simulation::measure_into(FrameMetrics& m) const {
   m.frame = index_;
   m.vertices = frame_.points.size();
   m.cells = frame_.mesh.size();
   m.materials = material_stats(frame_.points.positions, frame_.mesh, surfaces_);
+  m.border_vertices = m.floaters = m.shared = 0;
   for (VertexClass c : classify_vertices(frame_.mesh, frame_.points.size())) {
     m.border_vertices += c == VertexClass::kBorder;
     m.floaters += c == VertexClass::kFloater;
   }
   for (uint8_t f : frame_.points.flags) m.shared += (f & kShared) != 0;
   m.resident_bytes = resident_bytes();
-  return m;
 }
 
 double Simulation::identity_drift() {

@@ -228,6 +228,8 @@ class Simulation {
   // The substeps a frame whose whole motion is `moved` needs (1 when it is within max_step_,
   // or when the motion is not divisible: check_step then refuses it).
   int substeps_for(const MovedPoints& moved) const;
+  // measure()'s figures of the current frame, written into m (its stages' figures kept).
+  void measure_into(FrameMetrics& m) const;
   // The frame as `parts` substeps; `timings` has the whole-frame motion's seconds. A substep
   // refused (InputError: it still moved a point too far) puts the simulation back as it was
   // before the frame, which is tried again in twice the parts, or refused past kMaxSubsteps.
