@@ -162,7 +162,7 @@ ddmesh_layer(ddmesh_surface
   src/ddmesh/surface/fidelity.cpp
   src/ddmesh/surface/repair.cpp
   src/ddmesh/surface/statistics.cpp)
-target_link_libraries(ddmesh_surface PUBLIC ddmesh_scene)
+target_link_libraries(ddmesh_surface PUBLIC ddmesh_scene PRIVATE OpenMP::OpenMP_CXX)
 
 ddmesh_layer(ddmesh_motion
   src/ddmesh/motion/collision.cpp

@@ -14,7 +14,7 @@ add_executable(ddmesh_tests
   test_graded_air.cpp
   test_vdb.cpp)
 # CGAL for the exact oracle (exact_oracle.cpp), whatever ddmesh_lib exposes.
-target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main)
+target_link_libraries(ddmesh_tests PRIVATE ddmesh_lib CGAL::CGAL GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(ddmesh_tests PRIVATE
   DDMESH_EXE="$<TARGET_FILE:ddmesh>"
   DDMESH_USER_MOTION_EXE="$<TARGET_FILE:user_motion>"

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <set>
 #include <stdexcept>
 
 #include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/geometry.hpp"
 #include "ddmesh/core/random.hpp"
 #include "ddmesh/remesh/delaunay.hpp"
@@ -224,6 +226,40 @@ TEST(BucketSort, GivesStdSortsOrderAndWhereEachKeyBegins) {
     EXPECT_EQ(start[k], uint32_t(first - expected.begin())) << "key " << k;
   }
   EXPECT_EQ(start[kKeys], items.size());
+}
+
+// The ordered loops over several chunks and a short last one: on 2 and 3 threads the serial
+// loop's items in its order, and a sum of the same bits as on one thread (chunk by chunk, in
+// order: not the plain serial sum, which rounds differently here).
+TEST(Chunked, LoopsOnAnyNumberOfThreadsGiveTheSerialLoopsResults) {
+  const size_t n = 3 * size_t(kOrderedChunk) + 5;
+  std::vector<double> terms(n);
+  Rng rng(3);
+  for (double& t : terms) t = rng.uniform() * std::pow(10.0, double(rng.next() % 12));
+  std::vector<size_t> serial;
+  for (size_t i = 0; i < n; ++i)
+    if (i % 7 == 0 || i + 1 == n) serial.push_back(i);
+  double by_chunk = 0, plain = 0;
+  for (size_t begin = 0; begin < n; begin += size_t(kOrderedChunk)) {
+    double s = 0;
+    for (size_t i = begin; i < std::min(n, begin + size_t(kOrderedChunk)); ++i) s += terms[i];
+    by_chunk += s;
+  }
+  for (double t : terms) plain += t;
+  ASSERT_NE(by_chunk, plain);  // else the sum's test below could not tell the orders apart
+  for (int threads : {1, 2, 3}) {
+    const auto items = collect_in_order<size_t>(
+        n, threads, [&](size_t begin, size_t end, std::vector<size_t>& out) {
+          for (size_t i = begin; i < end; ++i)
+            if (i % 7 == 0 || i + 1 == n) out.push_back(i);
+        });
+    EXPECT_EQ(items, serial) << threads << " threads";
+    EXPECT_EQ(sum_in_order(n, threads, [&](size_t i) { return terms[i]; }), by_chunk)
+        << threads << " threads";
+    std::vector<int> seen(n, 0);
+    for_each_index(n, threads, [&](size_t i) { ++seen[i]; });
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), ptrdiff_t(n)) << threads << " threads";
+  }
 }
 
 TEST(Render, ATriangleCoversItsPixelsInItsColorAndNothingElse) {

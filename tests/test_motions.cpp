@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
+#include <tuple>
 
+#include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/error.hpp"
 #include "ddmesh/core/geometry.hpp"
 #include "ddmesh/core/random.hpp"
@@ -101,7 +103,101 @@ TetMesh random_air_mesh(uint64_t seed, std::vector<Vec3>& points) {
   return mesh;
 }
 
+// Random points labeled in three ways over several chunks of cells (kOrderedChunk): two balls of
+// materials 1 and 2 that touch, a slab of 1 on the hull, and one cell in ten given a random
+// label, so that the surfaces have non-manifold edges, pinches, shards and thin air.
+TetMesh three_label_mesh(std::vector<Vec3>& points) {
+  Rng rng(11);
+  points.clear();
+  for (int i = 0; i < 12000; ++i) points.push_back({rng.uniform(), rng.uniform(), rng.uniform()});
+  TetMesh mesh = delaunay_tetrahedralize(points).mesh;
+  mesh.labels.assign(mesh.size(), kAir);
+  for (size_t c = 0; c < mesh.size(); ++c) {
+    const auto& v = mesh.cells[c];
+    const Vec3 m = 0.25 * (points[v[0]] + points[v[1]] + points[v[2]] + points[v[3]]);
+    if (norm(m - Vec3{0.35, 0.5, 0.5}) < 0.2) mesh.labels[c] = 1;
+    if (norm(m - Vec3{0.7, 0.5, 0.5}) < 0.16) mesh.labels[c] = 2;
+    if (m.z < 0.08) mesh.labels[c] = 1;
+    if (rng.next() % 10 == 0) mesh.labels[c] = Label(rng.next() % 3);
+  }
+  return mesh;
+}
+
 }  // namespace
+
+// The thesis' vertex classes (chapter 3.1) by their definition, vertex by vertex: the labels of
+// its cells, and air where it is on the hull.
+TEST(VertexClasses, AreThoseOfTheirDefinitionOnAMeshOfThreeLabels) {
+  std::vector<Vec3> points;
+  const TetMesh mesh = three_label_mesh(points);
+  ASSERT_GT(mesh.size(), 2 * size_t(kOrderedChunk));
+  std::vector<std::set<Label>> labels(points.size());
+  for (size_t c = 0; c < mesh.size(); ++c)
+    for (int i = 0; i < 4; ++i) {
+      labels[mesh.cells[c][i]].insert(mesh.labels[c]);
+      if (mesh.neighbors[c][i] < 0)
+        for (int k : kOutwardFace[i]) labels[mesh.cells[c][k]].insert(kAir);
+    }
+  std::map<VertexClass, int> counts;
+  for (int threads : {1, 2}) {
+    const auto classes =
+        classify_vertices(mesh, material_surfaces(mesh, threads), points.size(), threads);
+    for (size_t v = 0; v < points.size(); ++v) {
+      const VertexClass expected = labels[v].size() > 1    ? VertexClass::kBorder
+                                   : labels[v].count(kAir) ? VertexClass::kAirOnly
+                                                           : VertexClass::kFloater;
+      ASSERT_EQ(classes[v], expected) << "vertex " << v << ", " << threads << " threads";
+      ++counts[classes[v]];
+    }
+  }
+  EXPECT_EQ(counts.size(), 3u);  // every class is there
+}
+
+// The surface stages on 1, 2 and 3 threads: the same surfaces, the same stats to the bit, and
+// the same labels after each repair.
+TEST(SurfaceStages, GiveTheSameResultsOnAnyNumberOfThreads) {
+  std::vector<Vec3> points;
+  const TetMesh mesh = three_label_mesh(points);
+  std::vector<Vec3> before = points;
+  for (Vec3& p : before) p = p + Vec3{0.002, -0.001, 0.0015};
+  const std::vector<uint8_t> flags(points.size(), 0);
+  struct Result {
+    std::vector<MaterialSurface> surfaces;
+    std::vector<std::tuple<double, double, int64_t, int64_t, int64_t, double>> stats;
+    std::vector<Label> gaps, shards, repaired;
+  };
+  const auto run = [&](int threads) {
+    Result r;
+    r.surfaces = material_surfaces(mesh, threads);
+    for (const auto& [m, st] : material_stats(points, mesh, r.surfaces, {}, threads))
+      r.stats.emplace_back(st.volume, st.area, st.components, st.euler_characteristic,
+                           st.pinched_vertices, st.crease_p99_deg);
+    TetMesh m = mesh;
+    EXPECT_GT(close_thin_air(points, before, flags, m, 0.05, threads), 0u);
+    r.gaps = m.labels;
+    EXPECT_GT(remove_shards(m, 20, threads), 0u);
+    r.shards = m.labels;
+    EXPECT_GT(repair_surface(points, m, threads), 0u);
+    r.repaired = m.labels;
+    return r;
+  };
+  const Result one = run(1);
+  ASSERT_EQ(one.stats.size(), 2u);
+  EXPECT_GT(std::get<4>(one.stats[0]), 0);  // material 1 pinches: the fans are looked at
+  for (int threads : {2, 3}) {
+    const Result r = run(threads);
+    ASSERT_EQ(r.surfaces.size(), one.surfaces.size());
+    for (size_t s = 0; s < r.surfaces.size(); ++s) {
+      EXPECT_EQ(r.surfaces[s].vertices, one.surfaces[s].vertices) << threads << " threads";
+      EXPECT_EQ(r.surfaces[s].faces, one.surfaces[s].faces) << threads << " threads";
+      EXPECT_EQ(r.surfaces[s].across, one.surfaces[s].across) << threads << " threads";
+    }
+    EXPECT_EQ(r.stats, one.stats) << threads << " threads";
+    EXPECT_EQ(r.gaps, one.gaps) << threads << " threads";
+    EXPECT_EQ(r.shards, one.shards) << threads << " threads";
+    EXPECT_EQ(r.repaired, one.repaired) << threads << " threads";
+  }
+}
 
 TEST(SurfaceRepair, MendsAnEdgeWhereOneMaterialMeetsItselfInTwoFans) {
   // Random points; around one interior edge, two cells that share no face become material.

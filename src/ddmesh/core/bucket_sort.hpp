@@ -10,6 +10,8 @@
 #include <functional>
 #include <vector>
 
+#include "ddmesh/core/chunked.hpp"
+
 namespace ddmesh {
 
 // Where each key's items begin once `items` are sorted by key(item), each key below key_count:
@@ -22,25 +24,27 @@ std::vector<uint32_t> key_starts(const std::vector<T>& items, size_t key_count, 
   return start;
 }
 
-// Sorts by `less` each key's run of the range at `first`, the runs at key_starts' offsets.
+// Sorts by `less` each key's run of the range at `first`, the runs at key_starts' offsets, the
+// keys on `threads` threads.
 template <typename It, typename Less>
-void sort_each_key(It first, const std::vector<uint32_t>& start, Less less) {
-  for (size_t k = 0; k + 1 < start.size(); ++k)
+void sort_each_key(It first, const std::vector<uint32_t>& start, Less less, int threads = 1) {
+  for_each_index(start.size() - 1, threads, [&](size_t k) {
     if (start[k + 1] - start[k] > 1) std::sort(first + start[k], first + start[k + 1], less);
+  });
 }
 
 // Sorts `items` by key(item) (each below key_count), the items of one key by `less`: the order
 // of std::sort(items, less) when `less` orders by the key first (as std::less does for the
-// edges, arrays and pairs keyed by their first vertex). Returns where each key's items begin
-// (key_starts).
+// edges, arrays and pairs keyed by their first vertex), each key's items sorted on `threads`
+// threads. Returns where each key's items begin (key_starts).
 template <typename T, typename Key, typename Less = std::less<>>
-std::vector<uint32_t> bucket_sort(std::vector<T>& items, size_t key_count, Key key,
-                                  Less less = {}) {
+std::vector<uint32_t> bucket_sort(std::vector<T>& items, size_t key_count, Key key, Less less = {},
+                                  int threads = 1) {
   std::vector<uint32_t> start = key_starts(items, key_count, key);
   std::vector<T> sorted(items.size());
   std::vector<uint32_t> next(start.begin(), start.end() - 1);
   for (const T& x : items) sorted[next[key(x)]++] = x;
-  sort_each_key(sorted.begin(), start, less);
+  sort_each_key(sorted.begin(), start, less, threads);
   items = std::move(sorted);
   return start;
 }

@@ -165,7 +165,7 @@ Frame sampled_frame(const Scene& scene, const std::vector<uint8_t>& refined, int
   if (t.kept.size() < f.points.size()) f.points.keep_only(t.kept);
   f.mesh = std::move(t.mesh);
   f.mesh.labels = label_from_solids(f.points.positions, f.mesh, scene.objects, threads);
-  repair_surface(f.points.positions, f.mesh);
+  repair_surface(f.points.positions, f.mesh, threads);
   return f;
 }
 
@@ -191,8 +191,8 @@ Frame initial_frame(const Scene& scene, int threads, bool keep_triangulation,
   }
   Frame f = sampled_frame(scene, refined, threads, keep_triangulation);
   if (std::find(checked.begin(), checked.end(), 1) != checked.end()) {
-    const auto surfaces = material_surfaces(f.mesh);
-    const auto stats = material_stats(f.points.positions, f.mesh, surfaces);
+    const auto surfaces = material_surfaces(f.mesh, threads);
+    const auto stats = material_stats(f.points.positions, f.mesh, surfaces, {}, threads);
     bool again = false;
     for (size_t o = 0; o < n; ++o)
       if (checked[o]) {
@@ -318,7 +318,7 @@ Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
       resampler_(std::move(resampler)) {
   check_threads(threads);
   if (initialize) motion_->initialize(frame_.points);
-  surfaces_ = material_surfaces(frame_.mesh);
+  surfaces_ = material_surfaces(frame_.mesh, threads_);
   for (uint64_t id : frame_.points.ids) next_id_ = std::max(next_id_, id + 1);
   previous_ = frame_.points.positions;
 }
@@ -503,10 +503,11 @@ void Simulation::repair(NextFrame& next) const {
   if (close_gaps_below_ > 0)
     next.metrics.gap_cells +=
         close_thin_air(next.frame.points.positions, next.previous, next.frame.points.flags,
-                       next.frame.mesh, close_gaps_below_);
+                       next.frame.mesh, close_gaps_below_, threads_);
   if (min_piece_faces_ > 0)
-    next.metrics.shard_cells += remove_shards(next.frame.mesh, min_piece_faces_);
-  next.metrics.repaired_cells += repair_surface(next.frame.points.positions, next.frame.mesh);
+    next.metrics.shard_cells += remove_shards(next.frame.mesh, min_piece_faces_, threads_);
+  next.metrics.repaired_cells +=
+      repair_surface(next.frame.points.positions, next.frame.mesh, threads_);
   next.metrics.timings.repair += clock.lap();
 }
 
@@ -516,7 +517,7 @@ FrameMetrics Simulation::advance(NextFrame next) {
   previous_ = std::move(next.previous);
   located_ = nullptr;
   ++index_;
-  surfaces_ = material_surfaces(frame_.mesh);
+  surfaces_ = material_surfaces(frame_.mesh, threads_);
   FrameMetrics m = std::move(next.metrics);  // the stages' timings and counts
   measure_into(m);
   m.timings.surface += clock.lap();
@@ -533,9 +534,9 @@ void Simulation::measure_into(FrameMetrics& m) const {
   m.frame = index_;
   m.vertices = frame_.points.size();
   m.cells = frame_.mesh.size();
-  m.materials = material_stats(frame_.points.positions, frame_.mesh, surfaces_);
+  m.materials = material_stats(frame_.points.positions, frame_.mesh, surfaces_, {}, threads_);
   m.border_vertices = m.floaters = m.shared = 0;
-  for (VertexClass c : classify_vertices(frame_.mesh, frame_.points.size())) {
+  for (VertexClass c : classify_vertices(frame_.mesh, surfaces_, frame_.points.size(), threads_)) {
     m.border_vertices += c == VertexClass::kBorder;
     m.floaters += c == VertexClass::kFloater;
   }
@@ -585,7 +586,7 @@ FrameMetrics Simulation::run_substeps(int parts, StepTimings timings) {
       resampler_ = saved_resampler;
       next_id_ = saved_next_id;
       motion_->restore_state(saved_motion);
-      surfaces_ = material_surfaces(frame_.mesh);
+      surfaces_ = material_surfaces(frame_.mesh, threads_);
       located_ = nullptr;
       // A part longer than its share of the chord (a path that speeds up): twice the parts.
       if (2 * parts > kMaxSubsteps) throw;
@@ -624,7 +625,7 @@ FrameMetrics Simulation::substeps(int parts, StepTimings timings) {
     frame_ = std::move(next.frame);
     previous_ = std::move(next.previous);
     located_ = nullptr;
-    surfaces_ = material_surfaces(frame_.mesh);
+    surfaces_ = material_surfaces(frame_.mesh, threads_);
     earlier.timings.surface += clock.lap();
   }
 }

@@ -25,8 +25,8 @@ struct MaterialSurface {
 // Surfaces of every non-air material present in the mesh, by increasing material id. A face
 // of a material cell is on the surface when the cell across it has another label or there is
 // none (the hull counts as air). A face between two materials is in both surfaces, once
-// each way round.
-std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh);
+// each way round. The same surfaces on any number of threads.
+std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh, int threads = 1);
 
 // Unit normals of a surface's vertices (by its local index): the sum of their faces'
 // area-weighted normals, at positions[index_of[v]] of each frame vertex v (positions[v] when
@@ -35,22 +35,21 @@ std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh);
 std::vector<Vec3> vertex_normals(const MaterialSurface& s, const std::vector<Vec3>& positions,
                                  const std::vector<int32_t>* index_of = nullptr);
 
-// Calls face(m, corners, across) for every surface face of every material cell, cell by cell:
+// Calls face(m, corners, across) for each face of cell c on a surface (none if c is air), in
+// the order of its faces:
 //   m        the cell's material
 //   corners  the face's three frame vertices, oriented outwards from the cell
 //   across   the label across the face (air for the hull)
 template <typename Face>
-void for_each_surface_face(const TetMesh& mesh, Face face) {
-  for (size_t c = 0; c < mesh.size(); ++c) {
-    const Label m = mesh.labels[c];
-    if (m == kAir) continue;
-    for (int i = 0; i < 4; ++i) {
-      const int32_t n = mesh.neighbors[c][i];
-      if (n >= 0 && mesh.labels[n] == m) continue;
-      const auto& v = mesh.cells[c];
-      const auto& f = kOutwardFace[i];
-      face(m, std::array<uint32_t, 3>{v[f[0]], v[f[1]], v[f[2]]}, n >= 0 ? mesh.labels[n] : kAir);
-    }
+void for_each_surface_face_of(const TetMesh& mesh, size_t c, Face face) {
+  const Label m = mesh.labels[c];
+  if (m == kAir) return;
+  for (int i = 0; i < 4; ++i) {
+    const int32_t n = mesh.neighbors[c][i];
+    if (n >= 0 && mesh.labels[n] == m) continue;
+    const auto& v = mesh.cells[c];
+    const auto& f = kOutwardFace[i];
+    face(m, std::array<uint32_t, 3>{v[f[0]], v[f[1]], v[f[2]]}, n >= 0 ? mesh.labels[n] : kAir);
   }
 }
 
@@ -61,7 +60,10 @@ enum class VertexClass : uint8_t {
   kFloater,  // inside one object: every incident cell has the same non-air label
 };
 
-// Class of each of the #V vertices.
-std::vector<VertexClass> classify_vertices(const TetMesh& mesh, size_t vertex_count);
+// Class of each of the #V vertices, found on `threads` threads (the same classes on any).
+//   surfaces  material_surfaces(mesh)
+std::vector<VertexClass> classify_vertices(const TetMesh& mesh,
+                                           const std::vector<MaterialSurface>& surfaces,
+                                           size_t vertex_count, int threads = 1);
 
 }  // namespace ddmesh

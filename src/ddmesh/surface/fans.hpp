@@ -24,7 +24,9 @@ struct CornerLink {
 // The keys around which the faces form two or more fans: faces that share an edge at the
 // corner share an end of their link edges.
 //   links         one per face corner; corner vertices below `vertex_count`
+//   threads       the threads that look at the corners (the same keys on any number)
 // Returns the pinched keys, by increasing corner vertex, then key.
-std::vector<uint64_t> pinched_keys(std::vector<CornerLink> links, size_t vertex_count);
+std::vector<uint64_t> pinched_keys(std::vector<CornerLink> links, size_t vertex_count,
+                                   int threads = 1);
 
 }  // namespace ddmesh

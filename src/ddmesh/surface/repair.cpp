@@ -8,6 +8,7 @@
 #include <set>
 
 #include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/geometry.hpp"
 #include "ddmesh/surface/extraction.hpp"
 #include "ddmesh/surface/fans.hpp"
@@ -18,15 +19,20 @@ namespace {
 
 // Surface edges of every material with more than two faces, as (low vertex, high vertex).
 std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh,
-                                                             size_t vertex_count) {
-  std::vector<std::array<uint32_t, 3>> edges;  // low, high, material
-  for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& corners, Label) {
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = corners[k], b = corners[(k + 1) % 3];
-      edges.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
-    }
-  });
-  bucket_sort(edges, vertex_count, [](const auto& e) { return e[0]; });
+                                                             size_t vertex_count, int threads) {
+  using Edge = std::array<uint32_t, 3>;  // low, high, material
+  std::vector<Edge> edges = collect_in_order<Edge>(
+      mesh.size(), threads, [&](size_t begin, size_t end, std::vector<Edge>& out) {
+        for (size_t c = begin; c < end; ++c)
+          for_each_surface_face_of(mesh, c, [&](Label m, const auto& corners, Label) {
+            for (int k = 0; k < 3; ++k) {
+              const uint32_t a = corners[k], b = corners[(k + 1) % 3];
+              out.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
+            }
+          });
+      });
+  bucket_sort(
+      edges, vertex_count, [](const auto& e) { return e[0]; }, std::less<>(), threads);
   std::vector<std::pair<uint32_t, uint32_t>> out;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
@@ -118,24 +124,30 @@ size_t mend_ring(const std::vector<Vec3>& positions, TetMesh& mesh,
 
 }  // namespace
 
-size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
+size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
+                                int threads) {
   size_t changed = 0;
   std::vector<uint8_t> touched(mesh.size(), 0);
   for (int round = 0; round < max_rounds; ++round) {
-    const auto edges = nonmanifold_edges(mesh, positions.size());
+    const auto edges = nonmanifold_edges(mesh, positions.size(), threads);
     if (edges.empty()) break;
-    // A cell of each edge, found in one pass over the cells.
+    // The first cell of each edge, found in one pass over the cells: (edge, cell) in cell order.
+    const auto cells_of = collect_in_order<std::pair<size_t, int32_t>>(
+        mesh.size(), threads,
+        [&](size_t begin, size_t end, std::vector<std::pair<size_t, int32_t>>& out) {
+          for (size_t c = begin; c < end; ++c) {
+            const auto& v = mesh.cells[c];
+            for (int i = 0; i < 4; ++i)
+              for (int j = i + 1; j < 4; ++j) {
+                const std::pair<uint32_t, uint32_t> e{std::min(v[i], v[j]), std::max(v[i], v[j])};
+                const auto it = std::lower_bound(edges.begin(), edges.end(), e);
+                if (it != edges.end() && *it == e) out.emplace_back(it - edges.begin(), int32_t(c));
+              }
+          }
+        });
     std::vector<int32_t> first(edges.size(), -1);
-    for (size_t c = 0; c < mesh.size(); ++c) {
-      const auto& v = mesh.cells[c];
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j) {
-          const std::pair<uint32_t, uint32_t> e{std::min(v[i], v[j]), std::max(v[i], v[j])};
-          const auto it = std::lower_bound(edges.begin(), edges.end(), e);
-          if (it != edges.end() && *it == e && first[it - edges.begin()] < 0)
-            first[it - edges.begin()] = int32_t(c);
-        }
-    }
+    for (const auto& [e, c] : cells_of)
+      if (first[e] < 0) first[e] = c;
     size_t round_changed = 0;
     for (size_t e = 0; e < edges.size(); ++e) {
       const auto ring = edge_ring(mesh, edges[e].first, edges[e].second, first[e]);
@@ -216,29 +228,41 @@ size_t mend_star(const std::vector<Vec3>& positions, TetMesh& mesh,
 
 }  // namespace
 
-size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds) {
+size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
+                               int threads) {
   size_t changed = 0;
   std::vector<uint8_t> touched(mesh.size(), 0);
   std::vector<uint32_t> local;  // mend_star's scratch, allocated at the first pinch
   for (int round = 0; round < max_rounds; ++round) {
-    std::vector<CornerLink> links;  // key: vertex << 32 | material
-    for_each_surface_face(mesh, [&](Label m, const std::array<uint32_t, 3>& t, Label) {
-      for (int k = 0; k < 3; ++k)
-        links.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
-    });
-    const std::vector<uint64_t> pinched = pinched_keys(std::move(links), positions.size());
+    // key: vertex << 32 | material
+    std::vector<CornerLink> links = collect_in_order<CornerLink>(
+        mesh.size(), threads, [&](size_t begin, size_t end, std::vector<CornerLink>& out) {
+          for (size_t c = begin; c < end; ++c)
+            for_each_surface_face_of(mesh, c, [&](Label m, const auto& t, Label) {
+              for (int k = 0; k < 3; ++k)
+                out.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
+            });
+        });
+    const std::vector<uint64_t> pinched = pinched_keys(std::move(links), positions.size(), threads);
     if (pinched.empty()) break;
     local.resize(mesh.size());
-    // The star of each pinched vertex (its cells), found in one pass over the cells.
+    // The star of each pinched vertex (its cells), found in one pass over the cells: (vertex,
+    // cell) in cell order.
     std::vector<uint32_t> vertices;
     for (uint64_t k : pinched) vertices.push_back(uint32_t(k >> 32));
     vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    const auto in_stars = collect_in_order<std::pair<size_t, int32_t>>(
+        mesh.size(), threads,
+        [&](size_t begin, size_t end, std::vector<std::pair<size_t, int32_t>>& out) {
+          for (size_t c = begin; c < end; ++c)
+            for (uint32_t v : mesh.cells[c]) {
+              const auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
+              if (it != vertices.end() && *it == v)
+                out.emplace_back(it - vertices.begin(), int32_t(c));
+            }
+        });
     std::vector<std::vector<int32_t>> stars(vertices.size());
-    for (size_t c = 0; c < mesh.size(); ++c)
-      for (uint32_t v : mesh.cells[c]) {
-        const auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
-        if (it != vertices.end() && *it == v) stars[it - vertices.begin()].push_back(int32_t(c));
-      }
+    for (const auto& [v, c] : in_stars) stars[v].push_back(c);
     size_t round_changed = 0;
     for (uint64_t key : pinched) {
       const uint32_t v = uint32_t(key >> 32);
@@ -252,30 +276,32 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
   return changed;
 }
 
-size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh) {
-  size_t changed = repair_nonmanifold_edges(positions, mesh);
-  if (const size_t pinches = repair_pinched_vertices(positions, mesh))
-    changed += pinches + repair_nonmanifold_edges(positions, mesh);
+size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh, int threads) {
+  constexpr int kRounds = 8;
+  size_t changed = repair_nonmanifold_edges(positions, mesh, kRounds, threads);
+  if (const size_t pinches = repair_pinched_vertices(positions, mesh, kRounds, threads))
+    changed += pinches + repair_nonmanifold_edges(positions, mesh, kRounds, threads);
   return changed;
 }
 
 namespace {
 
 // The cells with a face on a surface: a neighbor of another label (the hull counts as air).
-std::vector<uint32_t> surface_cells(const TetMesh& mesh) {
-  std::vector<uint32_t> out;
-  for (size_t c = 0; c < mesh.size(); ++c)
-    for (int32_t o : mesh.neighbors[c])
-      if ((o < 0 ? kAir : mesh.labels[o]) != mesh.labels[c]) {
-        out.push_back(uint32_t(c));
-        break;
-      }
-  return out;
+std::vector<uint32_t> surface_cells(const TetMesh& mesh, int threads) {
+  return collect_in_order<uint32_t>(mesh.size(), threads,
+                                    [&](size_t begin, size_t end, std::vector<uint32_t>& out) {
+                                      for (size_t c = begin; c < end; ++c)
+                                        for (int32_t o : mesh.neighbors[c])
+                                          if ((o < 0 ? kAir : mesh.labels[o]) != mesh.labels[c]) {
+                                            out.push_back(uint32_t(c));
+                                            break;
+                                          }
+                                    });
 }
 
 }  // namespace
 
-size_t remove_shards(TetMesh& mesh, size_t min_faces) {
+size_t remove_shards(TetMesh& mesh, size_t min_faces, int threads) {
   // A piece is searched from each surface cell not yet seen, and the search stops as soon as
   // it has min_faces faces or meets a cell seen before of its label (a piece that stopped:
   // pieces searched to the end are closed): a shard is small, so the search costs about the
@@ -290,7 +316,7 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces) {
   std::set<Label> large;                         // labels with a piece of min_faces faces or more
   std::vector<std::pair<Label, size_t>> across;  // faces across to each label (a piece has few)
   uint32_t searches = 0;
-  for (uint32_t seed : surface_cells(mesh)) {
+  for (uint32_t seed : surface_cells(mesh, threads)) {
     if (search[seed]) continue;
     const uint32_t id = ++searches;
     const Label label = mesh.labels[seed];
@@ -368,9 +394,10 @@ double thickness(const std::array<Vec3, 4>& p) {
 }  // namespace
 
 size_t close_thin_air(const std::vector<Vec3>& positions, const std::vector<Vec3>& previous,
-                      const std::vector<uint8_t>& flags, TetMesh& mesh, double max_thickness) {
+                      const std::vector<uint8_t>& flags, TetMesh& mesh, double max_thickness,
+                      int threads) {
   size_t relabeled = 0;
-  for (uint32_t c : surface_cells(mesh)) {  // an air cell beside two material cells is one
+  for (uint32_t c : surface_cells(mesh, threads)) {  // an air cell beside two material cells is one
     if (mesh.labels[c] != kAir) continue;
     const auto& t = mesh.cells[c];
     if ((flags[t[0]] | flags[t[1]] | flags[t[2]] | flags[t[3]]) & kLatticePoint) continue;

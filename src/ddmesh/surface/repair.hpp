@@ -1,4 +1,6 @@
-// ddmesh: label repairs that keep every material surface a 2-manifold after relabeling.
+// ddmesh: label repairs that keep every material surface a 2-manifold after relabeling. Each
+// takes `threads` for its passes over the cells and the surfaces; the result is the same on any
+// number.
 #pragma once
 
 #include <cstddef>
@@ -17,7 +19,7 @@ namespace ddmesh {
 //   positions  #V positions
 //   mesh       labeled cells with neighbors; labels are changed in place
 size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh,
-                                int max_rounds = 8);
+                                int max_rounds = 8, int threads = 1);
 
 // Where a material's surface pinches at a vertex (its faces there form two or more fans: two
 // parts touching at a point, or a tunnel closing to one), relabels the piece of the vertex's
@@ -29,7 +31,7 @@ size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mes
 //   positions  #V positions
 //   mesh       labeled cells with neighbors; labels are changed in place
 size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh,
-                               int max_rounds = 8);
+                               int max_rounds = 8, int threads = 1);
 
 // Shards: a piece of cells of one label (cells joined across faces) whose boundary has fewer
 // than `min_faces` faces, beside a larger piece of that label, takes the label that most of
@@ -42,7 +44,7 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
 // (the cost follows the surfaces, not the cells), and relabeled after all are found: the same
 // result on any thread count. Returns the number of cells relabeled.
 //   mesh  labeled cells with neighbors; labels are changed in place
-size_t remove_shards(TetMesh& mesh, size_t min_faces);
+size_t remove_shards(TetMesh& mesh, size_t min_faces, int threads = 1);
 
 // Thin air: an air cell whose four corners are object points (none has kLatticePoint in its
 // flags), at least two of whose neighbors are one material, and whose thickness (its least
@@ -58,9 +60,10 @@ size_t remove_shards(TetMesh& mesh, size_t min_faces);
 //   flags      #V VertexFlag bits
 //   mesh       labeled cells with neighbors; labels are changed in place
 size_t close_thin_air(const std::vector<Vec3>& positions, const std::vector<Vec3>& previous,
-                      const std::vector<uint8_t>& flags, TetMesh& mesh, double max_thickness);
+                      const std::vector<uint8_t>& flags, TetMesh& mesh, double max_thickness,
+                      int threads = 1);
 
 // Both repairs: edges, then vertices, then edges again where mending a vertex broke one.
-size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh);
+size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh, int threads = 1);
 
 }  // namespace ddmesh

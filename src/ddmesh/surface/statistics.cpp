@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/geometry.hpp"
 #include "ddmesh/surface/fans.hpp"
 
@@ -24,29 +25,36 @@ double p99(std::vector<double>& cosines) {
   return std::acos(cosines[k]) * 180 / std::numbers::pi;
 }
 
-// Each material's volume, the sum of its cells' (in cell order), into stats.
-void add_volumes(const std::vector<Vec3>& positions, const TetMesh& mesh,
+// Each material's volume, the sum of its cells' (in cell order, run by run of one material in
+// each chunk), into stats.
+void add_volumes(const std::vector<Vec3>& positions, const TetMesh& mesh, int threads,
                  std::map<Label, MaterialStats>& stats) {
-  Label last = kAir;  // the material of the cell before, and its stats
-  MaterialStats* of_last = nullptr;
-  for (size_t c = 0; c < mesh.size(); ++c) {
-    const Label m = mesh.labels[c];
-    if (m == kAir) continue;
-    if (m != last || !of_last) last = m, of_last = &stats[m];
-    const auto& v = mesh.cells[c];
-    of_last->volume +=
-        signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]});
-  }
+  // The sum of each run of one material's cells within a chunk, in order.
+  const auto runs = collect_in_order<std::pair<Label, double>>(
+      mesh.size(), threads,
+      [&](size_t begin, size_t end, std::vector<std::pair<Label, double>>& out) {
+        const size_t first = out.size();  // a run does not go on from the chunk before
+        for (size_t c = begin; c < end; ++c) {
+          const Label m = mesh.labels[c];
+          if (m == kAir) continue;
+          if (out.size() == first || out.back().first != m) out.emplace_back(m, 0.0);
+          const auto& v = mesh.cells[c];
+          out.back().second +=
+              signed_volume({positions[v[0]], positions[v[1]], positions[v[2]], positions[v[3]]});
+        }
+      });
+  for (const auto& [m, volume] : runs) stats[m].volume += volume;
 }
 
 // The surface's pinched vertices (pinched_keys, one link a face corner).
-int64_t pinched_vertices(const MaterialSurface& s) {
-  std::vector<CornerLink> links;  // key: the surface's vertex
-  links.reserve(3 * s.faces.size());
-  for (const auto& t : s.faces)
+int64_t pinched_vertices(const MaterialSurface& s, int threads) {
+  std::vector<CornerLink> links(3 * s.faces.size());  // key: the surface's vertex
+  for_each_index(s.faces.size(), threads, [&](size_t f) {
+    const auto& t = s.faces[f];
     for (int k = 0; k < 3; ++k)
-      links.push_back({uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]});
-  return int64_t(pinched_keys(std::move(links), s.vertices.size()).size());
+      links[3 * f + k] = {uint64_t(t[k]) << 32, t[(k + 1) % 3], t[(k + 2) % 3]};
+  });
+  return int64_t(pinched_keys(std::move(links), s.vertices.size(), threads).size());
 }
 
 // The pieces of the faces joined in the union-find forest `parent`: their count and the
@@ -68,29 +76,34 @@ void count_pieces(std::vector<uint32_t>& parent, MaterialStats& st) {
 std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
                                               const TetMesh& mesh,
                                               const std::vector<MaterialSurface>& surfaces,
-                                              const std::function<bool(Vec3)>& at_edge) {
+                                              const std::function<bool(Vec3)>& at_edge,
+                                              int threads) {
   std::map<Label, MaterialStats> stats;
-  add_volumes(positions, mesh, stats);
+  add_volumes(positions, mesh, threads, stats);
   for (const MaterialSurface& s : surfaces) {
     MaterialStats& st = stats[s.material];
     st.faces = int64_t(s.faces.size());
     st.vertices = int64_t(s.vertices.size());
     // Edges as (low vertex, high vertex, face), sorted so that a run shares one edge.
-    std::vector<std::array<uint32_t, 3>> edges;
-    edges.reserve(3 * s.faces.size());
+    std::vector<std::array<uint32_t, 3>> edges(3 * s.faces.size());
     std::vector<Vec3> normals(s.faces.size());  // unit, or 0 for a face of no area
-    for (uint32_t f = 0; f < s.faces.size(); ++f) {
+    const auto twice_area = [&](size_t f) {     // and its normal
       const auto& t = s.faces[f];
-      const Vec3 a = positions[s.vertices[t[0]]], b = positions[s.vertices[t[1]]],
-                 c = positions[s.vertices[t[2]]];
-      const Vec3 n = cross(b - a, c - a);
-      const double twice_area = norm(n);
-      st.area += 0.5 * twice_area;
-      if (twice_area > 0) normals[f] = n / twice_area;
+      const Vec3 a = positions[s.vertices[t[0]]];
+      return cross(positions[s.vertices[t[1]]] - a, positions[s.vertices[t[2]]] - a);
+    };
+    for_each_index(s.faces.size(), threads, [&](size_t f) {
+      const auto& t = s.faces[f];
+      const Vec3 n = twice_area(f);
+      if (const double length = norm(n); length > 0) normals[f] = n / length;
       for (int k = 0; k < 3; ++k)
-        edges.push_back({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]), f});
-    }
-    bucket_sort(edges, s.vertices.size(), [](const auto& e) { return e[0]; });
+        edges[3 * f + k] = {std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]),
+                            uint32_t(f)};
+    });
+    st.area =
+        sum_in_order(s.faces.size(), threads, [&](size_t f) { return 0.5 * norm(twice_area(f)); });
+    bucket_sort(
+        edges, s.vertices.size(), [](const auto& e) { return e[0]; }, std::less<>(), threads);
     std::vector<uint32_t> parent(s.faces.size());
     std::iota(parent.begin(), parent.end(), 0u);
     int64_t unique_edges = 0;
@@ -122,7 +135,7 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
       i = j;
     }
     st.closed = closed && !s.faces.empty();
-    st.pinched_vertices = pinched_vertices(s);
+    st.pinched_vertices = pinched_vertices(s, threads);
     st.euler_characteristic = st.vertices - unique_edges + st.faces;
     count_pieces(parent, st);
     if (at_edge) {

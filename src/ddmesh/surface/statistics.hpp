@@ -41,9 +41,12 @@ struct MaterialStats {
 //   mesh       labeled cells
 //   surfaces   material_surfaces(mesh)
 //   at_edge    whether a point is at a sharp edge of the shape the surface should be, or empty
+//   threads    the threads of its loops (the same stats on any number: sums are added in chunks
+//              of a fixed length, in order)
 std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions,
                                               const TetMesh& mesh,
                                               const std::vector<MaterialSurface>& surfaces,
-                                              const std::function<bool(Vec3)>& at_edge = {});
+                                              const std::function<bool(Vec3)>& at_edge = {},
+                                              int threads = 1);
 
 }  // namespace ddmesh
