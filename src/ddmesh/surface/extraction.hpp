@@ -41,7 +41,8 @@ std::vector<Vec3> vertex_normals(const MaterialSurface& s, const std::vector<Vec
 //   corners  the face's three frame vertices, oriented outwards from the cell
 //   across   the label across the face (air for the hull)
 template <typename Face>
-void for_each_surface_face_of(const TetMesh& mesh, size_t c, Face face) {
+[[gnu::always_inline]] inline void for_each_surface_face_of(const TetMesh& mesh, size_t c,
+                                                            Face face) {
   const Label m = mesh.labels[c];
   if (m == kAir) return;
   for (int i = 0; i < 4; ++i) {

@@ -40,27 +40,33 @@ size_t fans_of(std::vector<CornerLink>::const_iterator first,
   return fans;
 }
 
+// The pinched keys of the corner vertices [begin, end), appended to `out` in order: `links`
+// grouped by corner vertex (its links from start[v]), then by key.
+void pinched_in(const std::vector<CornerLink>& links, const std::vector<uint32_t>& start,
+                size_t begin, size_t end, std::vector<uint64_t>& out) {
+  std::vector<uint32_t> ends, fan;  // fans_of's scratch
+  for (size_t v = begin; v < end; ++v) {
+    const auto first = links.cbegin() + start[v], last = links.cbegin() + start[v + 1];
+    for (auto i = first; i != last;) {
+      auto j = i;
+      while (j != last && j->key == i->key) ++j;
+      if (fans_of(i, j, ends, fan) > 1) out.push_back(i->key);
+      i = j;
+    }
+  }
+}
+
 }  // namespace
 
-// The links are grouped by corner vertex, then by key.
 std::vector<uint64_t> pinched_keys(std::vector<CornerLink> links, size_t vertex_count,
                                    int threads) {
   const std::vector<uint32_t> start = bucket_sort(
       links, vertex_count, [](const CornerLink& l) { return l.key >> 32; },
       [](const CornerLink& x, const CornerLink& y) { return x.key < y.key; }, threads);
-  return collect_in_order<uint64_t>(
-      vertex_count, threads, [&](size_t begin, size_t end, std::vector<uint64_t>& out) {
-        std::vector<uint32_t> ends, fan;  // fans_of's scratch
-        for (size_t v = begin; v < end; ++v) {
-          const auto first = links.cbegin() + start[v], last = links.cbegin() + start[v + 1];
-          for (auto i = first; i != last;) {
-            auto j = i;
-            while (j != last && j->key == i->key) ++j;
-            if (fans_of(i, j, ends, fan) > 1) out.push_back(i->key);
-            i = j;
-          }
-        }
-      });
+  return collect_in_order<uint64_t>(vertex_count, threads,
+                                    [&](size_t begin, size_t end, std::vector<uint64_t>& out) {
+                                      pinched_in(links, start, begin, end, out);
+                                    });
 }
 
 }  // namespace ddmesh
