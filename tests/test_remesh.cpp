@@ -400,6 +400,19 @@ TEST(LocalUpdate, ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount) {
                                        too_small, threads));
     EXPECT_EQ(too_small.fallback, "the cavity is too large");
   }
+  // Once triangulated, the cavity may grow past its largest share (to twice it): a share that
+  // holds only the cavity as first found is enough.
+  const size_t first = stats[0].first_dead_cells;
+  ASSERT_LT(first, stats[0].dead_cells);  // the rounds grew it
+  const double share = (double(first) + 0.5) / double(t.mesh.size());
+  for (int threads : {1, 2}) {
+    LocalUpdateStats grown;
+    const auto local =
+        local_delaunay_update(p, t.mesh, q, index, cell_finder(*locator), share, grown, threads);
+    ASSERT_TRUE(local) << grown.fallback;
+    expect_same_mesh(*local, rebuilt);
+    EXPECT_EQ(grown.dead_cells, stats[0].dead_cells);
+  }
 }
 
 TEST(LocalUpdate, AnOldMeshOutOfCanonicalOrderOrPermutedPointsGiveTheSameArrays) {

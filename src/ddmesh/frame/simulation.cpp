@@ -60,8 +60,9 @@ bool local_remesh(const std::string& remesh) {
   return remesh == "local";
 }
 
-// A local update gives up beyond this share of the old cells in its cavity: a full rebuild
-// is then about as fast (bench remesh, 1 thread, against the serial rebuild: 12x at 0.17% of
+// A local update gives up beyond this share of the old cells in its cavity as first found
+// (twice it once the cavity is triangulated: local_delaunay_update): a full rebuild is then
+// about as fast (bench remesh, 1 thread, against the serial rebuild: 12x at 0.17% of
 // the cells (cube_weathering, 0.87 M cells), 3.3x at 4% (two_spheres_collision, 61 k), 2.0-2.3x
 // at 6% (demo, 87 k), 2.1-2.2x at 15-19% (torus, 2.77 M), 1.5x at 25% (torus, 0.94 M) and
 // 0.7x at 27% (demo, frame 1)).

@@ -432,8 +432,13 @@ LocalUpdate::Round LocalUpdate::check_boundary() {
   return grown ? Round::kGrown : Round::kDone;
 }
 
+// The cavity's first triangulation is most of an update's cost: up to it the cavity may take
+// max_dead_ cells, after it twice that, since the rounds that grow it cost little beside the
+// rebuild that giving up would take (Enright's test on 1 thread: 40 of its 109 rebuilt frames
+// had given up in rounds 2-4, 0.3-9% past max_dead_, after about 60% of a rebuild's time).
 LocalUpdate::Round LocalUpdate::triangulate_cavity() {
-  if (dead_list_.size() > max_dead_) return failed("the cavity is too large");
+  if (dead_list_.size() > (local_points_.empty() ? max_dead_ : 2 * max_dead_))
+    return failed("the cavity is too large");
   const size_t known = local_points_.size();
   collect_cavity_points();
   const bool retriangulated = local_points_.size() > known;
@@ -501,6 +506,7 @@ std::optional<Tetrahedralization> LocalUpdate::run() {
     fail("the cavity is too large");
     return std::nullopt;
   }
+  stats_.first_dead_cells = dead_list_.size();
   local_of_.assign(positions_.size(), -1);
   Round r = Round::kDone;
   for (stats_.rounds = 0; !dead_list_.empty() && stats_.rounds < kMaxRounds;) {

@@ -15,11 +15,12 @@ namespace ddmesh {
 
 // What a local update did.
 struct LocalUpdateStats {
-  size_t dead_cells = 0;  // old cells re-triangulated (the cavity, at its largest)
-  size_t kept_cells = 0;  // old cells carried over into the new mesh
-  size_t new_cells = 0;   // cells of the new mesh
-  int rounds = 0;         // local triangulations made (the cavity grown rounds-1 times)
-  std::string fallback;   // why a full rebuild is needed, empty when the update succeeded
+  size_t dead_cells = 0;        // old cells re-triangulated (the cavity, at its largest)
+  size_t first_dead_cells = 0;  // the cavity as first found, before it was triangulated
+  size_t kept_cells = 0;        // old cells carried over into the new mesh
+  size_t new_cells = 0;         // cells of the new mesh
+  int rounds = 0;               // local triangulations made (the cavity grown rounds-1 times)
+  std::string fallback;         // why a full rebuild is needed, empty when the update succeeded
 };
 
 // The old cell containing a point, -1 where no old cell does.
@@ -39,11 +40,12 @@ using OldCellOf = std::function<int32_t(Vec3)>;
 //                  point no index names is removed
 //   old_cell_of    the old cell containing a point, -1 outside every old cell (a point locator
 //                  built over old_positions and old_mesh: locate/locator.hpp's cell_finder)
-//   max_dead_share the cavity's largest share of the old cells before giving up
+//   max_dead_share the cavity's largest share of the old cells before its first triangulation,
+//                  beyond which the update gives up; twice that share after it
 //   threads        OpenMP threads of the search for changed cells and of the splice (the
 //                  result does not depend on them)
 // Returns nullopt, with stats.fallback saying why, where a full rebuild is needed: the convex
-// hull changed, two points coincide, the cavity grew beyond max_dead_share, or an inserted
+// hull changed, two points coincide, the cavity grew beyond its largest share, or an inserted
 // point was not located.
 std::optional<Tetrahedralization> local_delaunay_update(
     const std::vector<Vec3>& old_positions, const TetMesh& old_mesh,
