@@ -46,7 +46,8 @@ std::vector<MaterialSurface> material_surfaces(const TetMesh& mesh, int threads)
   }
   std::vector<int32_t> local(vertex_count, -1);  // a frame vertex's index in the surface
   std::vector<MaterialSurface> out;
-  for (auto& [m, s] : by_material) {
+  for (auto& material : by_material) {
+    MaterialSurface& s = material.second;  // (a lambda below takes it: no structured binding)
     // Renumber the frame's vertex indices into the surface's own 0..#SV-1, in their order (a
     // scan of the frame's vertices: cheaper than sorting the surface's).
     for (const auto& f : s.faces)
