@@ -57,7 +57,8 @@ void for_each_index(size_t n, int threads, Each each) {
 }
 
 // The sum of term(i) over [0, n): each chunk's terms added in order, then the chunks' sums in
-// order (the same bits on any number of threads).
+// order (the same bits on any number of threads). term(i) may also write the places of its own
+// index, as for_each_index's iterations do.
 template <typename Term>
 double sum_in_order(size_t n, int threads, Term term) {
   const int64_t count = int64_t(n), chunks = (count + kOrderedChunk - 1) / kOrderedChunk;

@@ -87,21 +87,18 @@ std::map<Label, MaterialStats> material_stats(const std::vector<Vec3>& positions
     // Edges as (low vertex, high vertex, face), sorted so that a run shares one edge.
     std::vector<std::array<uint32_t, 3>> edges(3 * s.faces.size());
     std::vector<Vec3> normals(s.faces.size());  // unit, or 0 for a face of no area
-    const auto twice_area = [&](size_t f) {     // and its normal
+    // One pass over the faces: each writes its normal and edges, and gives its area to the sum.
+    st.area = sum_in_order(s.faces.size(), threads, [&](size_t f) {
       const auto& t = s.faces[f];
       const Vec3 a = positions[s.vertices[t[0]]];
-      return cross(positions[s.vertices[t[1]]] - a, positions[s.vertices[t[2]]] - a);
-    };
-    for_each_index(s.faces.size(), threads, [&](size_t f) {
-      const auto& t = s.faces[f];
-      const Vec3 n = twice_area(f);
-      if (const double length = norm(n); length > 0) normals[f] = n / length;
+      const Vec3 n = cross(positions[s.vertices[t[1]]] - a, positions[s.vertices[t[2]]] - a);
+      const double twice_area = norm(n);
+      if (twice_area > 0) normals[f] = n / twice_area;
       for (int k = 0; k < 3; ++k)
         edges[3 * f + k] = {std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]),
                             uint32_t(f)};
+      return 0.5 * twice_area;
     });
-    st.area =
-        sum_in_order(s.faces.size(), threads, [&](size_t f) { return 0.5 * norm(twice_area(f)); });
     bucket_sort(
         edges, s.vertices.size(), [](const auto& e) { return e[0]; }, std::less<>(), threads);
     std::vector<uint32_t> parent(s.faces.size());
