@@ -180,6 +180,18 @@ TEST(DiskGrid, FreeIsTrueExactlyWhenNoPointIsCloserThanR) {
     if (i % 3 == 0) grid.insert(q), points.push_back(q);
   }
   EXPECT_GT(busy, 500u);  // both answers asked often
+  // free_but leaves one point out: the self-th inserted.
+  size_t alone = 0;
+  for (size_t k = 0; k < points.size(); ++k) {
+    bool brute = true;
+    for (size_t j = 0; j < points.size(); ++j)
+      brute = brute && (j == k || dot(points[j] - points[k], points[j] - points[k]) >= r * r);
+    ASSERT_EQ(grid.free_but(points[k], int32_t(k)), brute) << "point " << k;
+    EXPECT_FALSE(grid.free(points[k]));
+    alone += brute;
+  }
+  EXPECT_GT(alone, 10u);
+  EXPECT_LT(alone, points.size() - 10);
 }
 
 // pinched_keys on corners of n faces (link edges around a cycle of n ends), shuffled: one fan,

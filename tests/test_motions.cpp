@@ -16,6 +16,7 @@
 #include "ddmesh/core/random.hpp"
 #include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/remesh/delaunay.hpp"
+#include "ddmesh/sampling/resample.hpp"
 #include "ddmesh/sampling/sampling.hpp"
 #include "ddmesh/surface/curvature.hpp"
 #include "ddmesh/surface/extraction.hpp"
@@ -352,6 +353,58 @@ TEST(Resampling, PointCountsFollowTheSurfaceAreaOver50Frames) {
     merged += m.resample.merged;
   }
   EXPECT_GT(merged, 0u);  // the cube's area shrinks by a fifth: points must go
+}
+
+// The merge against its rule, point by point: points jittered by up to 0.3 about the nodes
+// of a unit lattice (so a point closer than 0.6 to another is at a node next to its own, or a
+// copy at its own), every 40th a second copy, in shuffled order, some kept in any case. The
+// oracle looks at the 27 nodes around each point, in order; merge_close finds the points
+// with a close one on the threads first, over more chunks than there are threads.
+TEST(Resampling, TheMergeDropsExactlyThePointsCloseToOneKeptBeforeThem) {
+  Rng rng(5);
+  const int n = 44;
+  struct Sample {
+    int node[3];
+    Vec3 at;
+  };
+  std::vector<Sample> samples;
+  for (int x = 0; x < n; ++x)
+    for (int y = 0; y < n; ++y)
+      for (int z = 0; z < n; ++z) {
+        const Vec3 at{x + rng.uniform(-0.3, 0.3), y + rng.uniform(-0.3, 0.3),
+                      z + rng.uniform(-0.3, 0.3)};
+        samples.push_back({{x, y, z}, at});
+        if (samples.size() % 40 == 0) samples.push_back({{x, y, z}, at});
+      }
+  for (size_t k = samples.size() - 1; k > 0; --k)
+    std::swap(samples[k], samples[rng.next() % (k + 1)]);
+  std::vector<Vec3> points;
+  std::vector<uint8_t> kept;
+  for (const Sample& s : samples) points.push_back(s.at), kept.push_back(rng.next() % 20 == 0);
+  const double r = 0.6;
+  std::vector<std::vector<size_t>> at_node(size_t(n) * n * n);  // the kept ones so far
+  std::vector<uint8_t> expected(points.size(), 0);
+  size_t crowded_kept = 0;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const int* c = samples[k].node;
+    bool close = false;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= n || y >= n || z >= n) continue;
+          for (size_t j : at_node[(size_t(x) * n + y) * n + z])
+            close = close || dot(points[j] - points[k], points[j] - points[k]) < r * r;
+        }
+    expected[k] = close && !kept[k];
+    crowded_kept += close && kept[k];
+    if (!expected[k]) at_node[(size_t(c[0]) * n + c[1]) * n + c[2]].push_back(k);
+  }
+  const size_t dropped = size_t(std::count(expected.begin(), expected.end(), 1));
+  EXPECT_GT(dropped, 2000u);
+  EXPECT_GT(crowded_kept, 50u);
+  ASSERT_GT(points.size(), 2 * size_t(kOrderedChunk));
+  for (int threads : {1, 2}) EXPECT_EQ(merge_close(points, kept, r, threads), expected) << threads;
 }
 
 namespace {

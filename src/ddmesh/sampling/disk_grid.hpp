@@ -23,7 +23,9 @@ class DiskGrid {
   // Its own cell first, then the others: a point that is not free mostly has its near point
   // in its own cell, and the search stops there (dart throwing asks mostly for points that
   // are not).
-  bool free(Vec3 p) const {
+  bool free(Vec3 p) const { return free_but(p, -1); }
+  // Whether none of the points but the self-th inserted is closer than r to p.
+  bool free_but(Vec3 p, int32_t self) const {
     if (points_.empty()) return true;
     const Coord c = cell(p);
     Coord lo = c, hi = c;  // the cells within r of p on each axis
@@ -35,11 +37,11 @@ class DiskGrid {
       if (f < 0.5 + margin) lo[a] = c[a] - 1;
       if (f > 0.5 - margin) hi[a] = c[a] + 1;
     }
-    if (near_in(c, p)) return false;
+    if (near_in(c, p, self)) return false;
     for (int64_t x = lo[0]; x <= hi[0]; ++x)
       for (int64_t y = lo[1]; y <= hi[1]; ++y)
         for (int64_t z = lo[2]; z <= hi[2]; ++z)
-          if ((x != c[0] || y != c[1] || z != c[2]) && near_in({x, y, z}, p)) return false;
+          if ((x != c[0] || y != c[1] || z != c[2]) && near_in({x, y, z}, p, self)) return false;
     return true;
   }
   void insert(Vec3 p) {
@@ -59,10 +61,10 @@ class DiskGrid {
     int32_t head = -1;  // the last point inserted in the cell, -1: an empty slot
   };
 
-  // Whether a point of cell c is closer than r to p.
-  bool near_in(const Coord& c, Vec3 p) const {
+  // Whether a point of cell c other than the self-th is closer than r to p.
+  bool near_in(const Coord& c, Vec3 p, int32_t self) const {
     for (int32_t q = slots_[find(c)].head; q >= 0; q = next_[q])
-      if (dot(p - points_[q], p - points_[q]) < r_ * r_) return true;
+      if (q != self && dot(p - points_[q], p - points_[q]) < r_ * r_) return true;
     return false;
   }
   Coord cell(Vec3 p) const {

@@ -4,7 +4,7 @@
 #include <bit>
 #include <cstring>
 
-#include "ddmesh/core/bucket_sort.hpp"
+#include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/hash_table.hpp"
 #include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/sampling/disk_grid.hpp"
@@ -113,57 +113,108 @@ Vec3 curved_midpoint(Vec3 a, Vec3 b, Vec3 na, Vec3 nb) {
   return mid - 0.125 * (sa * na + sb * nb);
 }
 
+// Floaters: the object points of the frame (below `before`, with an old index) that are on no
+// surface and farther than `distance` from every kept surface point; their keep[i] is cleared.
+// Returns how many.
+size_t drop_floaters(const PointSet& p, size_t before, const std::vector<int32_t>& old_of,
+                     const std::vector<uint32_t>& surface, double distance,
+                     std::vector<uint8_t>& keep, int threads) {
+  std::vector<uint8_t> is_surface(before, 0);
+  for (uint32_t i : surface)
+    if (i < before) is_surface[i] = 1;
+  std::vector<uint32_t> loose;
+  for (size_t i = 0; i < before; ++i)
+    if (!is_surface[i] && old_of[i] >= 0 && !(p.flags[i] & kAnyLattice))
+      loose.push_back(uint32_t(i));
+  if (loose.empty()) return 0;
+  DiskGrid kept_surface(distance);
+  for (uint32_t i : surface)
+    if (keep[i]) kept_surface.insert(p.positions[i]);
+  std::vector<uint8_t> far(loose.size());
+  for_each_index(loose.size(), threads,
+                 [&](size_t k) { far[k] = kept_surface.free(p.positions[loose[k]]); });
+  size_t dropped = 0;
+  for (size_t k = 0; k < loose.size(); ++k)
+    if (far[k]) keep[loose[k]] = 0, ++dropped;
+  return dropped;
+}
+
 // A surface edge, with where its vertices' normals are: its surface and their indices in it.
 struct SurfaceEdge {
   uint32_t a, b;             // vertex indices, a < b
   uint32_t surface, la, lb;  // the surface, and a's and b's indices in it
-  bool operator<(const SurfaceEdge& o) const { return a != o.a ? a < o.a : b < o.b; }
   bool operator==(const SurfaceEdge& o) const { return a == o.a && b == o.b; }
 };
 
-// Each edge of the surfaces once, from the first surface that has it (a face between two
-// materials is in both surfaces, facing opposite ways), sorted; sets on_surface[v] for
-// every vertex of a face (#V entries, vertex_count).
-std::vector<SurfaceEdge> surface_edges(const std::vector<MaterialSurface>& surfaces,
-                                       size_t vertex_count, std::vector<uint8_t>& on_surface) {
+// The surface edges that `wanted(a, b)` picks (a < b, frame vertices), each once, from the
+// first surface that has it (a face between two materials is in both surfaces, facing opposite
+// ways), sorted by their ends; the faces are gone over on `threads` threads.
+template <typename Wanted>
+std::vector<SurfaceEdge> surface_edges(const std::vector<MaterialSurface>& surfaces, Wanted wanted,
+                                       int threads) {
   std::vector<SurfaceEdge> edges;
   for (uint32_t k = 0; k < surfaces.size(); ++k) {
     const MaterialSurface& s = surfaces[k];
-    for (const auto& f : s.faces)
-      for (int c = 0; c < 3; ++c) {
-        const uint32_t la = f[c], lb = f[(c + 1) % 3];
-        const uint32_t a = s.vertices[la], b = s.vertices[lb];
-        on_surface[a] = 1;
-        if (a < b)
-          edges.push_back({a, b, k, la, lb});
-        else
-          edges.push_back({b, a, k, lb, la});
-      }
+    const std::vector<SurfaceEdge> part = collect_in_order<SurfaceEdge>(
+        s.faces.size(), threads, [&](size_t begin, size_t end, std::vector<SurfaceEdge>& out) {
+          for (size_t f = begin; f < end; ++f)
+            for (int c = 0; c < 3; ++c) {
+              uint32_t la = s.faces[f][c], lb = s.faces[f][(c + 1) % 3];
+              if (s.vertices[la] > s.vertices[lb]) std::swap(la, lb);
+              const uint32_t a = s.vertices[la], b = s.vertices[lb];
+              if (wanted(a, b)) out.push_back({a, b, k, la, lb});
+            }
+        });
+    edges.insert(edges.end(), part.begin(), part.end());
   }
-  bucket_sort(edges, vertex_count, [](const SurfaceEdge& e) { return e.a; });
+  std::sort(edges.begin(), edges.end(), [](const SurfaceEdge& x, const SurfaceEdge& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.surface < y.surface;
+  });
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   return edges;
 }
 
 }  // namespace
 
+// A point with no other one closer than r is kept in any order: the threads find those, and
+// the ordered pass goes over the others alone (it drops the same points as a pass over all of
+// them, since only they can be near one another).
+std::vector<uint8_t> merge_close(const std::vector<Vec3>& points, const std::vector<uint8_t>& kept,
+                                 double r, int threads) {
+  DiskGrid all(r), close(r);
+  for (const Vec3& q : points) all.insert(q);
+  std::vector<uint8_t> crowded(points.size());
+  for_each_index(points.size(), threads,
+                 [&](size_t k) { crowded[k] = !all.free_but(points[k], int32_t(k)); });
+  std::vector<uint8_t> dropped(points.size(), 0);
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (!crowded[k]) continue;
+    if (kept[k] || close.free(points[k]))
+      close.insert(points[k]);
+    else
+      dropped[k] = 1;
+  }
+  return dropped;
+}
+
 ResampleStats Resampler::apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
                                const PointLocator& locator, MovedPoints& moved, int threads) {
   ResampleStats stats;
-  if (s_.surface) resample_surface(frame, surfaces, moved, stats);
+  if (s_.surface) resample_surface(frame, surfaces, moved, stats, threads);
   maintain_lattice(frame, locator, moved, stats, threads);
   return stats;
 }
 
 void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
-                                 MovedPoints& moved, ResampleStats& stats) const {
+                                 MovedPoints& moved, ResampleStats& stats, int threads) const {
   const PointSet& old = frame.points;
   std::vector<int32_t> moved_of(old.size(), -1);  // index in `moved` of each kept old point
   const std::vector<int32_t> old_of = old_indices(old, moved.points);
   for (size_t i = 0; i < old_of.size(); ++i)
     if (old_of[i] >= 0) moved_of[old_of[i]] = int32_t(i);
   std::vector<uint8_t> on_surface(old.size(), 0);
-  const std::vector<SurfaceEdge> edges = surface_edges(surfaces, old.size(), on_surface);
+  for (const MaterialSurface& s : surfaces)
+    for (uint32_t v : s.vertices) on_surface[v] = 1;
 
   // Split: a new point on each long edge between two moved object points, on the smooth
   // surface through them (curved_midpoint). Its previous position is the old edge's midpoint
@@ -171,12 +222,16 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
   // vertex normals are computed when one of its edges is first split.
   PointSet& p = moved.points;
   const size_t before = p.size();
-  std::vector<std::vector<Vec3>> normals(surfaces.size());
-  for (const SurfaceEdge& e : edges) {
-    const int32_t i = moved_of[e.a], j = moved_of[e.b];
-    if (i < 0 || j < 0 || ((p.flags[i] | p.flags[j]) & kAnyLattice)) continue;
+  const double longest2 = s_.split_above * s_.split_above * h_ * h_;
+  const auto long_edge = [&](uint32_t a, uint32_t b) {
+    const int32_t i = moved_of[a], j = moved_of[b];
+    if (i < 0 || j < 0 || ((p.flags[i] | p.flags[j]) & kAnyLattice)) return false;
     const Vec3 d = p.positions[i] - p.positions[j];
-    if (dot(d, d) <= s_.split_above * s_.split_above * h_ * h_) continue;
+    return dot(d, d) > longest2;
+  };
+  std::vector<std::vector<Vec3>> normals(surfaces.size());
+  for (const SurfaceEdge& e : surface_edges(surfaces, long_edge, threads)) {
+    const int32_t i = moved_of[e.a], j = moved_of[e.b];
     Vec3 at = 0.5 * (p.positions[i] + p.positions[j]);
     if (s_.split_on_curve) {
       std::vector<Vec3>& n = normals[e.surface];
@@ -193,28 +248,20 @@ void Resampler::resample_surface(const Frame& frame, const std::vector<MaterialS
 
   // Merge: surface points in order (the frame's, then the new midpoints), each dropped when
   // one kept before it is closer than merge_below h; refined points are kept in any case.
-  std::vector<uint8_t> keep(p.size(), 1), surface_point(p.size(), 0);
+  std::vector<uint32_t> surface;  // the surface points in order
   for (size_t i = 0; i < p.size(); ++i)
-    surface_point[i] =
-        i >= before || (old_of[i] >= 0 && on_surface[old_of[i]] && !(p.flags[i] & kAnyLattice));
-  DiskGrid close(s_.merge_below * h_), kept_surface(s_.floater_distance * h_);
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (!surface_point[i]) continue;
-    if ((p.flags[i] & kRefined) || close.free(p.positions[i])) {
-      close.insert(p.positions[i]);
-      kept_surface.insert(p.positions[i]);
-    } else {
-      keep[i] = 0;
-      ++stats.merged;
-    }
-  }
-  // Floaters: object points of the frame that are on no surface and far from all of them.
-  for (size_t i = 0; i < before; ++i)
-    if (!surface_point[i] && old_of[i] >= 0 && !(p.flags[i] & kAnyLattice) &&
-        kept_surface.free(p.positions[i])) {
-      keep[i] = 0;
-      ++stats.floaters_removed;
-    }
+    if (i >= before || (old_of[i] >= 0 && on_surface[old_of[i]] && !(p.flags[i] & kAnyLattice)))
+      surface.push_back(uint32_t(i));
+  std::vector<Vec3> at(surface.size());
+  std::vector<uint8_t> refined(surface.size());
+  for (size_t k = 0; k < surface.size(); ++k)
+    at[k] = p.positions[surface[k]], refined[k] = p.flags[surface[k]] & kRefined;
+  const std::vector<uint8_t> dropped = merge_close(at, refined, s_.merge_below * h_, threads);
+  std::vector<uint8_t> keep(p.size(), 1);
+  for (size_t k = 0; k < surface.size(); ++k)
+    if (dropped[k]) keep[surface[k]] = 0, ++stats.merged;
+  stats.floaters_removed =
+      drop_floaters(p, before, old_of, surface, s_.floater_distance * h_, keep, threads);
   if (stats.merged || stats.floaters_removed) compact(moved, keep);
 }
 
@@ -237,30 +284,44 @@ void Resampler::maintain_lattice(const Frame& frame, const PointLocator& locator
   const auto free = [&](Vec3 q) { return !near.maybe_near(q) || objects.free(q); };
   // The lattice wanted: frame 0's, or the graded one's around the object points.
   std::vector<Vec3> wanted;
-  if (graded_)
-    for (uint64_t key : graded_->wanted(surface_points)) wanted.push_back(graded_->position(key));
+  if (graded_) {
+    const std::vector<uint64_t> keys = graded_->wanted(surface_points);
+    wanted.resize(keys.size());
+    for_each_index(keys.size(), threads, [&](size_t k) { wanted[k] = graded_->position(keys[k]); });
+  }
   const std::vector<Vec3>& homes = graded_ ? wanted : lattice_home_;
   KeySet home_set(wanted.size());
   for (const Vec3& w : wanted) home_set.insert(position_key(w));
-  std::vector<uint8_t> keep(p.size(), 1);
-  KeySet present(size_t(
-      std::count_if(p.flags.begin(), p.flags.end(), [](uint8_t f) { return f & kLatticePoint; })));
+  // The present points: each stays when it is clear of the objects and (graded) wanted, the
+  // tests on the threads.
+  std::vector<uint32_t> lattice;
   for (size_t i = 0; i < p.size(); ++i)
-    if (p.flags[i] & kLatticePoint) {
-      const uint64_t key = position_key(p.positions[i]);
-      if (!free(p.positions[i]) || (graded_ && !home_set.contains(key))) {
-        keep[i] = 0;
-        ++stats.lattice_removed;
-      } else {
-        present.insert(key);
-      }
+    if (p.flags[i] & kLatticePoint) lattice.push_back(uint32_t(i));
+  std::vector<uint64_t> key(lattice.size());
+  std::vector<uint8_t> stays(lattice.size());
+  for_each_index(lattice.size(), threads, [&](size_t k) {
+    const Vec3 q = p.positions[lattice[k]];
+    key[k] = position_key(q);
+    stays[k] = free(q) && (!graded_ || home_set.contains(key[k]));
+  });
+  std::vector<uint8_t> keep(p.size(), 1);
+  KeySet present(lattice.size());
+  for (size_t k = 0; k < lattice.size(); ++k) {
+    if (stays[k]) {
+      present.insert(key[k]);
+    } else {
+      keep[lattice[k]] = 0;
+      ++stats.lattice_removed;
     }
+  }
   if (stats.lattice_removed) compact(moved, keep);
   // The missing ones clear of the objects, put back where the frame has air there (labeled
   // together: a locator may know most labels without locating, as `region` does).
-  std::vector<Vec3> candidates;
-  for (const Vec3& home : homes)
-    if (!present.contains(position_key(home)) && free(home)) candidates.push_back(home);
+  const std::vector<Vec3> candidates = collect_in_order<Vec3>(
+      homes.size(), threads, [&](size_t begin, size_t end, std::vector<Vec3>& out) {
+        for (size_t k = begin; k < end; ++k)
+          if (!present.contains(position_key(homes[k])) && free(homes[k])) out.push_back(homes[k]);
+      });
   LocateCounters counters;
   const std::vector<Label> labels =
       locator.label_all(candidates, {}, frame.mesh.labels, threads, counters);

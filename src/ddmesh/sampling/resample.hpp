@@ -29,6 +29,12 @@ struct ResampleStats {
   }
 };
 
+// The merge's rule: of `points` in order, each one closer than r to one kept before it is
+// dropped, unless kept[i] says to keep it anyway. Returns whether each one is dropped, found
+// on `threads` threads (the same on any).
+std::vector<uint8_t> merge_close(const std::vector<Vec3>& points, const std::vector<uint8_t>& kept,
+                                 double r, int threads = 1);
+
 // Runs after each motion, on the moved points of a frame.
 //
 // Surface (when settings.surface): every edge of the frame's material surfaces whose moved
@@ -52,7 +58,7 @@ class Resampler {
             std::optional<GradedLattice> graded = std::nullopt)
       : s_(settings), h_(spacing), clearance_(clearance), graded_(std::move(graded)) {}
 
-  // `threads` label the lattice points to put back (the result does not depend on them).
+  // On `threads` threads (the result does not depend on them).
   ResampleStats apply(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
                       const PointLocator& locator, MovedPoints& moved, int threads = 1);
 
@@ -65,7 +71,7 @@ class Resampler {
 
  private:
   void resample_surface(const Frame& frame, const std::vector<MaterialSurface>& surfaces,
-                        MovedPoints& moved, ResampleStats& stats) const;
+                        MovedPoints& moved, ResampleStats& stats, int threads) const;
   void maintain_lattice(const Frame& frame, const PointLocator& locator, MovedPoints& moved,
                         ResampleStats& stats, int threads);
 

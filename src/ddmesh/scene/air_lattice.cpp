@@ -180,9 +180,10 @@ std::vector<uint64_t> GradedLattice::wanted(const std::vector<Vec3>& object_poin
       near = near && t >= -(kAirBand + 1) && t <= double(n_[a] + kAirBand + 1);
       c[a] = near ? int64_t(t) : 0;
     }
-    if (near)
-      level0.push_back(pack(c[0] + kOffset, c[1] + kOffset, c[2] + kOffset));
-    else
+    const uint64_t key = pack(c[0] + kOffset, c[1] + kOffset, c[2] + kOffset);
+    if (near && (level0.empty() || level0.back() != key))  // neighbors mostly share a cell
+      level0.push_back(key);
+    else if (!near)
       far.push_back(p);
   }
   std::sort(level0.begin(), level0.end());
