@@ -16,4 +16,4 @@ export OMP_TOOL_LIBRARIES="$archer"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp \
   external_symbolizer_path=$PWD/scripts/tsan/llvm-symbolizer"
 build-tsan/tests/ddmesh_tests \
-  --gtest_filter='Locators.*:Relabel.EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator:LocalUpdate.ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount:SurfaceStages.*:VertexClasses.*:Chunked.*:Resampling.TheMerge*'
+  --gtest_filter='Locators.*:Relabel.EveryLocatorGivesTheBruteForceLabelsOnAnyThreadCount:RegionGrid.*:Cli.OutputsDoNotDependOnThreadsOrLocator:LocalUpdate.ManyChunksOfCellsGiveTheSameCavityOnAnyThreadCount:SurfaceStages.*:VertexClasses.*:Chunked.*:Resampling.TheMerge*:Fans.*:BucketSort.*'

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -194,6 +195,51 @@ TEST(DiskGrid, FreeIsTrueExactlyWhenNoPointIsCloserThanR) {
   EXPECT_LT(alone, points.size() - 10);
 }
 
+// overfull_edges against a count of every edge's faces by material: random faces of two
+// materials, some edges given three faces of one material or four of each (and some two of
+// each), a vertex with two overfull edges, one of them in both materials, on more vertices than
+// a chunk, on 1 and 2 threads.
+TEST(Fans, AnEdgeIsOverfullExactlyWhenOneMaterialHasMoreThanTwoFacesAtIt) {
+  Rng rng(13);
+  const uint32_t n = 2 * uint32_t(kOrderedChunk) + 99;
+  std::vector<std::array<uint32_t, 4>> faces;  // three corners and the material
+  const auto vertex = [&] { return uint32_t(rng.next() % n); };
+  for (int f = 0; f < 150000; ++f) {
+    const uint32_t a = vertex(), b = vertex(), c = vertex();
+    if (a != b && b != c && a != c) faces.push_back({a, b, c, uint32_t(1 + rng.next() % 2)});
+  }
+  for (int e = 0; e < 300; ++e) {
+    const uint32_t a = vertex(), b = vertex();
+    // 2: two of each material; 3: overfull in one material; 4: in both
+    const int count = 2 + int(rng.next() % 3);
+    for (int k = 0; k < count; ++k)
+      for (uint32_t m : count == 3 ? std::vector<uint32_t>{2} : std::vector<uint32_t>{1, 2}) {
+        const uint32_t c = vertex();
+        if (a != b && c != a && c != b) faces.push_back({b, c, a, m});
+      }
+  }
+  for (uint32_t k = 0; k < 3; ++k) {  // vertex 7: edges to 8 in both materials, to 9 in one
+    faces.push_back({7, 8, 20 + k, 1});
+    faces.push_back({7, 8, 30 + k, 2});
+    faces.push_back({7, 9, 40 + k, 1});
+  }
+  std::map<std::array<uint32_t, 3>, int> count;
+  std::vector<CornerLink> links;
+  for (const auto& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = f[k], b = f[(k + 1) % 3];
+      ++count[{std::min(a, b), std::max(a, b), f[3]}];
+      links.push_back({uint64_t(f[k]) << 32 | f[3], f[(k + 1) % 3], f[(k + 2) % 3]});
+    }
+  std::vector<std::pair<uint32_t, uint32_t>> expected;
+  for (const auto& [e, c] : count)
+    if (c > 2) expected.emplace_back(e[0], e[1]);
+  expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+  EXPECT_GT(expected.size(), 100u);
+  for (int threads : {1, 2})
+    EXPECT_EQ(overfull_edges(group_links(links, n, threads), threads), expected) << threads;
+}
+
 // pinched_keys on corners of n faces (link edges around a cycle of n ends), shuffled: one fan,
 // or two cycles joined only at the corner (pinched), small (n = 6, 8) and large (n = 40:
 // past the linear search's 16 links), and an open fan (a path) of one.
@@ -238,6 +284,31 @@ TEST(BucketSort, GivesStdSortsOrderAndWhereEachKeyBegins) {
     EXPECT_EQ(start[k], uint32_t(first - expected.begin())) << "key " << k;
   }
   EXPECT_EQ(start[kKeys], items.size());
+}
+
+// On several threads the counting sort keeps each key's items in their order: sorted by a
+// `less` that leaves ties (the third entry), the items come out as on one thread, over parts
+// of more than a chunk each.
+TEST(BucketSort, GivesTheSameOrderOnAnyNumberOfThreads) {
+  Rng rng(9);
+  constexpr uint32_t kKeys = 3000;
+  std::vector<std::array<uint32_t, 3>> items;
+  for (uint32_t i = 0; i < 3 * uint32_t(kOrderedChunk) + 7; ++i)
+    items.push_back({uint32_t(rng.next() % kKeys), uint32_t(rng.next() % 4), i});
+  const auto by_two = [](const auto& a, const auto& b) {
+    return a[0] != b[0] ? a[0] < b[0] : a[1] < b[1];
+  };
+  auto serial = items;
+  const auto serial_start = bucket_sort(
+      serial, kKeys, [](const auto& e) { return e[0]; }, by_two, 1);
+  EXPECT_TRUE(std::is_sorted(serial.begin(), serial.end(), by_two));
+  for (int threads : {2, 3}) {
+    auto parallel = items;
+    const auto start = bucket_sort(
+        parallel, kKeys, [](const auto& e) { return e[0]; }, by_two, threads);
+    EXPECT_EQ(parallel, serial) << threads << " threads";
+    EXPECT_EQ(start, serial_start) << threads << " threads";
+  }
 }
 
 // The ordered loops over several chunks and a short last one: on 2 and 3 threads the serial

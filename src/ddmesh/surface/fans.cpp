@@ -40,13 +40,11 @@ size_t fans_of(std::vector<CornerLink>::const_iterator first,
   return fans;
 }
 
-// The pinched keys of the corner vertices [begin, end), appended to `out` in order: `links`
-// grouped by corner vertex (its links from start[v]), then by key.
-void pinched_in(const std::vector<CornerLink>& links, const std::vector<uint32_t>& start,
-                size_t begin, size_t end, std::vector<uint64_t>& out) {
+// The pinched keys of the corner vertices [begin, end), appended to `out` in order.
+void pinched_in(const GroupedLinks& g, size_t begin, size_t end, std::vector<uint64_t>& out) {
   std::vector<uint32_t> ends, fan;  // fans_of's scratch
   for (size_t v = begin; v < end; ++v) {
-    const auto first = links.cbegin() + start[v], last = links.cbegin() + start[v + 1];
+    const auto first = g.links.cbegin() + g.start[v], last = g.links.cbegin() + g.start[v + 1];
     for (auto i = first; i != last;) {
       auto j = i;
       while (j != last && j->key == i->key) ++j;
@@ -56,17 +54,53 @@ void pinched_in(const std::vector<CornerLink>& links, const std::vector<uint32_t
   }
 }
 
+// The overfull edges of the corner vertices [begin, end) to higher vertices, appended to
+// `out` in order: a key's link edges that end at b are its faces at edge (v, b).
+void overfull_in(const GroupedLinks& g, size_t begin, size_t end,
+                 std::vector<std::pair<uint32_t, uint32_t>>& out) {
+  std::vector<uint32_t> ends;
+  for (size_t v = begin; v < end; ++v) {
+    const size_t before = out.size();
+    const auto first = g.links.cbegin() + g.start[v], last = g.links.cbegin() + g.start[v + 1];
+    for (auto i = first; i != last;) {
+      ends.clear();
+      auto j = i;
+      for (; j != last && j->key == i->key; ++j) ends.push_back(j->a), ends.push_back(j->b);
+      std::sort(ends.begin(), ends.end());
+      for (size_t k = 0; k + 2 < ends.size(); ++k)
+        if (ends[k] > v && ends[k + 2] == ends[k] && (k == 0 || ends[k - 1] != ends[k]))
+          out.emplace_back(uint32_t(v), ends[k]);
+      i = j;
+    }
+    std::sort(out.begin() + ptrdiff_t(before), out.end());  // several keys may share an edge
+    out.erase(std::unique(out.begin() + ptrdiff_t(before), out.end()), out.end());
+  }
+}
+
 }  // namespace
 
-std::vector<uint64_t> pinched_keys(std::vector<CornerLink> links, size_t vertex_count,
-                                   int threads) {
-  const std::vector<uint32_t> start = bucket_sort(
+GroupedLinks group_links(std::vector<CornerLink> links, size_t vertex_count, int threads) {
+  GroupedLinks g;
+  g.start = bucket_sort(
       links, vertex_count, [](const CornerLink& l) { return l.key >> 32; },
       [](const CornerLink& x, const CornerLink& y) { return x.key < y.key; }, threads);
-  return collect_in_order<uint64_t>(vertex_count, threads,
+  g.links = std::move(links);
+  return g;
+}
+
+std::vector<uint64_t> pinched_keys(const GroupedLinks& g, int threads) {
+  return collect_in_order<uint64_t>(g.start.size() - 1, threads,
                                     [&](size_t begin, size_t end, std::vector<uint64_t>& out) {
-                                      pinched_in(links, start, begin, end, out);
+                                      pinched_in(g, begin, end, out);
                                     });
+}
+
+std::vector<std::pair<uint32_t, uint32_t>> overfull_edges(const GroupedLinks& g, int threads) {
+  return collect_in_order<std::pair<uint32_t, uint32_t>>(
+      g.start.size() - 1, threads,
+      [&](size_t begin, size_t end, std::vector<std::pair<uint32_t, uint32_t>>& out) {
+        overfull_in(g, begin, end, out);
+      });
 }
 
 }  // namespace ddmesh

@@ -7,7 +7,6 @@
 #include <numeric>
 #include <set>
 
-#include "ddmesh/core/bucket_sort.hpp"
 #include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/geometry.hpp"
 #include "ddmesh/surface/extraction.hpp"
@@ -17,31 +16,23 @@ namespace ddmesh {
 
 namespace {
 
+// The corners of every surface face, keyed by their vertex and the material of the face's cell:
+// vertex << 32 | material.
+std::vector<CornerLink> corner_links(const TetMesh& mesh, int threads) {
+  return collect_in_order<CornerLink>(
+      mesh.size(), threads, [&](size_t begin, size_t end, std::vector<CornerLink>& out) {
+        for (size_t c = begin; c < end; ++c)
+          for_each_surface_face_of(mesh, c, [&](Label m, const auto& t, Label) {
+            for (int k = 0; k < 3; ++k)
+              out.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
+          });
+      });
+}
+
 // Surface edges of every material with more than two faces, as (low vertex, high vertex).
 std::vector<std::pair<uint32_t, uint32_t>> nonmanifold_edges(const TetMesh& mesh,
                                                              size_t vertex_count, int threads) {
-  using Edge = std::array<uint32_t, 3>;  // low, high, material
-  std::vector<Edge> edges = collect_in_order<Edge>(
-      mesh.size(), threads, [&](size_t begin, size_t end, std::vector<Edge>& out) {
-        for (size_t c = begin; c < end; ++c)
-          for_each_surface_face_of(mesh, c, [&](Label m, const auto& corners, Label) {
-            for (int k = 0; k < 3; ++k) {
-              const uint32_t a = corners[k], b = corners[(k + 1) % 3];
-              out.push_back({std::min(a, b), std::max(a, b), uint32_t(m)});
-            }
-          });
-      });
-  bucket_sort(
-      edges, vertex_count, [](const auto& e) { return e[0]; }, std::less<>(), threads);
-  std::vector<std::pair<uint32_t, uint32_t>> out;
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i > 2) out.emplace_back(edges[i][0], edges[i][1]);
-    i = j;
-  }
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  return overfull_edges(group_links(corner_links(mesh, threads), vertex_count, threads), threads);
 }
 
 // The cells around edge (a, b) in cyclic order, starting from `first` (which has both); -1
@@ -234,16 +225,8 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
   std::vector<uint8_t> touched(mesh.size(), 0);
   std::vector<uint32_t> local;  // mend_star's scratch, allocated at the first pinch
   for (int round = 0; round < max_rounds; ++round) {
-    // key: vertex << 32 | material
-    std::vector<CornerLink> links = collect_in_order<CornerLink>(
-        mesh.size(), threads, [&](size_t begin, size_t end, std::vector<CornerLink>& out) {
-          for (size_t c = begin; c < end; ++c)
-            for_each_surface_face_of(mesh, c, [&](Label m, const auto& t, Label) {
-              for (int k = 0; k < 3; ++k)
-                out.push_back({uint64_t(t[k]) << 32 | uint32_t(m), t[(k + 1) % 3], t[(k + 2) % 3]});
-            });
-        });
-    const std::vector<uint64_t> pinched = pinched_keys(std::move(links), positions.size(), threads);
+    const std::vector<uint64_t> pinched =
+        pinched_keys(corner_links(mesh, threads), positions.size(), threads);
     if (pinched.empty()) break;
     local.resize(mesh.size());
     // The star of each pinched vertex (its cells), found in one pass over the cells: (vertex,
@@ -278,6 +261,10 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
 
 size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh, int threads) {
   constexpr int kRounds = 8;
+  {  // most frames need neither repair: one grouping of the corners says so
+    const GroupedLinks g = group_links(corner_links(mesh, threads), positions.size(), threads);
+    if (overfull_edges(g, threads).empty() && pinched_keys(g, threads).empty()) return 0;
+  }
   size_t changed = repair_nonmanifold_edges(positions, mesh, kRounds, threads);
   if (const size_t pinches = repair_pinched_vertices(positions, mesh, kRounds, threads))
     changed += pinches + repair_nonmanifold_edges(positions, mesh, kRounds, threads);
