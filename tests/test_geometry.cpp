@@ -342,6 +342,11 @@ TEST(Chunked, LoopsOnAnyNumberOfThreadsGiveTheSerialLoopsResults) {
     std::vector<int> seen(n, 0);
     for_each_index(n, threads, [&](size_t i) { ++seen[i]; });
     EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), ptrdiff_t(n)) << threads << " threads";
+    std::vector<int> parted(n, 0);
+    for_each_part(n, threads, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) ++parted[i];
+    });
+    EXPECT_EQ(std::count(parted.begin(), parted.end(), 1), ptrdiff_t(n)) << threads << " threads";
   }
 }
 

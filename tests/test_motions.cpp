@@ -91,6 +91,12 @@ TEST(Curvature, MeanCurvatureOfASphereIsOneOverItsRadius) {
   for (size_t v = 0; v < surfaces[0].vertices.size(); ++v)
     outward += dot(k.normal[v], f.points.positions[surfaces[0].vertices[v]]) > 0;
   EXPECT_EQ(outward, surfaces[0].vertices.size());
+  for (int threads : {2, 3}) {  // each thread adds to its own vertices: the same bits
+    const VertexCurvature on = vertex_curvature(f.points.positions, surfaces[0], threads);
+    EXPECT_EQ(on.normal, k.normal) << threads << " threads";
+    EXPECT_EQ(on.mean, k.mean) << threads << " threads";
+    EXPECT_EQ(on.area, k.area) << threads << " threads";
+  }
 }
 
 namespace {

@@ -56,6 +56,21 @@ void for_each_index(size_t n, int threads, Each each) {
       each(size_t(i));
 }
 
+// Calls part(begin, end) for `threads` contiguous parts [begin, end) of [0, n), each on its own
+// thread: for loops over items (a surface's faces) that add to the places of several indices
+// (their corners), where each thread adds only to the indices of its part, in the items' order.
+// Each index then gets the serial loop's sums, bit for bit, on any number of threads.
+template <typename Part>
+void for_each_part(size_t n, int threads, Part part) {
+  if (threads <= 1) {
+    part(size_t(0), n);
+    return;
+  }
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t)
+    part(n * size_t(t) / size_t(threads), n * size_t(t + 1) / size_t(threads));
+}
+
 // The sum of term(i) over [0, n): each chunk's terms added in order, then the chunks' sums in
 // order (the same bits on any number of threads). term(i) may also write the places of its own
 // index, as for_each_index's iterations do.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ddmesh/core/chunked.hpp"
 #include "ddmesh/core/random.hpp"
 #include "ddmesh/surface/curvature.hpp"
 
@@ -33,19 +34,25 @@ namespace {
 // faces, weighted by the corners' areas (its own value counts once per face, a neighbor's
 // once per face they share): a low-pass filter over about `passes` rings.
 void smooth_over_rings(const MaterialSurface& s, const std::vector<double>& area,
-                       std::vector<double>& value, int passes) {
+                       std::vector<double>& value, int passes, int threads) {
   std::vector<double> sum(value.size()), weight(value.size());
   for (int pass = 0; pass < passes; ++pass) {
-    std::fill(sum.begin(), sum.end(), 0.0);
-    std::fill(weight.begin(), weight.end(), 0.0);
-    for (const auto& f : s.faces)
-      for (uint32_t a : f)
-        for (uint32_t b : f) {
-          sum[a] += area[b] * value[b];
-          weight[a] += area[b];
+    // Each thread sums over the faces for the vertices of its part only, in face order.
+    for_each_part(value.size(), threads, [&](size_t lo, size_t hi) {
+      std::fill(sum.begin() + ptrdiff_t(lo), sum.begin() + ptrdiff_t(hi), 0.0);
+      std::fill(weight.begin() + ptrdiff_t(lo), weight.begin() + ptrdiff_t(hi), 0.0);
+      for (const auto& f : s.faces)
+        for (uint32_t a : f) {
+          if (a < lo || a >= hi) continue;
+          for (uint32_t b : f) {
+            sum[a] += area[b] * value[b];
+            weight[a] += area[b];
+          }
         }
-    for (size_t v = 0; v < value.size(); ++v)
+    });
+    for_each_index(value.size(), threads, [&](size_t v) {
       if (weight[v] > 0) value[v] = sum[v] / weight[v];
+    });
   }
 }
 
@@ -76,8 +83,8 @@ MovedPoints WeatheringMotion::advance(const MotionInput& input) {
     for (size_t f = 0; f < s.faces.size(); ++f)
       if (s.across[f] == kAir)
         for (uint32_t v : s.faces[f]) touches_air[v] = 1;
-    VertexCurvature k = vertex_curvature(P, s);
-    smooth_over_rings(s, k.area, k.mean, p_.smoothing);
+    VertexCurvature k = vertex_curvature(P, s, input.threads);
+    smooth_over_rings(s, k.area, k.mean, p_.smoothing, input.threads);
     double mean = 0, area = 0;  // area-weighted mean H over the vertices that move
     for (size_t v = 0; v < s.vertices.size(); ++v)
       if (touches_air[v]) {

@@ -13,6 +13,7 @@ namespace ddmesh {
 // over the one-ring, with A_i the vertex's mixed Voronoi area.
 //   positions  #V frame positions
 //   surface    a material surface (faces oriented outwards)
+//   threads    the threads that add the faces' terms (the same bits on any number)
 // Returns, per surface vertex (#SV):
 //   normal     unit area-weighted outward normal
 //   mean       mean curvature H = K.n / 2, positive where the material is convex (1/r on a
@@ -23,7 +24,7 @@ struct VertexCurvature {
   std::vector<double> mean;
   std::vector<double> area;
 };
-VertexCurvature vertex_curvature(const std::vector<Vec3>& positions,
-                                 const MaterialSurface& surface);
+VertexCurvature vertex_curvature(const std::vector<Vec3>& positions, const MaterialSurface& surface,
+                                 int threads = 1);
 
 }  // namespace ddmesh
