@@ -197,8 +197,8 @@ TEST(DiskGrid, FreeIsTrueExactlyWhenNoPointIsCloserThanR) {
 
 // overfull_edges against a count of every edge's faces by material: random faces of two
 // materials, some edges given three faces of one material or four of each (and some two of
-// each), a vertex with two overfull edges, one of them in both materials, on more vertices than
-// a chunk, on 1 and 2 threads.
+// each), a vertex with two overfull edges, one of them in both materials, and more than 16 faces
+// in one (the sorted search), on more vertices than a chunk, on 1 and 2 threads.
 TEST(Fans, AnEdgeIsOverfullExactlyWhenOneMaterialHasMoreThanTwoFacesAtIt) {
   Rng rng(13);
   const uint32_t n = 2 * uint32_t(kOrderedChunk) + 99;
@@ -223,6 +223,7 @@ TEST(Fans, AnEdgeIsOverfullExactlyWhenOneMaterialHasMoreThanTwoFacesAtIt) {
     faces.push_back({7, 8, 30 + k, 2});
     faces.push_back({7, 9, 40 + k, 1});
   }
+  for (uint32_t k = 0; k < 20; ++k) faces.push_back({7, 60 + k, 61 + k, 1});  // past kSmall
   std::map<std::array<uint32_t, 3>, int> count;
   std::vector<CornerLink> links;
   for (const auto& f : faces)

@@ -55,25 +55,47 @@ void pinched_in(const GroupedLinks& g, size_t begin, size_t end, std::vector<uin
 }
 
 // The overfull edges of the corner vertices [begin, end) to higher vertices, appended to
-// `out` in order: a key's link edges that end at b are its faces at edge (v, b).
+// `out` in order: a key's link edges that end at b are its faces at edge (v, b). Each end's
+// count is found by a linear search of the key's few ends (fans_of's kSmall links), else in
+// their sorted list.
 void overfull_in(const GroupedLinks& g, size_t begin, size_t end,
                  std::vector<std::pair<uint32_t, uint32_t>>& out) {
-  std::vector<uint32_t> ends;
+  constexpr ptrdiff_t kSmall = 16;
+  std::vector<std::pair<uint32_t, uint32_t>> ends;  // (end, links at it)
+  std::vector<uint32_t> sorted;
   for (size_t v = begin; v < end; ++v) {
     const size_t before = out.size();
     const auto first = g.links.cbegin() + g.start[v], last = g.links.cbegin() + g.start[v + 1];
     for (auto i = first; i != last;) {
-      ends.clear();
       auto j = i;
-      for (; j != last && j->key == i->key; ++j) ends.push_back(j->a), ends.push_back(j->b);
-      std::sort(ends.begin(), ends.end());
-      for (size_t k = 0; k + 2 < ends.size(); ++k)
-        if (ends[k] > v && ends[k + 2] == ends[k] && (k == 0 || ends[k - 1] != ends[k]))
-          out.emplace_back(uint32_t(v), ends[k]);
+      while (j != last && j->key == i->key) ++j;
+      if (j - i <= kSmall) {
+        ends.clear();
+        for (auto l = i; l != j; ++l)
+          for (uint32_t e : {l->a, l->b}) {
+            auto at = ends.begin();
+            while (at != ends.end() && at->first != e) ++at;
+            if (at == ends.end())
+              ends.emplace_back(e, 1);
+            else
+              ++at->second;
+          }
+        for (const auto& [e, links] : ends)
+          if (links > 2 && e > v) out.emplace_back(uint32_t(v), e);
+      } else {
+        sorted.clear();
+        for (auto l = i; l != j; ++l) sorted.push_back(l->a), sorted.push_back(l->b);
+        std::sort(sorted.begin(), sorted.end());
+        for (size_t k = 0; k + 2 < sorted.size(); ++k)
+          if (sorted[k] > v && sorted[k + 2] == sorted[k] && (k == 0 || sorted[k - 1] != sorted[k]))
+            out.emplace_back(uint32_t(v), sorted[k]);
+      }
       i = j;
     }
-    std::sort(out.begin() + ptrdiff_t(before), out.end());  // several keys may share an edge
-    out.erase(std::unique(out.begin() + ptrdiff_t(before), out.end()), out.end());
+    if (out.size() - before > 1) {  // in order, and once when several keys have it
+      std::sort(out.begin() + ptrdiff_t(before), out.end());
+      out.erase(std::unique(out.begin() + ptrdiff_t(before), out.end()), out.end());
+    }
   }
 }
 

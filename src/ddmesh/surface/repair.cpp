@@ -113,14 +113,13 @@ size_t mend_ring(const std::vector<Vec3>& positions, TetMesh& mesh,
   return cheapest->length;
 }
 
-}  // namespace
-
-size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
-                                int threads) {
+// repair_nonmanifold_edges' rounds, the first one's edges given.
+size_t mend_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
+                              int threads, std::vector<std::pair<uint32_t, uint32_t>> edges) {
   size_t changed = 0;
   std::vector<uint8_t> touched(mesh.size(), 0);
   for (int round = 0; round < max_rounds; ++round) {
-    const auto edges = nonmanifold_edges(mesh, positions.size(), threads);
+    if (round > 0) edges = nonmanifold_edges(mesh, positions.size(), threads);
     if (edges.empty()) break;
     // The first cell of each edge, found in one pass over the cells: (edge, cell) in cell order.
     const auto cells_of = collect_in_order<std::pair<size_t, int32_t>>(
@@ -153,6 +152,14 @@ size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mes
     if (!round_changed) break;
   }
   return changed;
+}
+
+}  // namespace
+
+size_t repair_nonmanifold_edges(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
+                                int threads) {
+  return mend_nonmanifold_edges(positions, mesh, max_rounds, threads,
+                                nonmanifold_edges(mesh, positions.size(), threads));
 }
 
 namespace {
@@ -217,16 +224,14 @@ size_t mend_star(const std::vector<Vec3>& positions, TetMesh& mesh,
   return changed;
 }
 
-}  // namespace
-
-size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
-                               int threads) {
+// repair_pinched_vertices' rounds, the first one's pinched keys given.
+size_t mend_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
+                             int threads, std::vector<uint64_t> pinched) {
   size_t changed = 0;
   std::vector<uint8_t> touched(mesh.size(), 0);
   std::vector<uint32_t> local;  // mend_star's scratch, allocated at the first pinch
   for (int round = 0; round < max_rounds; ++round) {
-    const std::vector<uint64_t> pinched =
-        pinched_keys(corner_links(mesh, threads), positions.size(), threads);
+    if (round > 0) pinched = pinched_keys(corner_links(mesh, threads), positions.size(), threads);
     if (pinched.empty()) break;
     local.resize(mesh.size());
     // The star of each pinched vertex (its cells), found in one pass over the cells: (vertex,
@@ -259,14 +264,27 @@ size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh
   return changed;
 }
 
+}  // namespace
+
+size_t repair_pinched_vertices(const std::vector<Vec3>& positions, TetMesh& mesh, int max_rounds,
+                               int threads) {
+  return mend_pinched_vertices(
+      positions, mesh, max_rounds, threads,
+      pinched_keys(corner_links(mesh, threads), positions.size(), threads));
+}
+
 size_t repair_surface(const std::vector<Vec3>& positions, TetMesh& mesh, int threads) {
   constexpr int kRounds = 8;
-  {  // most frames need neither repair: one grouping of the corners says so
-    const GroupedLinks g = group_links(corner_links(mesh, threads), positions.size(), threads);
-    if (overfull_edges(g, threads).empty() && pinched_keys(g, threads).empty()) return 0;
-  }
-  size_t changed = repair_nonmanifold_edges(positions, mesh, kRounds, threads);
-  if (const size_t pinches = repair_pinched_vertices(positions, mesh, kRounds, threads))
+  // One grouping of the corners gives both first rounds' defects while no cell has changed
+  // (most frames have neither).
+  const GroupedLinks g = group_links(corner_links(mesh, threads), positions.size(), threads);
+  size_t changed =
+      mend_nonmanifold_edges(positions, mesh, kRounds, threads, overfull_edges(g, threads));
+  std::vector<uint64_t> pinched =
+      changed ? pinched_keys(corner_links(mesh, threads), positions.size(), threads)
+              : pinched_keys(g, threads);
+  if (const size_t pinches =
+          mend_pinched_vertices(positions, mesh, kRounds, threads, std::move(pinched)))
     changed += pinches + repair_nonmanifold_edges(positions, mesh, kRounds, threads);
   return changed;
 }
