@@ -121,6 +121,7 @@ if(DDMESH_OPENVDB)
 endif()
 
 ddmesh_layer(ddmesh_remesh
+  src/ddmesh/remesh/bowyer_watson.cpp
   src/ddmesh/remesh/canonical.cpp
   src/ddmesh/remesh/delaunay.cpp
   src/ddmesh/remesh/local_update.cpp

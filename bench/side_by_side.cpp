@@ -15,6 +15,7 @@
 #include "ddmesh/frame/simulation.hpp"
 #include "ddmesh/locate/relabel.hpp"
 #include "ddmesh/motion/velocity_field.hpp"
+#include "ddmesh/remesh/bowyer_watson.hpp"
 #include "ddmesh/remesh/delaunay.hpp"
 #include "ddmesh/remesh/local_update.hpp"
 #include "ddmesh/scene/scene.hpp"
@@ -320,7 +321,9 @@ namespace {
 
 struct RemeshTimes {
   double serial = 0, local = 0;
-  std::map<int, double> parallel;  // by thread count
+  double bowyer_watson = 0;         // the serial rebuild by bowyer_watson_tetrahedralize
+  bool bowyer_watson_same = false;  // its arrays are CGAL's
+  std::map<int, double> parallel;   // by thread count
   LocalUpdateStats stats;
   RemeshParts local_parts;  // the last local update's time by part
   bool identical = false;   // the local update's arrays are the serial rebuild's
@@ -347,6 +350,15 @@ RemeshTimes time_remesh(const Frame& old, const NextFrame& next, const PointLoca
   }
   t.serial = median(serial);
   t.local = median(local);
+  std::vector<double> flat;
+  for (int r = 0; r < o.repeat; ++r) {
+    const auto t0 = Clock::now();
+    const Tetrahedralization b = bowyer_watson_tetrahedralize(P);
+    flat.push_back(seconds_since(t0));
+    t.bowyer_watson_same = b.kept == rebuilt.kept && b.mesh.cells == rebuilt.mesh.cells &&
+                           b.mesh.neighbors == rebuilt.mesh.neighbors;
+  }
+  t.bowyer_watson = median(flat);
   if (updated) t.local_parts = updated->parts;
   t.identical = updated && updated->kept == rebuilt.kept &&
                 updated->mesh.cells == rebuilt.mesh.cells &&
@@ -376,6 +388,7 @@ int bench_remesh(const BenchOptions& o) {
               o.repeat);
   std::printf("%5s %9s %9s %9s", "frame", "points", "cells", "serial_s");
   for (int t : o.threads) std::printf("   par%d_s  x", t);
+  std::printf("  %9s %4s %4s", "bowyer_s", "x", "same");
   std::printf(" %9s %7s %7s %6s %6s %27s %s\n", "local_s", "x", "kept", "dead%", "rounds",
               "cavity/tri/splice/canon_s", "identical");
   nlohmann::json results = nlohmann::json::array();
@@ -392,6 +405,8 @@ int bench_remesh(const BenchOptions& o) {
       std::printf(" %8.3f %4.2f", s, t.serial / s);
       parallel[std::to_string(threads)] = s;
     }
+    std::printf("  %9.3f %4.2f %4s", t.bowyer_watson, t.serial / t.bowyer_watson,
+                t.bowyer_watson_same ? "yes" : "NO");
     const RemeshParts& p = t.local_parts;
     std::printf(" %9.3f %7.2f %7.4f %6.2f %6d  %6.3f/%6.3f/%6.3f/%6.3f %s%s\n", t.local,
                 t.serial / t.local, kept, 100 * dead, t.stats.rounds, p.cavity, p.triangulate,
@@ -406,6 +421,8 @@ int bench_remesh(const BenchOptions& o) {
                        {"cells", t.stats.new_cells},
                        {"serial_s", t.serial},
                        {"parallel_s", parallel},
+                       {"bowyer_watson_s", t.bowyer_watson},
+                       {"bowyer_watson_identical", t.bowyer_watson_same},
                        {"local_s", t.local},
                        {"local_speedup", t.serial / t.local},
                        {"cells_kept", kept},

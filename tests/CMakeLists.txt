@@ -9,6 +9,7 @@ add_executable(ddmesh_tests
   test_frames.cpp
   exact_oracle.cpp
   test_remesh.cpp
+  test_bowyer_watson.cpp
   test_blender.cpp
   test_fidelity.cpp
   test_graded_air.cpp

@@ -75,4 +75,23 @@ bool in_perturbed_sphere(Vec3 a, Vec3 b, Vec3 c, Vec3 d, Vec3 p) {
   return false;  // not reached for distinct points with a, b, c, d not coplanar
 }
 
+bool in_perturbed_circle(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
+  const auto P = [](Vec3 v) { return K::Point_3(v.x, v.y, v.z); };
+  const K::Point_3 p0 = P(a), p1 = P(b), p2 = P(c), q = P(p);
+  const CGAL::Bounded_side side = CGAL::coplanar_side_of_bounded_circle(p0, p1, p2, q);
+  if (side != CGAL::ON_BOUNDARY) return side == CGAL::ON_BOUNDED_SIDE;
+  // Cocircular: CGAL's perturbation, the leading monomial of the perturbed determinant, that
+  // of the lexicographically largest point. Its coefficient is never 0 (no three of four
+  // distinct cocircular points lie on one line), so it decides, taken relative to the circle's
+  // own orientation.
+  const K::Point_3* largest = &q;
+  for (const K::Point_3* x : {&p0, &p1, &p2})
+    if (CGAL::compare_xyz(*x, *largest) == CGAL::LARGER) largest = x;
+  if (largest == &q) return false;
+  const int o = int(largest == &p2   ? CGAL::coplanar_orientation(p0, p1, q)
+                    : largest == &p1 ? CGAL::coplanar_orientation(p0, q, p2)
+                                     : CGAL::coplanar_orientation(q, p1, p2));
+  return o * int(CGAL::coplanar_orientation(p0, p1, p2)) > 0;
+}
+
 }  // namespace ddmesh

@@ -62,6 +62,15 @@ inline int perturbed_side(Vec3 a, Vec3 b, Vec3 c, Vec3 q) {
 // local update decides with it exactly as a CGAL rebuild would.
 bool in_perturbed_sphere(Vec3 a, Vec3 b, Vec3 c, Vec3 d, Vec3 p);
 
+// Whether p lies inside the circle through a, b, c, the four points in one plane and a, b, c
+// not on one line, the tie of four cocircular points broken by the symbolic perturbation of
+// CGAL's Delaunay_triangulation_3::coplanar_side_of_bounded_circle (the test of a cell outside
+// a flat part of the hull). Exact.
+bool in_perturbed_circle(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
+
+// Whether a, b and c lie on one line (the normal of their plane is 0). Exact.
+inline bool collinear(Vec3 a, Vec3 b, Vec3 c) { return detail::perturbation_sign(a, b, c) == 0; }
+
 // Whether q lies inside the positively oriented tetrahedron (t0, t1, t2, t3), points on its
 // boundary decided by the symbolic perturbation of perturbed_side. Exact.
 inline bool tetrahedron_contains(const std::array<Vec3, 4>& t, Vec3 q) {

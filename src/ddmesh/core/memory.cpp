@@ -1,5 +1,7 @@
 #include "ddmesh/core/memory.hpp"
 
+#include <unistd.h>
+
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -21,6 +23,11 @@ size_t status_bytes(const char* key) {
 size_t resident_bytes() { return status_bytes("VmRSS:"); }
 
 size_t peak_resident_bytes() { return status_bytes("VmHWM:"); }
+
+size_t physical_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
+}
 
 void reset_peak_resident_bytes() { std::ofstream("/proc/self/clear_refs") << "5"; }
 

@@ -9,6 +9,8 @@ namespace ddmesh {
 // where they cannot be read.
 size_t resident_bytes();
 size_t peak_resident_bytes();
+// The machine's physical memory, in bytes (sysconf); 0 where it cannot be read.
+size_t physical_bytes();
 // Starts a new high-water mark at the current resident set (Linux: /proc/self/clear_refs).
 void reset_peak_resident_bytes();
 

@@ -162,7 +162,7 @@ Frame sampled_frame(const Scene& scene, const std::vector<uint8_t>& refined, int
                     bool keep_triangulation) {
   Frame f;
   f.points = sample_scene(scene, refined);
-  Tetrahedralization t = delaunay_tetrahedralize(f.points.positions, keep_triangulation);
+  Tetrahedralization t = frame_tetrahedralization(f.points.positions, keep_triangulation, threads);
   if (t.kept.size() < f.points.size()) f.points.keep_only(t.kept);
   f.mesh = std::move(t.mesh);
   f.mesh.labels = label_from_solids(f.points.positions, f.mesh, scene.objects, threads);
@@ -327,8 +327,8 @@ Simulation::Simulation(Frame initial, std::unique_ptr<Motion> motion,
 Simulation Simulation::resume(const Scene& scene, const std::string& scene_origin,
                               const SimulationSettings& settings, Checkpoint c,
                               const std::string& origin) {
-  Tetrahedralization t =
-      delaunay_tetrahedralize(c.points.positions, remesh_keeps_hierarchy(settings.locator));
+  Tetrahedralization t = frame_tetrahedralization(
+      c.points.positions, remesh_keeps_hierarchy(settings.locator), settings.threads);
   if (t.kept.size() != c.points.size() || t.mesh.size() != c.labels.size() ||
       cells_hash(t.mesh) != c.cells_hash)
     throw InputError(origin + ": the checkpoint's cells cannot be rebuilt as they were");
@@ -475,10 +475,8 @@ void Simulation::remesh(NextFrame& next) const {
   }
   const double given_up = local ? 0 : clock.lap();  // a local update that fell back
   next.metrics.remesh_mode = local ? "local" : "rebuild";
-  Tetrahedralization tet = local ? std::move(*local)
-                           : hierarchy_ || threads_ <= 1
-                               ? delaunay_tetrahedralize(points.positions, hierarchy_)
-                               : delaunay_tetrahedralize_parallel(points.positions, threads_);
+  Tetrahedralization tet =
+      local ? std::move(*local) : frame_tetrahedralization(points.positions, hierarchy_, threads_);
   next.metrics.remesh_parts = tet.parts;
   next.metrics.remesh_parts.cavity += given_up;
   next.metrics.merged_points = points.size() - tet.kept.size();

@@ -14,7 +14,9 @@
 #include "ddmesh/core/cgal_triangulation.hpp"
 #include "ddmesh/core/error.hpp"
 #include "ddmesh/core/hash_table.hpp"
+#include "ddmesh/core/memory.hpp"
 #include "ddmesh/core/stopwatch.hpp"
+#include "ddmesh/remesh/bowyer_watson.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 
 namespace ddmesh {
@@ -132,6 +134,22 @@ Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& pos
   (void)positions, (void)threads, (void)lock_grid;
   throw std::runtime_error("ddmesh was built without TBB: no parallel triangulation");
 #endif
+}
+
+Tetrahedralization frame_tetrahedralization(const std::vector<Vec3>& positions,
+                                            bool keep_triangulation, int threads) {
+  if (keep_triangulation) return delaunay_tetrahedralize(positions, true);
+#ifdef CGAL_LINKED_WITH_TBB
+  // CGAL's parallel insertion is 1.2-1.25x Bowyer-Watson's time on 2 threads (a 3.9 M-cell
+  // torus frame: 2.37-2.53 s against 2.93-2.98 s), for about 120 bytes a cell more at its
+  // peak (bench memory): taken while that keeps the process under half the machine's memory.
+  const double cells = 6.7 * double(positions.size()), extra = 120 * cells;
+  if (threads > 1 && double(resident_bytes()) + extra < 0.5 * double(physical_bytes()))
+    return delaunay_tetrahedralize_parallel(positions, threads);
+#else
+  (void)threads;
+#endif
+  return bowyer_watson_tetrahedralize(positions);
 }
 
 struct GrowingDelaunay::Impl {

@@ -49,6 +49,13 @@ Tetrahedralization delaunay_tetrahedralize(const std::vector<Vec3>& positions,
 Tetrahedralization delaunay_tetrahedralize_parallel(const std::vector<Vec3>& positions, int threads,
                                                     int lock_grid = 50);
 
+// A frame's tetrahedralization (frame 0's, a resume's and a rebuild's), the same arrays every
+// way: with keep_triangulation, delaunay_tetrahedralize's with CGAL's hierarchy (the cgal
+// locator's); else bowyer_watson_tetrahedralize's flat arrays, or on more threads CGAL's
+// parallel insertion where its triangulation fits in memory.
+Tetrahedralization frame_tetrahedralization(const std::vector<Vec3>& positions,
+                                            bool keep_triangulation, int threads);
+
 // A Delaunay tetrahedralization that grows by insertion (CGAL's, as delaunay_tetrahedralize's,
 // so the same points give the same cells whatever the order and the batches they came in):
 // the local update's cavity, its points added round by round as the cavity grows.
