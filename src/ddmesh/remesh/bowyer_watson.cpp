@@ -44,8 +44,9 @@ struct IndexSortTraits {
 class BowyerWatson {
  public:
   explicit BowyerWatson(const std::vector<Vec3>& positions) : p_(positions) {
-    // A Delaunay tetrahedralization has about 6.5 cells a point.
-    const size_t expected = positions.size() * 27 / 4 + 64;
+    // A Delaunay tetrahedralization has 6.5-6.8 cells a point (random points: 6.77): room for
+    // 7, so that the arrays are not copied as they grow (unused room is never resident).
+    const size_t expected = positions.size() * 7 + 64;
     cells_.reserve(expected), neighbors_.reserve(expected), stamp_.reserve(expected);
   }
 
@@ -297,6 +298,10 @@ Tetrahedralization bowyer_watson_tetrahedralize(const std::vector<Vec3>& positio
   if (positions.size() < 4)
     throw InputError("a tetrahedral mesh needs at least 4 points, got " +
                      std::to_string(positions.size()));
+  if (positions.size() > size_t(INT32_MAX) / 8)  // the cells are numbered in int32
+    throw InputError(std::to_string(positions.size()) +
+                     " points are too many for one tetrahedral mesh (at most " +
+                     std::to_string(INT32_MAX / 8) + ")");
   Stopwatch clock;
   std::vector<uint32_t> order(positions.size());
   std::iota(order.begin(), order.end(), 0u);
