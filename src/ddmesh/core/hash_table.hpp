@@ -1,6 +1,7 @@
 // ddmesh: the one hash and the one probing rule of ddmesh's hash tables (the faces of
 // remesh/face_table.hpp, the cells of sampling/disk_grid.hpp, the position keys of
-// sampling/resample.cpp, the points of remesh/delaunay.cpp).
+// sampling/resample.cpp, the points of remesh/delaunay.cpp; remesh/bowyer_watson.cpp's edges
+// take the probing with a cheaper hash, said there).
 #pragma once
 
 #include <cstddef>

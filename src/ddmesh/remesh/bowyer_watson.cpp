@@ -11,6 +11,7 @@
 
 #include "ddmesh/core/error.hpp"
 #include "ddmesh/core/geometry.hpp"
+#include "ddmesh/core/hash_table.hpp"
 #include "ddmesh/core/stopwatch.hpp"
 #include "ddmesh/remesh/canonical.hpp"
 
@@ -94,7 +95,7 @@ class BowyerWatson {
         }
         std::array<uint32_t, 4> cell = cells_[c];
         cell[i] = v;  // q is on vertex i's side of the face: the new cell keeps the orientation
-        boundary_.push_back({cell, n, face_towards(n, c), i});
+        boundary_.push_back({cell, n, mesh_.face_towards(n, c), i});
       }
     }
     for (const int32_t c : dead_) cells_[c][0] = kFree, free_.push_back(c);
@@ -143,8 +144,7 @@ class BowyerWatson {
     }
     cells_.resize(m), neighbors_.resize(m);
     std::vector<uint32_t>().swap(stamp_);
-    out.mesh.cells = std::move(cells_);
-    out.mesh.neighbors = std::move(neighbors_);
+    out.mesh = std::move(mesh_);
     out.parts.splice = clock.lap();
     canonicalize(out.mesh, out.kept.size());
     out.parts.canonical = clock.lap();
@@ -168,11 +168,6 @@ class BowyerWatson {
   bool infinite(int32_t c) const {
     const auto& v = cells_[c];
     return v[0] == kInfinite || v[1] == kInfinite || v[2] == kInfinite || v[3] == kInfinite;
-  }
-
-  int face_towards(int32_t c, int32_t d) const {
-    const auto& n = neighbors_[c];
-    return n[0] == d ? 0 : (n[1] == d ? 1 : (n[2] == d ? 2 : 3));
   }
 
   int32_t new_cell(const std::array<uint32_t, 4>& v) {
@@ -237,26 +232,26 @@ class BowyerWatson {
         uint32_t lo = kInfinite, hi = 0;
         for (int m = 0; m < 4; ++m)
           if (m != k && v[m] != apex) lo = std::min(lo, v[m]), hi = std::max(hi, v[m]);
+        // One multiply for the hash, not table_hash's mixing: the table is a few dozen slots
+        // made anew for every point, and table_hash made the insertion 5% slower.
         const uint64_t key = uint64_t(lo) << 32 | hi;
-        for (size_t h = size_t(key * 0x9E3779B97F4A7C15ull >> 40) & (size - 1);;
-             h = (h + 1) & (size - 1)) {
-          Edge& e = edges_[h];
-          if (e.key == kNoEdge) {
-            e = {key, z, k};
-            break;
-          }
-          if (e.key == key) {
-            neighbors_[z][k] = e.cell, neighbors_[e.cell][e.face] = z;
-            break;
-          }
-        }
+        Edge& e = edges_[probe(
+            key * 0x9E3779B97F4A7C15ull >> 40, size - 1,
+            [&](size_t h) { return edges_[h].key == kNoEdge; },
+            [&](size_t h) { return edges_[h].key == key; })];
+        if (e.key == kNoEdge)
+          e = {key, z, k};
+        else
+          neighbors_[z][k] = e.cell, neighbors_[e.cell][e.face] = z;
       }
     }
   }
 
   const std::vector<Vec3>& p_;
-  std::vector<std::array<uint32_t, 4>> cells_;     // vertices; kInfinite outside the hull
-  std::vector<std::array<int32_t, 4>> neighbors_;  // the cell across the face opposite each
+  // The cells (vertices; kInfinite outside the hull) and their neighbors, in slots.
+  TetMesh mesh_;
+  std::vector<std::array<uint32_t, 4>>& cells_ = mesh_.cells;
+  std::vector<std::array<int32_t, 4>>& neighbors_ = mesh_.neighbors;
   std::vector<uint32_t> stamp_;  // stamp_base_ (+1): in (not in) the current cavity
   std::vector<int32_t> free_;    // slots of dead cells
   std::vector<std::pair<uint32_t, uint32_t>> merged_;  // (vertex, point at its position)
